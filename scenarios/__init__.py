@@ -1,0 +1,1 @@
+"""Bundled scenarios (package data): the paper's demonstrations and examples."""

@@ -1,0 +1,681 @@
+"""The Petri-net conflict resolver (Task 1–Task 6): the marking as arrays and one synchronous update per step.
+
+Places P1..P6 hold one token per robot (its colour is the robot index); the auxiliary place K holds pair
+records ⟨winner, loser, created, swaps⟩ as parallel arrays. Every step, :meth:`ConflictNet.update` evaluates
+the predicates once on the continuous state (positions and velocities at the start of the step) and fires the
+transitions in the phase order T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1. Each token fires at most once per
+step; marking-dependent guards (``free``, ``near_pair``) see the marking left by the earlier phases, and
+transitions of one phase see the marking at the start of that phase. See ``design/potential-field.md`` §4.
+
+Everything is vectorised over robots and candidate pairs; the only loops are over the phases and over the
+rounds of the T3 matching.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from robpath.errors import ScenarioError
+from robpath.model.params import PRIORITY_RULES, ConflictParams
+
+__all__ = [
+    "Place",
+    "Transition",
+    "ConflictSettings",
+    "ConflictNet",
+    "PairGeometry",
+    "closest_approach",
+    "pair_geometry",
+    "greedy_matching",
+    "priority_keys",
+    "REL_SPEED_EPS",
+    "STATIC_SPEED_TOL",
+]
+
+#: Squared relative speed [m²/s²] below which two robots count as moving together: t* is then 0 and d_min is
+#: the current distance. Dividing by a smaller |Δv|² would only amplify rounding noise.
+REL_SPEED_EPS = 1e-18
+
+#: Speed [m/s] a held robot may show and still count as static (design invariant 4).
+STATIC_SPEED_TOL = 1e-12
+
+#: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (design invariant 5).
+OVERLAP_TOL = 1e-9
+
+
+class Place(enum.IntEnum):
+    """Token place of each robot (the value stored in :attr:`ConflictNet.place`)."""
+
+    TASK1_WAIT_START = 0  # P1: waiting for start; also parked after arrival (static)
+    TASK2_MOVING = 1  # P2: field motion
+    TASK3_CONFLICT = 2  # P3: conflict detected; field motion for this one step
+    TASK4_NEGOTIATING = 3  # P4: in a pair record; the winner moves, the loser is static
+    TASK5_CHECKING = 4  # P5: field motion, dwelling before checking for new conflicts
+    TASK6_WAITING = 5  # P6: static, waiting for a record to disappear
+
+
+class Transition(enum.IntEnum):
+    """The transition a token fired in the last update (stored in :attr:`ConflictNet.fired`; -1 for none).
+
+    T4' (swap) moves no token, so it never appears here; it is counted in ``counters["swaps"]``.
+    """
+
+    T1_START = 1
+    T2_DETECT = 2
+    T3_NEGOTIATE = 3
+    T3_DROP = 4  # T3'
+    T4_RESOLVE = 5
+    T5_FREE = 6
+    T6_AGAIN = 7
+    T7_WAIT = 8
+    T8_RESUME = 9
+    T9_ARRIVE = 10
+
+
+_P1 = np.int8(Place.TASK1_WAIT_START)
+_P2 = np.int8(Place.TASK2_MOVING)
+_P3 = np.int8(Place.TASK3_CONFLICT)
+_P4 = np.int8(Place.TASK4_NEGOTIATING)
+_P5 = np.int8(Place.TASK5_CHECKING)
+_P6 = np.int8(Place.TASK6_WAITING)
+
+_COUNTER_NAMES = (
+    "detected",  # T2 firings (tokens)
+    "negotiated",  # T3 firings (pairs)
+    "waits",  # T7 firings (tokens)
+    "resolved",  # T4 firings (records), timeouts included
+    "swaps",  # T4' firings (records)
+    "timeouts",  # T4 firings whose only true guard was age > t_neg (records)
+    "wait_timeouts",  # T8 firings whose only true guard was wait age > t_wait (tokens)
+    "dropped",  # T3' firings (tokens)
+    "resumed",  # T8 firings (tokens)
+    "freed",  # T5 firings (tokens)
+    "again",  # T6 firings (tokens)
+    "arrivals",  # T9 firings (tokens)
+    "starts",  # T1 firings (tokens)
+)
+
+
+def _positive_int(value, name: str, minimum: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ScenarioError(f"expected an integer >= {minimum}, got {value!r}", path=f"conflicts.{name}")
+
+
+def _nonnegative_float(value, name: str, strictly_positive: bool = False) -> None:
+    ok = isinstance(value, (int, float, np.floating)) and not isinstance(value, bool) and np.isfinite(value)
+    ok = ok and (value > 0 if strictly_positive else value >= 0)
+    if not ok:
+        bound = "> 0" if strictly_positive else ">= 0"
+        raise ScenarioError(f"expected a finite number {bound}, got {value!r}", path=f"conflicts.{name}")
+
+
+@dataclass(frozen=True)
+class ConflictSettings:
+    """Tunable numbers of the conflict resolver.
+
+    priority : one of ``PRIORITY_RULES`` (``closer-to-target`` | ``lower-id`` | ``farther-from-target``)
+    horizon : look-ahead T_h of the constant-velocity closest approach [s], > 0
+    margin : safety margin m [m] in d_safe = r_i + r_j + m; None means the larger radius of the pair
+    rho0 : robot influence distance, rim to rim [m]; the conflict radius is R_c = rho0 + r_i + r_j
+    hysteresis_factor : h = factor · max(r_i, r_j) [-]; clear() needs d_min >= d_safe + h
+    t_neg : age [steps] after which a pair record times out (T4)
+    t_wait : wait age [steps] after which a Task-6 robot resumes anyway (T8)
+    progress_window : W [steps] of no progress of a winner before T4' swaps the pair
+    max_swaps : S_max, the most swaps of one record
+    min_dwell : steps a robot stays in P5 before T5/T6 may fire (damps detect/resolve livelock)
+    """
+
+    priority: str = "closer-to-target"
+    horizon: float = 2.0
+    margin: float | None = None
+    rho0: float = 1.0
+    hysteresis_factor: float = 0.5
+    t_neg: int = 200
+    t_wait: int = 200
+    progress_window: int = 60
+    max_swaps: int = 2
+    min_dwell: int = 3
+
+    def __post_init__(self) -> None:
+        if self.priority not in PRIORITY_RULES:
+            raise ScenarioError(
+                f"expected one of {', '.join(PRIORITY_RULES)}, got {self.priority!r}", path="conflicts.priority"
+            )
+        _nonnegative_float(self.horizon, "horizon", strictly_positive=True)
+        if self.margin is not None:
+            _nonnegative_float(self.margin, "margin")
+        _nonnegative_float(self.rho0, "rho0")
+        _nonnegative_float(self.hysteresis_factor, "hysteresis_factor")
+        _positive_int(self.t_neg, "t_neg", 1)
+        _positive_int(self.t_wait, "t_wait", 1)
+        _positive_int(self.progress_window, "progress_window", 1)
+        _positive_int(self.max_swaps, "max_swaps", 0)
+        _positive_int(self.min_dwell, "min_dwell", 0)
+
+    @classmethod
+    def from_params(cls, params: ConflictParams, robot_rho0: float) -> ConflictSettings:
+        """Settings from the scenario's ``conflicts:`` block and ``field.robot_rho0`` [m].
+
+        ``params.enabled`` is not part of the settings: when it is False the Simulation does not run the net.
+        """
+        return cls(priority=params.priority, horizon=float(params.horizon), margin=params.margin,
+                   rho0=float(robot_rho0))
+
+
+class PairGeometry(NamedTuple):
+    """Predicate inputs for P robot pairs (i, j); every field is (P,) float [m] unless stated.
+
+    dist : |p_j − p_i|; d_min : constant-velocity closest approach within the horizon; t_star : its time [s];
+    r_c : conflict radius rho0 + r_i + r_j; d_safe : r_i + r_j + m; hysteresis : h;
+    approach_dot : Δp·Δv [m²/s] (> 0 means separating)
+    """
+
+    dist: np.ndarray
+    d_min: np.ndarray
+    t_star: np.ndarray
+    r_c: np.ndarray
+    d_safe: np.ndarray
+    hysteresis: np.ndarray
+    approach_dot: np.ndarray
+
+    def conflict(self) -> np.ndarray:
+        """(P,) bool: |Δp| ≤ R_c and d_min < d_safe."""
+        return (self.dist <= self.r_c) & (self.d_min < self.d_safe)
+
+    def clear(self) -> np.ndarray:
+        """(P,) bool: |Δp| > R_c, or d_min ≥ d_safe + h, or separating (Δp·Δv > 0 and |Δp| ≥ d_safe)."""
+        separating = (self.approach_dot > 0.0) & (self.dist >= self.d_safe)
+        return (self.dist > self.r_c) | (self.d_min >= self.d_safe + self.hysteresis) | separating
+
+
+def closest_approach(dp: np.ndarray, dv: np.ndarray, horizon: float) -> tuple[np.ndarray, np.ndarray]:
+    """Constant-velocity closest approach of pairs within ``horizon``.
+
+    dp : (P, 2) float [m], p_j − p_i; dv : (P, 2) float [m/s], v_j − v_i; horizon : T [s]
+    Returns d_min (P,) [m] = |dp + t* dv| and t* (P,) [s] = clamp(−dp·dv/|dv|², 0, T); t* = 0 when |dv|² is
+    below REL_SPEED_EPS (no relative motion, so the distance never changes).
+    """
+    dot = np.einsum("ij,ij->i", dp, dv)
+    dv2 = np.einsum("ij,ij->i", dv, dv)
+    moving = dv2 > REL_SPEED_EPS
+    t_star = np.where(moving, np.clip(-dot / np.where(moving, dv2, 1.0), 0.0, horizon), 0.0)
+    closest = dp + t_star[:, None] * dv
+    return np.hypot(closest[:, 0], closest[:, 1]), t_star
+
+
+def pair_geometry(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.ndarray,
+                  settings: ConflictSettings) -> PairGeometry:
+    """Predicate inputs for the pairs (i[k], j[k]).
+
+    pos : (N, 2) float [m]; vel : (N, 2) float [m/s]; radius : (N,) float [m]; i, j : (P,) int robot indices.
+    Swapping i and j negates Δp and Δv, which leaves every field bit-for-bit unchanged (the predicates are
+    exactly symmetric).
+    """
+    dp = pos[j] - pos[i]
+    dv = vel[j] - vel[i]
+    d_min, t_star = closest_approach(dp, dv, settings.horizon)
+    r_sum = radius[i] + radius[j]
+    r_max = np.maximum(radius[i], radius[j])
+    margin = r_max if settings.margin is None else settings.margin
+    return PairGeometry(
+        dist=np.hypot(dp[:, 0], dp[:, 1]),
+        d_min=d_min,
+        t_star=t_star,
+        r_c=settings.rho0 + r_sum,
+        d_safe=r_sum + margin,
+        hysteresis=settings.hysteresis_factor * r_max,
+        approach_dot=np.einsum("ij,ij->i", dp, dv),
+    )
+
+
+def priority_keys(rule: str, rho_g: np.ndarray) -> np.ndarray:
+    """(N,) float primary priority key: smaller wins, ties go to the lower robot index.
+
+    rule : one of PRIORITY_RULES; rho_g : (N,) float [m] distance of each robot to its own target.
+    """
+    if rule == "closer-to-target":
+        return np.asarray(rho_g, dtype=float).copy()
+    if rule == "farther-from-target":
+        return -np.asarray(rho_g, dtype=float)
+    if rule == "lower-id":
+        return np.zeros(len(rho_g))
+    raise ScenarioError(f"expected one of {', '.join(PRIORITY_RULES)}, got {rule!r}", path="conflicts.priority")
+
+
+def greedy_matching(n_robots: int, i: np.ndarray, j: np.ndarray, d_min: np.ndarray,
+                    t_star: np.ndarray) -> np.ndarray:
+    """Greedy maximal matching of candidate pairs in the order (d_min, t*, min id, max id).
+
+    n_robots : N; i, j : (P,) int robot indices of the pairs (i ≠ j); d_min : (P,) [m]; t_star : (P,) [s].
+    Returns the indices (into the P pairs) of the accepted pairs, in rank order.
+
+    The sequential rule "walk the sorted list and accept a pair when both robots are still unmatched" is
+    computed in rounds: a pair is accepted when it is the best-ranked remaining pair of both its robots
+    (locally dominant). For a strict order the two give the same matching: the best remaining pair overall
+    is always locally dominant, and a locally dominant pair can never be blocked by an earlier pair, since
+    every earlier pair touching it has already been removed. Rounds are few in practice; each is vectorised.
+    """
+    i = np.asarray(i, dtype=np.intp)
+    j = np.asarray(j, dtype=np.intp)
+    n_pairs = len(i)
+    if n_pairs == 0:
+        return np.empty(0, dtype=np.intp)
+    lo = np.minimum(i, j)
+    hi = np.maximum(i, j)
+    # The pair index is the last key so that duplicate pairs still get a strict order.
+    order = np.lexsort((np.arange(n_pairs), hi, lo, t_star, d_min))
+    a = lo[order]
+    b = hi[order]
+    alive = np.arange(n_pairs, dtype=np.intp)  # positions in rank order, kept sorted
+    matched = np.zeros(n_robots, dtype=bool)
+    accepted: list[np.ndarray] = []
+    best = np.empty(n_robots, dtype=np.intp)
+    while alive.size:
+        aa = a[alive]
+        bb = b[alive]
+        best[aa] = n_pairs
+        best[bb] = n_pairs
+        np.minimum.at(best, aa, alive)
+        np.minimum.at(best, bb, alive)
+        dominant = (best[aa] == alive) & (best[bb] == alive)
+        won = alive[dominant]
+        accepted.append(won)
+        matched[a[won]] = True
+        matched[b[won]] = True
+        alive = alive[~(matched[aa] | matched[bb])]
+    return order[np.concatenate(accepted)]
+
+
+class ConflictNet:
+    """The marking of the conflict net for N robots, as arrays, and its synchronous update.
+
+    Per robot (axis 0 is the robot index):
+      place : (N,) int8, a ``Place`` value
+      partner : (N,) intp, the other member of the robot's record, -1 when not in P4
+      winner : (N,) bool, True for the winner of its record
+      waits_on : (N,) intp, for P6 robots the record they wait on (named by its current winner), else -1
+      entered : (N,) int, the step the robot entered its current place [steps]
+      fired : (N,) int8, the ``Transition`` the token fired in the last update, -1 for none
+      timed_out : (N,) bool, True for the loser of a record that timed out in the last update (the
+        Simulation may make it back off, §4.5)
+    The records K (axis 0 is the record):
+      rec_winner, rec_loser : (K,) intp; rec_created : (K,) int [step]; rec_swaps : (K,) int;
+      rec_since : (K,) int, step of creation or of the last swap [step];
+      rec_key_winner, rec_key_loser : (K,) float, the priority keys frozen at T3 (smaller wins)
+    counters : dict[str, int], cumulative firing counts (see ``_COUNTER_NAMES``).
+    """
+
+    def __init__(self, n_robots: int, settings: ConflictSettings | None = None):
+        if isinstance(n_robots, bool) or not isinstance(n_robots, (int, np.integer)) or n_robots < 0:
+            raise ValueError(f"n_robots: expected an integer >= 0, got {n_robots!r}")
+        self.n_robots = int(n_robots)
+        self.settings = settings if settings is not None else ConflictSettings()
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Every token back in P1, K empty, counters zero, start signal off."""
+        n = self.n_robots
+        self.place = np.full(n, _P1, dtype=np.int8)
+        self.partner = np.full(n, -1, dtype=np.intp)
+        self.winner = np.zeros(n, dtype=bool)
+        self.waits_on = np.full(n, -1, dtype=np.intp)
+        self.entered = np.zeros(n, dtype=np.int64)
+        self.fired = np.full(n, -1, dtype=np.int8)
+        self.timed_out = np.zeros(n, dtype=bool)
+        self.rec_winner = np.empty(0, dtype=np.intp)
+        self.rec_loser = np.empty(0, dtype=np.intp)
+        self.rec_created = np.empty(0, dtype=np.int64)
+        self.rec_swaps = np.empty(0, dtype=np.int64)
+        self.rec_since = np.empty(0, dtype=np.int64)
+        self.rec_key_winner = np.empty(0, dtype=float)
+        self.rec_key_loser = np.empty(0, dtype=float)
+        self.counters = {name: 0 for name in _COUNTER_NAMES}
+        self.started = False
+        self.last_step: int | None = None
+
+    @property
+    def n_records(self) -> int:
+        """|K|, the number of pair records."""
+        return len(self.rec_winner)
+
+    def start(self) -> None:
+        """Raise the start signal. It stays raised until :meth:`reset`: from the next update on, T1 moves
+        every P1 robot that has not arrived to P2 (so a parked robot whose target moves away restarts)."""
+        self.started = True
+
+    def hold(self) -> np.ndarray:
+        """(N,) bool: robots that must not move this step (P1, P6, and the losers in P4)."""
+        place = self.place
+        return (place == _P1) | (place == _P6) | ((place == _P4) & ~self.winner)
+
+    def static_obstacles(self) -> np.ndarray:
+        """(N,) bool: robots the others should treat as static discs; the same set as :meth:`hold`."""
+        return self.hold()
+
+    # ------------------------------------------------------------------ update
+    def update(self, step: int, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, rho_g: np.ndarray,
+               arrived: np.ndarray, stuck_steps: np.ndarray, pairs: np.ndarray) -> None:
+        """Fire the transitions of one step, in the phase order T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1.
+
+        step : int, the step counter [steps], increasing by one per call
+        pos : (N, 2) float [m]; vel : (N, 2) float [m/s], the velocities the robots moved with last step
+        radius : (N,) float [m]; rho_g : (N,) float [m], distance to own target (priority keys only)
+        arrived : (N,) bool; stuck_steps : (N,) int [steps], consecutive steps without net progress
+        pairs : (2, P) int, candidate pairs with |p_i − p_j| ≤ max R_c (each unordered pair at most once;
+          the orientation does not matter). Pairs farther apart than their R_c are ignored.
+        """
+        n = self.n_robots
+        s = self.settings
+        step = int(step)
+        pos = np.asarray(pos, dtype=float)
+        vel = np.asarray(vel, dtype=float)
+        radius = np.asarray(radius, dtype=float)
+        arrived = np.asarray(arrived, dtype=bool)
+        stuck_steps = np.asarray(stuck_steps)
+        pairs = np.asarray(pairs, dtype=np.intp).reshape(2, -1)
+        if pos.shape != (n, 2) or vel.shape != (n, 2) or radius.shape != (n,) or arrived.shape != (n,) \
+                or stuck_steps.shape != (n,) or np.shape(rho_g) != (n,):
+            raise ValueError(
+                f"update: expected pos and vel of shape ({n}, 2) and radius, rho_g, arrived, stuck_steps of "
+                f"shape ({n},), got {pos.shape}, {vel.shape}, {radius.shape}, {np.shape(rho_g)}, "
+                f"{arrived.shape}, {stuck_steps.shape}")
+        self.last_step = step
+        place = self.place
+        fired = self.fired
+        fired.fill(-1)
+        self.timed_out.fill(False)
+        counters = self.counters
+
+        # Predicates on the continuous state, once per step. Only conflicting pairs are kept; a < b.
+        a = np.minimum(pairs[0], pairs[1])
+        b = np.maximum(pairs[0], pairs[1])
+        keep = a != b
+        a, b = a[keep], b[keep]
+        geo = pair_geometry(pos, vel, radius, a, b, s)
+        conflicting = geo.conflict()
+        ca, cb = a[conflicting], b[conflicting]
+        cd, ct = geo.d_min[conflicting], geo.t_star[conflicting]
+
+        def free_conflict(free: np.ndarray) -> np.ndarray:
+            """(N,) bool: ∃j conflict(i, j) ∧ free(j), for the given free mask."""
+            out = np.zeros(n, dtype=bool)
+            out[ca[free[cb]]] = True
+            out[cb[free[ca]]] = True
+            return out
+
+        def free_mask() -> np.ndarray:
+            return (place == _P2) | (place == _P3) | (place == _P5)
+
+        def move(mask: np.ndarray, target: np.int8, transition: Transition) -> int:
+            place[mask] = target
+            fired[mask] = transition
+            self.entered[mask] = step
+            return int(np.count_nonzero(mask))
+
+        # T9 arrive: P2/P5 -> P1.
+        counters["arrivals"] += move(((place == _P2) | (place == _P5)) & arrived, _P1, Transition.T9_ARRIVE)
+
+        # T4 resolve: records that are clear or older than t_neg release both robots to P5.
+        if self.n_records:
+            rw, rl = self.rec_winner, self.rec_loser
+            clear = pair_geometry(pos, vel, radius, rw, rl, s).clear()
+            too_old = (step - self.rec_created) > s.t_neg
+            done = clear | too_old
+            if done.any():
+                members = np.concatenate((rw[done], rl[done]))
+                released = np.zeros(n, dtype=bool)
+                released[members] = True
+                move(released, _P5, Transition.T4_RESOLVE)
+                self.partner[members] = -1
+                self.winner[members] = False
+                self.timed_out[rl[done & ~clear]] = True
+                counters["resolved"] += int(np.count_nonzero(done))
+                counters["timeouts"] += int(np.count_nonzero(too_old & ~clear))
+                self._keep_records(~done)
+
+        # T4' swap: a winner without progress for W steps (counted since it became the winner) hands over.
+        if self.n_records:
+            rw, rl = self.rec_winner, self.rec_loser
+            blocked = np.minimum(stuck_steps[rw], step - self.rec_since) >= s.progress_window
+            swap = blocked & (self.rec_swaps < s.max_swaps)
+            if swap.any():
+                old_w, old_l = rw[swap], rl[swap]
+                self.rec_winner = np.where(swap, rl, rw)
+                self.rec_loser = np.where(swap, rw, rl)
+                self.rec_key_winner, self.rec_key_loser = (
+                    np.where(swap, self.rec_key_loser, self.rec_key_winner),
+                    np.where(swap, self.rec_key_winner, self.rec_key_loser))
+                self.rec_swaps = self.rec_swaps + swap
+                self.rec_since = np.where(swap, step, self.rec_since)
+                self.winner[old_w] = False
+                self.winner[old_l] = True
+                # Waiters name a record by its winner; rename theirs so T8 still finds it.
+                rename = np.arange(n)
+                rename[old_w] = old_l
+                waiting = place == _P6
+                self.waits_on[waiting] = rename[self.waits_on[waiting]]
+                counters["swaps"] += int(np.count_nonzero(swap))
+
+        # T8 resume: P6 -> P2 when the awaited record is gone or the wait is older than t_wait.
+        waiting = (place == _P6) & (fired < 0)
+        if waiting.any():
+            awaited = np.where(waiting, self.waits_on, 0)
+            present = waiting & (awaited >= 0) & (place[awaited] == _P4) & self.winner[awaited]
+            too_long = waiting & ((step - self.entered) > s.t_wait)
+            resume = waiting & (~present | too_long)
+            counters["wait_timeouts"] += int(np.count_nonzero(resume & present))
+            counters["resumed"] += move(resume, _P2, Transition.T8_RESUME)
+            self.waits_on[resume] = -1
+
+        # T5 free / T6 again: P5 robots past their dwell leave to P3 on a conflict with a free robot, else P2.
+        checking = (place == _P5) & (fired < 0) & ((step - self.entered) >= s.min_dwell)
+        if checking.any():
+            again = checking & free_conflict(free_mask())
+            counters["again"] += move(again, _P3, Transition.T6_AGAIN)
+            counters["freed"] += move(checking & ~again, _P2, Transition.T5_FREE)
+
+        # T3 negotiate / T3' drop, on the P3 robots that have not fired this step.
+        eligible = (place == _P3) & (fired < 0)
+        if eligible.any():
+            has_free = free_conflict(free_mask())  # T3' sees the marking at the start of this phase
+            both = eligible[ca] & eligible[cb]
+            if both.any():
+                pa, pb = ca[both], cb[both]
+                chosen = greedy_matching(n, pa, pb, cd[both], ct[both])
+                self._negotiate(step, pa[chosen], pb[chosen], rho_g)
+            drop = eligible & (place == _P3) & ~has_free
+            counters["dropped"] += move(drop, _P2, Transition.T3_DROP)
+
+        # near_pair with the records as they stand after T3; shared by T7 and T2 (T7 does not touch K).
+        in_pair = place == _P4
+        near_a = in_pair[cb] & ~in_pair[ca]  # robot ca is near the record of cb
+        near_b = in_pair[ca] & ~in_pair[cb]
+        near_robot = np.concatenate((ca[near_a], cb[near_b]))
+        near_member = np.concatenate((cb[near_a], ca[near_b]))
+        near = np.zeros(n, dtype=bool)
+        near[near_robot] = True
+
+        # T7 wait: P2/P3 robots near a pair become static, waiting on the closest-approaching record.
+        wait = ((place == _P2) | (place == _P3)) & (fired < 0) & near
+        if wait.any():
+            sel = wait[near_robot]
+            robots, members = near_robot[sel], near_member[sel]
+            d = np.concatenate((cd[near_a], cd[near_b]))[sel]
+            order = np.lexsort((members, d, robots))
+            robots, members = robots[order], members[order]
+            first = np.ones(len(robots), dtype=bool)
+            first[1:] = robots[1:] != robots[:-1]
+            robots, members = robots[first], members[first]
+            self.waits_on[robots] = np.where(self.winner[members], members, self.partner[members])
+            counters["waits"] += move(wait, _P6, Transition.T7_WAIT)
+
+        # T2 detect: P2 -> P3 on a conflict with a free robot, unless near a pair.
+        detect = (place == _P2) & (fired < 0) & ~near
+        if detect.any():
+            counters["detected"] += move(detect & free_conflict(free_mask()), _P3, Transition.T2_DETECT)
+
+        # T1 start.
+        if self.started:
+            counters["starts"] += move((place == _P1) & (fired < 0) & ~arrived, _P2, Transition.T1_START)
+
+    def _keep_records(self, keep: np.ndarray) -> None:
+        self.rec_winner = self.rec_winner[keep]
+        self.rec_loser = self.rec_loser[keep]
+        self.rec_created = self.rec_created[keep]
+        self.rec_swaps = self.rec_swaps[keep]
+        self.rec_since = self.rec_since[keep]
+        self.rec_key_winner = self.rec_key_winner[keep]
+        self.rec_key_loser = self.rec_key_loser[keep]
+
+    def _negotiate(self, step: int, i: np.ndarray, j: np.ndarray, rho_g: np.ndarray) -> None:
+        """T3 for the matched pairs (i[k], j[k]): freeze the priority keys and append the records."""
+        if len(i) == 0:
+            return
+        key = priority_keys(self.settings.priority, rho_g)
+        i_wins = (key[i] < key[j]) | ((key[i] == key[j]) & (i < j))
+        w = np.where(i_wins, i, j)
+        loser = np.where(i_wins, j, i)
+        members = np.concatenate((w, loser))
+        self.place[members] = _P4
+        self.fired[members] = Transition.T3_NEGOTIATE
+        self.entered[members] = step
+        self.partner[w] = loser
+        self.partner[loser] = w
+        self.winner[w] = True
+        self.winner[loser] = False
+        k = len(w)
+        self.rec_winner = np.concatenate((self.rec_winner, w))
+        self.rec_loser = np.concatenate((self.rec_loser, loser))
+        self.rec_created = np.concatenate((self.rec_created, np.full(k, step, dtype=np.int64)))
+        self.rec_swaps = np.concatenate((self.rec_swaps, np.zeros(k, dtype=np.int64)))
+        self.rec_since = np.concatenate((self.rec_since, np.full(k, step, dtype=np.int64)))
+        self.rec_key_winner = np.concatenate((self.rec_key_winner, key[w]))
+        self.rec_key_loser = np.concatenate((self.rec_key_loser, key[loser]))
+        self.counters["negotiated"] += k
+
+    # ------------------------------------------------------------------ invariants
+    def waits_for_edges(self) -> np.ndarray:
+        """(2, E) intp edges of the waits-for graph: l → w per record, and i → w, i → l per P6 robot."""
+        waiting = np.flatnonzero((self.place == _P6) & (self.waits_on >= 0))
+        w_of = self.waits_on[waiting]
+        l_of = np.where(w_of >= 0, self.partner[w_of], -1)
+        src = np.concatenate((self.rec_loser, waiting, waiting))
+        dst = np.concatenate((self.rec_winner, w_of, l_of))
+        return np.stack((src, dst))
+
+    def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
+                         check_overlap: bool = True) -> list[str]:
+        """Descriptions of the violated invariants of §4.6 (empty when all hold).
+
+        pos : (N, 2) float [m] and vel : (N, 2) float [m/s], the state after the robots moved with the
+        marking of the last update (vel is the velocity they actually moved with); radius : (N,) float [m].
+        Checks: P-invariant (1), pairing (2), priority at T3 for unswapped records (3), static held robots (4),
+        robot–robot overlap (5, only with ``check_overlap``; obstacles are not known here), bounded waiting (6)
+        and an acyclic waits-for graph (7).
+        """
+        problems: list[str] = []
+        n = self.n_robots
+        s = self.settings
+        place = self.place
+        if place.shape != (n,) or not np.all((place >= _P1) & (place <= _P6)):
+            problems.append(f"P-invariant: tokens outside P1..P6 at robots {np.flatnonzero((place < 0) | (place > 5))[:10]}")
+            return problems
+
+        # Pairing.
+        in_pair = place == _P4
+        k = self.n_records
+        rw, rl = self.rec_winner, self.rec_loser
+        if np.count_nonzero(in_pair) != 2 * k:
+            problems.append(f"pairing: |P4| = {np.count_nonzero(in_pair)} but |K| = {k}")
+        members = np.concatenate((rw, rl))
+        if members.size and (members.min() < 0 or members.max() >= n):
+            problems.append("pairing: record member out of range")
+            return problems
+        times = np.bincount(members, minlength=n)
+        if np.any(times[in_pair] != 1) or np.any(times[~in_pair] != 0):
+            problems.append(f"pairing: robots in P4 but not in exactly one record: "
+                            f"{np.flatnonzero(times != in_pair)[:10]}")
+        if k and (np.any(self.partner[rw] != rl) or np.any(self.partner[rl] != rw)
+                  or not np.all(self.winner[rw]) or np.any(self.winner[rl])):
+            problems.append("pairing: partner/winner arrays disagree with K")
+        idx = np.flatnonzero(in_pair)
+        p = self.partner[idx]
+        if np.any(p < 0) or np.any(self.partner[np.where(p >= 0, p, 0)] != idx):
+            problems.append("pairing: partner(partner(i)) != i for a robot in P4")
+        if np.any(self.partner[~in_pair] != -1) or np.any(self.winner[~in_pair]):
+            problems.append("pairing: robot outside P4 with a partner or the winner flag")
+
+        # Priority: the frozen keys decide, ties to the lower index.
+        fresh = self.rec_swaps == 0
+        kw, kl = self.rec_key_winner[fresh], self.rec_key_loser[fresh]
+        ok = (kw < kl) | ((kw == kl) & (rw[fresh] < rl[fresh]))
+        if not np.all(ok):
+            problems.append(f"priority: unswapped records whose winner has the lower priority: "
+                            f"{np.flatnonzero(fresh)[~ok][:10]}")
+
+        # Static.
+        held = self.hold()
+        speed = np.hypot(vel[:, 0], vel[:, 1])
+        moving_held = held & ~(speed <= STATIC_SPEED_TOL)
+        if moving_held.any():
+            problems.append(f"static: held robots moved: {np.flatnonzero(moving_held)[:10]} "
+                            f"(places {place[moving_held][:10]}, speeds {speed[moving_held][:10]})")
+
+        # Safety between robots.
+        if check_overlap and n > 1:
+            from scipy.spatial import cKDTree
+
+            tree = cKDTree(pos)
+            close = tree.query_pairs(2.0 * float(radius.max()), output_type="ndarray")
+            if len(close):
+                i, j = close[:, 0], close[:, 1]
+                gap = np.hypot(*(pos[i] - pos[j]).T) - (radius[i] + radius[j])
+                bad = gap < -OVERLAP_TOL
+                if bad.any():
+                    problems.append(f"safety: overlapping robots {close[bad][:10].tolist()}")
+
+        # Bounded waiting.
+        if self.last_step is not None:
+            waiting = place == _P6
+            if np.any(self.last_step - self.entered[waiting] > s.t_wait + 1):
+                problems.append("bounded waiting: a robot has been in P6 longer than t_wait + 1 steps")
+            if k and np.any(self.last_step - self.rec_created > s.t_neg + 1):
+                problems.append("bounded waiting: a record is older than t_neg + 1 steps")
+
+        # Waits-for graph: P6 robots wait on a present record, nobody waits on a P6 robot, and no cycle.
+        waiting = place == _P6
+        wo = self.waits_on
+        if np.any(wo[~waiting] != -1):
+            problems.append("waits-for: waits_on set for a robot outside P6")
+        target = wo[waiting]
+        if np.any(target < 0) or np.any(target >= n):
+            problems.append("waits-for: a P6 robot waits on no record")
+        elif target.size and not np.all((place[target] == _P4) & self.winner[target]):
+            problems.append("waits-for: a P6 robot waits on a record that is not in K")
+        else:
+            edges = self.waits_for_edges()
+            if edges.size and np.any(place[edges[1]] == _P6):
+                problems.append("waits-for: an edge points at a P6 robot")
+            if _has_cycle(n, edges):
+                problems.append("waits-for: the graph has a cycle")
+        return problems
+
+
+def _has_cycle(n: int, edges: np.ndarray) -> bool:
+    """True when the directed graph (2, E) on n nodes has a cycle: peel off sinks round by round (Kahn)."""
+    src, dst = edges
+    alive = np.ones(len(src), dtype=bool)
+    while alive.any():
+        out_degree = np.bincount(src[alive], minlength=n)
+        sink = out_degree == 0
+        # An edge into a sink can never be on a cycle; dropping it may create new sinks.
+        drop = alive & sink[dst]
+        if not drop.any():
+            return True
+        alive &= ~drop
+    return False

@@ -1,0 +1,82 @@
+"""Attractive, classic (Khatib) and modified (Ge & Cui) repulsive potentials and forces: pure functions.
+
+Notation (``design/potential-field.md`` §1): clearance ρ, influence distance ρ0, k = 1/ρ − 1/ρ0,
+target distance ρ_g, target factor (ρ_g / L_g)^n. Every force is −∇U of the matching potential.
+Shapes: P interaction pairs or N points; vectors are (·, 2) [m]. A clearance below ε = EPS_FRACTION·ρ0 is
+clipped to ε, so contact gives a large but finite force; "no interaction" is exactly 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+TINY = 1e-12
+EPS_FRACTION = 0.01     # ε = 0.01·ρ0: clipping changes behaviour only within ε of contact
+
+
+def _norm(v: np.ndarray) -> np.ndarray:
+    return np.hypot(v[..., 0], v[..., 1])
+
+
+def attractive_potential(rho_g: np.ndarray, delta: float, m: float) -> np.ndarray:
+    """U_att = ½ δ ρ_g^m. rho_g : (N,) [m] → (N,)."""
+    return 0.5 * delta * np.asarray(rho_g, dtype=float) ** m
+
+
+def attractive_force(to_goal: np.ndarray, delta: float, m: float) -> np.ndarray:
+    """F_att = (m/2) δ ρ_g^(m−1) n_RG, which is δ (q_g − q) for m = 2.
+
+    to_goal : (N, 2) q_g − q [m] → (N, 2). Zero at the goal itself (the cone m = 1 has no gradient there).
+    """
+    to_goal = np.asarray(to_goal, dtype=float)
+    if m == 2:
+        return delta * to_goal
+    rho = _norm(to_goal)
+    scale = np.zeros_like(rho)
+    ok = rho > TINY
+    scale[ok] = 0.5 * m * delta * rho[ok] ** (m - 2)
+    return scale[:, None] * to_goal
+
+
+def influence(clearance: np.ndarray, rho0: float) -> tuple[np.ndarray, np.ndarray]:
+    """k = 1/ρ_eff − 1/ρ0 inside the influence radius, else 0; and ρ_eff = max(ρ, ε). Both (P,)."""
+    rho_eff = np.maximum(clearance, EPS_FRACTION * rho0)
+    k = np.where(clearance <= rho0, 1.0 / rho_eff - 1.0 / rho0, 0.0)
+    return k, rho_eff
+
+
+def target_factor(rho_g: np.ndarray, n: float, length_scale: float) -> np.ndarray:
+    """(ρ_g / L_g)^n, the modified repulsion's factor. rho_g : (P,) [m] → (P,)."""
+    return (np.asarray(rho_g, dtype=float) / length_scale) ** n
+
+
+def repulsive_potential(clearance: np.ndarray, rho0: float, alpha, rho_g=None, n: float | None = None,
+                        length_scale: float = 1.0) -> np.ndarray:
+    """Classic ½ α k², or modified ½ α k² (ρ_g/L_g)^n when ``n`` is given. clearance, rho_g : (P,) [m]."""
+    k, _ = influence(np.asarray(clearance, dtype=float), rho0)
+    u = 0.5 * np.asarray(alpha, dtype=float) * k * k
+    if n is not None:
+        u = u * target_factor(rho_g, n, length_scale)
+    return u
+
+
+def repulsive_force(clearance: np.ndarray, normal: np.ndarray, rho0: float, alpha, *, rho_g=None,
+                    goal_unit=None, n: float | None = None, length_scale: float = 1.0) -> np.ndarray:
+    """−∇ of ``repulsive_potential`` for robots at the given clearances.
+
+    clearance : (P,) [m]; normal : (P, 2) unit ∇ρ (away from the obstacle); alpha : scalar or (P,).
+    Classic (n is None): α k / ρ² · n_OR.
+    Modified: F1 n_OR + F2 n_RG with F1 = α k (ρ_g/L)^n / ρ², F2 = (n/2) α k² ρ_g^(n−1) / L^n, where
+    goal_unit : (P, 2) n_RG and rho_g : (P,) [m]. F2 is 0 at the goal itself.
+    """
+    clearance = np.asarray(clearance, dtype=float)
+    alpha = np.asarray(alpha, dtype=float)
+    k, rho_eff = influence(clearance, rho0)
+    push = alpha * k / (rho_eff * rho_eff)
+    if n is None:
+        return push[:, None] * normal
+    rho_g = np.asarray(rho_g, dtype=float)
+    push = push * target_factor(rho_g, n, length_scale)
+    safe_rho_g = np.maximum(rho_g, TINY)       # ρ_g^(n−1) diverges at the goal for n < 1; F2 := 0 there
+    pull = np.where(rho_g > TINY, 0.5 * n * alpha * k * k * safe_rho_g ** (n - 1) / length_scale ** n, 0.0)
+    return push[:, None] * normal + pull[:, None] * goal_unit

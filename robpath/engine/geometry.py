@@ -1,0 +1,276 @@
+"""Obstacles as arrays of boundary primitives, and the per-robot, per-obstacle nearest boundary point.
+
+Every obstacle is a set of *capsules*: a segment [a, b] grown by a radius R. A polygon (rect, U, L, wall,
+polygon) is its boundary edges with R = 0, a circle is one zero-length segment with R = its radius, a point one
+zero-length segment with R = 0. One kernel then gives the exact distance for every kind. The segments of one
+obstacle are contiguous, so an obstacle is the slice ``starts[k]:starts[k+1]``.
+
+All arrays are float64 [m]; N robots, S segments, M obstacles, P candidate (robot, obstacle) pairs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robpath.model.obstacles import CircleObstacle, Obstacle
+from robpath.model.params import World
+from robpath.model.shapes import obstacle_rings
+
+DTYPE = np.float64
+TINY = 1e-12              # below this a length is zero: no direction, no interaction
+MIN_CELL = 0.5            # [m] smallest grid cell; smaller cells only multiply the (cell, segment) lists
+
+
+@dataclass
+class ObstacleGeometry:
+    """Obstacle boundaries as capsule arrays.
+
+    a, b : (S, 2) segment end points [m]; cap : (S,) capsule radius [m]; owner : (S,) obstacle index
+    starts : (M + 1,) first segment of each obstacle; alpha : (M,) repulsive gain of each obstacle
+    solid : (M,) bool, True for polygons (inside is decided by an even-odd test on their edges; circles and
+    points are inside when the signed distance is negative)
+    ids : obstacle ids, the world's border walls last ("border-bottom", ...)
+    n_user : the number of obstacles from the scenario (the border walls come after them)
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    cap: np.ndarray
+    owner: np.ndarray
+    starts: np.ndarray
+    alpha: np.ndarray
+    solid: np.ndarray
+    ids: list[str]
+    n_user: int
+
+    @property
+    def n_obstacles(self) -> int:
+        return len(self.alpha)
+
+    def translate(self, k: int, dx: float, dy: float) -> None:
+        """Move obstacle k by (dx, dy) [m] in place."""
+        s = slice(self.starts[k], self.starts[k + 1])
+        self.a[s] += (dx, dy)
+        self.b[s] += (dx, dy)
+
+    def bounds(self) -> np.ndarray:
+        """(M, 4) bounding boxes (xmin, ymin, xmax, ymax) [m], capsule radii included."""
+        lo = np.minimum(self.a, self.b) - self.cap[:, None]
+        hi = np.maximum(self.a, self.b) + self.cap[:, None]
+        out = np.empty((self.n_obstacles, 4), dtype=DTYPE)
+        out[:, :2] = np.minimum.reduceat(lo, self.starts[:-1], axis=0)
+        out[:, 2:] = np.maximum.reduceat(hi, self.starts[:-1], axis=0)
+        return out
+
+
+def build_geometry(obstacles: tuple[Obstacle, ...] | list[Obstacle], world: World, default_alpha: float
+                   ) -> ObstacleGeometry:
+    """Capsule arrays for the scenario's obstacles, followed by the four border walls when ``world.walls``."""
+    a, b, cap, owner, alpha, solid, ids = [], [], [], [], [], [], []
+    for k, obstacle in enumerate(obstacles):
+        alpha.append(default_alpha if obstacle.alpha is None else obstacle.alpha)
+        ids.append(obstacle.id)
+        if isinstance(obstacle, CircleObstacle):
+            c = np.asarray(obstacle.center, dtype=DTYPE)
+            a.append(c[None]), b.append(c[None]), cap.append([obstacle.radius]), owner.append([k])
+            solid.append(False)
+            continue
+        rings = obstacle_rings(obstacle)
+        for ring in rings:
+            a.append(ring[:-1]), b.append(ring[1:])
+            cap.append(np.zeros(len(ring) - 1)), owner.append(np.full(len(ring) - 1, k))
+        solid.append(len(rings[0]) > 2)
+    n_user = len(ids)
+    if world.walls:
+        w, h = world.width, world.height
+        corners = [((0, 0), (w, 0), "border-bottom"), ((w, 0), (w, h), "border-right"),
+                   ((w, h), (0, h), "border-top"), ((0, h), (0, 0), "border-left")]
+        for p, q, name in corners:
+            k = len(ids)
+            a.append(np.array([p], DTYPE)), b.append(np.array([q], DTYPE))
+            cap.append([0.0]), owner.append([k]), alpha.append(default_alpha), solid.append(False), ids.append(name)
+    if not ids:
+        empty2 = np.empty((0, 2), DTYPE)
+        return ObstacleGeometry(empty2, empty2.copy(), np.empty(0, DTYPE), np.empty(0, np.intp),
+                                np.zeros(1, np.intp), np.empty(0, DTYPE), np.empty(0, bool), [], 0)
+    owner_arr = np.concatenate([np.asarray(o, np.intp) for o in owner])
+    starts = np.searchsorted(owner_arr, np.arange(len(ids) + 1))
+    return ObstacleGeometry(
+        a=np.concatenate(a).astype(DTYPE), b=np.concatenate(b).astype(DTYPE),
+        cap=np.concatenate([np.asarray(c, DTYPE) for c in cap]), owner=owner_arr, starts=starts.astype(np.intp),
+        alpha=np.asarray(alpha, DTYPE), solid=np.asarray(solid, bool), ids=ids, n_user=n_user)
+
+
+def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Nearest points on segments [a, b] to points q, elementwise.
+
+    q, a, b : (P, 2) [m] → (P, 2) [m]. A zero-length segment gives its point.
+    """
+    ab = b - a
+    len2 = np.einsum("ij,ij->i", ab, ab)
+    t = np.einsum("ij,ij->i", q - a, ab) / np.where(len2 > TINY, len2, 1.0)
+    t = np.clip(t, 0.0, 1.0)
+    return a + t[:, None] * ab
+
+
+class BoxGrid:
+    """A uniform grid over boxes, answering "which boxes can a point be in" as index pairs.
+
+    Each box is listed in every cell it overlaps; a point then takes the boxes of its own cell only. Cells
+    outside the covered area clamp to its edge, so a far point still meets the boxes on that side and its cell.
+    """
+
+    def __init__(self, boxes: np.ndarray, cell: float):
+        """boxes : (B, 4) (xmin, ymin, xmax, ymax) [m]; cell : cell size [m]."""
+        self.cell = max(float(cell), MIN_CELL)
+        if len(boxes) == 0:
+            self.origin = np.zeros(2)
+            self.shape = (1, 1)
+            self.cell_start = np.zeros(2, np.intp)
+            self.items = np.empty(0, np.intp)
+            return
+        self.origin = boxes[:, :2].min(axis=0)
+        top = boxes[:, 2:].max(axis=0)
+        nx, ny = np.maximum(np.ceil((top - self.origin) / self.cell).astype(np.intp), 1)
+        self.shape = (int(nx), int(ny))
+        lo = self._cell_xy(boxes[:, :2])
+        hi = self._cell_xy(boxes[:, 2:])
+        span_x = hi[:, 0] - lo[:, 0] + 1
+        span_y = hi[:, 1] - lo[:, 1] + 1
+        box_of, local = _expand(np.zeros(len(boxes), np.intp), span_x * span_y)
+        cx = lo[box_of, 0] + local % span_x[box_of]
+        cy = lo[box_of, 1] + local // span_x[box_of]
+        cell_id = cx * self.shape[1] + cy
+        order = np.argsort(cell_id, kind="stable")
+        self.items = box_of[order]
+        self.cell_start = np.searchsorted(cell_id[order], np.arange(self.shape[0] * self.shape[1] + 1))
+
+    def _cell_xy(self, xy: np.ndarray) -> np.ndarray:
+        ij = np.floor((xy - self.origin) / self.cell).astype(np.intp)
+        return np.clip(ij, 0, np.array(self.shape) - 1)
+
+    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(point index (P,), box index (P,)) for every box listed in each point's cell."""
+        ij = self._cell_xy(points)
+        cid = ij[:, 0] * self.shape[1] + ij[:, 1]
+        point_of, slot = _expand(self.cell_start[cid], self.cell_start[cid + 1] - self.cell_start[cid])
+        return point_of, self.items[slot]
+
+
+@dataclass
+class ObstaclePairs:
+    """For each (robot, obstacle) pair in reach: the signed distance and the direction away from the obstacle.
+
+    robot, obstacle : (P,) int; distance : (P,) [m] from the robot's centre to the obstacle's boundary, negative
+    inside; nearest : (P, 2) the nearest boundary point [m]; normal : (P, 2) unit vector from the obstacle toward
+    free space at the robot (zero where undefined); inside : (N,) bool, the robot's centre is inside some obstacle.
+    """
+
+    robot: np.ndarray
+    obstacle: np.ndarray
+    distance: np.ndarray
+    nearest: np.ndarray
+    normal: np.ndarray
+    inside: np.ndarray
+
+
+class ObstacleIndex:
+    """Spatial index over an ObstacleGeometry for queries within a fixed reach; rebuild it when obstacles move."""
+
+    def __init__(self, geometry: ObstacleGeometry, reach: float):
+        """reach : the largest centre-to-boundary distance any query needs [m]."""
+        self.geometry = geometry
+        self.reach = float(reach)
+        g = geometry
+        seg_boxes = np.hstack([np.minimum(g.a, g.b) - (g.cap + self.reach)[:, None],
+                               np.maximum(g.a, g.b) + (g.cap + self.reach)[:, None]])
+        self.segment_grid = BoxGrid(seg_boxes, self.reach)
+        self.solid_ids = np.flatnonzero(g.solid)
+        solid_boxes = g.bounds()[self.solid_ids] if len(self.solid_ids) else np.empty((0, 4))
+        self.solid_grid = BoxGrid(solid_boxes, max(self.reach, 1.0))
+
+    def pairs(self, pos: np.ndarray, reach: np.ndarray | float | None = None) -> ObstaclePairs:
+        """The nearest boundary point of every obstacle within ``reach`` of each robot centre.
+
+        pos : (N, 2) [m]; reach : scalar or (N,) [m] (at most the index's reach). An obstacle containing the
+        robot's centre is always reported, at any depth.
+        """
+        g = self.geometry
+        n = len(pos)
+        reach = np.broadcast_to(self.reach if reach is None else reach, (n,))
+        robot, seg = self.segment_grid.query(pos)
+        robot, owner, foot = _nearest_per_pair(pos, robot, seg, g)
+        diff = pos[robot] - foot
+        centre_dist = np.hypot(diff[:, 0], diff[:, 1])
+        unit = np.divide(diff, centre_dist[:, None], out=np.zeros_like(diff), where=centre_dist[:, None] > TINY)
+        cap = g.cap[g.starts[owner]]
+        nearest = foot + cap[:, None] * unit
+        dist = centre_dist - cap                        # negative inside a circle
+        normal = unit                                   # a circle's outward direction holds inside it too
+
+        in_robot, in_obstacle = self._solid_containing(pos)
+        if len(in_robot):
+            n_obs = g.n_obstacles
+            in_solid = np.isin(robot * n_obs + owner, in_robot * n_obs + in_obstacle)
+            dist = np.where(in_solid, -dist, dist)
+            normal = np.where(in_solid[:, None], -unit, unit)
+            deep = ~np.isin(in_robot * n_obs + in_obstacle, robot * n_obs + owner)
+            if deep.any():   # inside, farther than the reach from the boundary: find its exit all the same
+                d_robot, d_obstacle = in_robot[deep], in_obstacle[deep]
+                segs_of, segs = _expand(g.starts[d_obstacle], g.starts[d_obstacle + 1] - g.starts[d_obstacle])
+                d_r, d_o, d_foot = _nearest_per_pair(pos, d_robot[segs_of], segs, g)
+                to_boundary = d_foot - pos[d_r]
+                length = np.hypot(to_boundary[:, 0], to_boundary[:, 1])
+                d_normal = np.divide(to_boundary, length[:, None], out=np.zeros_like(to_boundary),
+                                     where=length[:, None] > TINY)
+                robot, owner = np.concatenate([robot, d_r]), np.concatenate([owner, d_o])
+                dist, nearest = np.concatenate([dist, -length]), np.concatenate([nearest, d_foot])
+                normal = np.concatenate([normal, d_normal])
+        inside = np.zeros(n, bool)
+        inside[robot[dist < 0]] = True
+        keep = (dist <= reach[robot]) | (dist < 0)
+        return ObstaclePairs(robot[keep], owner[keep], dist[keep], nearest[keep], normal[keep], inside)
+
+    def _solid_containing(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(robot, obstacle) for every polygon obstacle that contains the robot centre (even-odd rule)."""
+        g = self.geometry
+        if len(self.solid_ids) == 0:
+            return np.empty(0, np.intp), np.empty(0, np.intp)
+        robot, box = self.solid_grid.query(pos)
+        obstacle = self.solid_ids[box]
+        pair_of, seg = _expand(g.starts[obstacle], g.starts[obstacle + 1] - g.starts[obstacle])
+        q = pos[robot[pair_of]]
+        a, b = g.a[seg], g.b[seg]
+        straddles = (a[:, 1] > q[:, 1]) != (b[:, 1] > q[:, 1])
+        dy = np.where(straddles, b[:, 1] - a[:, 1], 1.0)
+        x_cross = a[:, 0] + (q[:, 1] - a[:, 1]) * (b[:, 0] - a[:, 0]) / dy
+        crossings = np.bincount(pair_of, weights=straddles & (q[:, 0] < x_cross), minlength=len(robot))
+        odd = crossings.astype(np.intp) % 2 == 1
+        return robot[odd], obstacle[odd]
+
+
+def _expand(first: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Ranges [first, first + count) laid end to end: (range index (T,), element (T,))."""
+    range_of = np.repeat(np.arange(len(first)), counts)
+    element = np.repeat(first, counts) + np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    return range_of, element
+
+
+def _nearest_per_pair(pos, robot, seg, g: ObstacleGeometry):
+    """Reduce (robot, segment) candidates to (robot, obstacle) with the foot on the obstacle's nearest segment.
+
+    Returns robot (P,), obstacle (P,), foot (P, 2): the nearest point of the segment axis (capsule radius not yet
+    applied), sorted by robot then obstacle.
+    """
+    foot = segment_nearest(pos[robot], g.a[seg], g.b[seg])
+    dist = np.hypot(*(pos[robot] - foot).T) - g.cap[seg]
+    owner = g.owner[seg]
+    key = robot * g.n_obstacles + owner
+    order = np.lexsort((dist, key))
+    ks = key[order]
+    first = np.ones(len(ks), bool)
+    first[1:] = ks[1:] != ks[:-1]
+    pick = order[first]
+    return robot[pick], owner[pick], foot[pick]

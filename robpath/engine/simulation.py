@@ -1,0 +1,398 @@
+"""Simulation: owns the robots' state arrays and advances them one step at a time.
+
+One step: move the moving obstacles → sense (obstacles and robots within each robot's sensor range) →
+the Petri net decides who must stand still → forces → the technique's steering vector → heading-angle
+steering with the speed law and the half-clearance cap → integrate → arrivals and metrics.
+Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from robpath.engine import fields
+from robpath.engine.geometry import DTYPE, TINY, ObstacleIndex, ObstaclePairs, build_geometry
+from robpath.engine.metrics import Metrics
+from robpath.engine.motion import ObstacleMotion
+from robpath.engine.steering import steer, wrap_angle
+from robpath.engine.techniques import StepContext, make_technique
+from robpath.model.obstacles import translated
+from robpath.model.placement import expand_robots
+from robpath.model.scenario import Scenario
+from robpath.model.shapes import bounding_box
+
+SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots slow where the field flattens
+SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
+STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
+STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something that happened to a robot at a step: kind is "arrived" or "collided"."""
+
+    step: int
+    kind: str
+    robot: int
+    other: str = ""
+
+
+class Simulation:
+    """N robots navigating one scenario.
+
+    State arrays (read them, do not resize them): pos (N, 2) [m], heading (N,) [rad], vel (N, 2) [m/s] of the
+    last step, speed (N,) [m/s], radius (N,) [m], arrived (N,) bool, target_index (N,) int (−1: none),
+    path_length (N,) [m]; ``place`` (N,) the Petri-net place, ``mode`` (N,) the technique's mode.
+    """
+
+    def __init__(self, scenario: Scenario, technique: str | None = None, seed: int | None = None):
+        self.scenario = scenario
+        self.technique_name = technique or scenario.technique
+        self.seed = scenario.sim.seed if seed is None else seed
+        self.dt = float(scenario.sim.dt)
+        robots = expand_robots(scenario)
+        self.robots = robots
+        self.ids = [r.id for r in robots]
+        self.n_robots = len(robots)
+        n = self.n_robots
+        self._initial_pos = np.array([r.position for r in robots], DTYPE).reshape(n, 2)
+        self._initial_heading = np.radians(np.array([r.heading for r in robots], DTYPE))
+        self.radius = np.array([r.radius for r in robots], DTYPE)
+        self.max_speed = np.array([r.max_speed for r in robots], DTYPE)
+        self.max_turn_rate = np.radians(np.array([r.max_turn_rate for r in robots], DTYPE))
+        self.sensor_range = np.array([r.sensor_range for r in robots], DTYPE)
+        self.target_ids = [t.id for t in scenario.targets]
+        self.target_pos = np.array([t.position for t in scenario.targets], DTYPE).reshape(-1, 2)
+        self.target_radius = np.array([t.radius for t in scenario.targets], DTYPE)
+        index_of = {tid: k for k, tid in enumerate(self.target_ids)}
+        self.target_index = np.array([index_of.get(r.target, -1) for r in robots], np.intp)
+        # the clearance cap needs to see everything within one step's reach, whatever the sensor range
+        step_reach = 2 * self.max_speed * self.dt + 1e-6
+        self.safety_range = np.maximum(self.sensor_range, step_reach)
+        self.technique = make_technique(self.technique_name)
+        self.notes: list[str] = []
+        self.set_obstacles(scenario.obstacles)
+        self.reset()
+
+    # ----------------------------------------------------------------- state
+    def reset(self) -> None:
+        """Back to the initial state exactly (the GUI's Start Again); obstacles stay as they are now."""
+        n = self.n_robots
+        self.pos = self._initial_pos.copy()
+        self.heading = self._initial_heading.copy()
+        self.vel = np.zeros((n, 2), DTYPE)
+        self.speed = np.zeros(n, DTYPE)
+        self.turn_rate = np.zeros(n, DTYPE)
+        self.arrived = np.zeros(n, bool)
+        self.arrival_step = np.full(n, -1, np.int64)
+        self.manual = np.zeros(n, bool)
+        self.manual_command = np.zeros((n, 2), DTYPE)   # (v [m/s], ω [rad/s]) of hand-driven robots
+        self.enabled = np.ones(n, bool)                 # False: the robot takes no command (a lost real robot)
+        self.step_count = 0
+        self.time = 0.0
+        self.rng = np.random.default_rng(self.seed)
+        self.metrics = Metrics(n)
+        self._anchor = self.pos.copy()
+        self._anchor_step = np.zeros(n, np.int64)
+        self.events: list[Event] = []
+        self.conflicts = None
+        if self.scenario.conflicts.enabled:
+            from robpath.engine.conflicts import ConflictNet, ConflictSettings
+            settings = ConflictSettings.from_params(self.scenario.conflicts, self.scenario.field.robot_rho0)
+            self.conflicts = ConflictNet(n, settings)
+            self.conflicts.start()
+        self.technique.bind(self)
+        self._arrive()
+
+    @property
+    def path_length(self) -> np.ndarray:
+        return self.metrics.path_length
+
+    @property
+    def place(self) -> np.ndarray:
+        """(N,) int8 Petri-net place of every robot (Task 2 for all when the net is off)."""
+        if self.conflicts is None:
+            return np.where(self.arrived, 0, 1).astype(np.int8)     # Task 1 (parked) or Task 2 (moving)
+        return self.conflicts.place
+
+    @property
+    def mode(self) -> np.ndarray:
+        return self.technique.mode
+
+    @property
+    def all_arrived(self) -> bool:
+        reachable = self.target_index >= 0
+        return bool(np.all(self.arrived[reachable])) and bool(reachable.any())
+
+    # ------------------------------------------------------------- obstacles
+    def set_obstacles(self, obstacles) -> None:
+        """Replace the obstacles (an edit in the GUI); the robots react from the next step on."""
+        self.obstacles = tuple(obstacles)
+        f = self.scenario.field
+        self.geometry = build_geometry(self.obstacles, self.scenario.world, f.alpha)
+        reach = float(np.max(self.radius + np.maximum(self.safety_range, 0), initial=0.0))
+        reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
+        self.index = ObstacleIndex(self.geometry, reach)
+        old = getattr(self, "motion", None)
+        bounds = np.array([bounding_box(o) for o in self.obstacles], DTYPE).reshape(-1, 4)
+        self.motion = ObstacleMotion([o.motion for o in self.obstacles], bounds,
+                                     (self.scenario.world.width, self.scenario.world.height))
+        if old is not None:
+            self.motion.time = old.time
+        self.technique.obstacles_changed(self)
+
+    def move_obstacle(self, obstacle_id: str, dx: float, dy: float) -> None:
+        """Translate one obstacle by (dx, dy) [m] at once (a drag)."""
+        k = self._obstacle_index(obstacle_id)
+        obstacles = list(self.obstacles)
+        obstacles[k] = translated(obstacles[k], dx, dy)
+        self.set_obstacles(obstacles)
+
+    def remove_obstacle(self, obstacle_id: str) -> None:
+        k = self._obstacle_index(obstacle_id)
+        self.set_obstacles(self.obstacles[:k] + self.obstacles[k + 1:])
+
+    def _obstacle_index(self, obstacle_id: str) -> int:
+        for k, o in enumerate(self.obstacles):
+            if o.id == obstacle_id:
+                return k
+        raise KeyError(obstacle_id)
+
+    # --------------------------------------------------------------- control
+    def drive(self, robot: int, v: float, omega_deg: float) -> None:
+        """Drive robot by hand: speed v [m/s] and turn rate [deg/s], within its limits and the safety cap."""
+        self.manual[robot] = True
+        self.manual_command[robot] = (v, math.radians(omega_deg))
+
+    def release(self, robot: int) -> None:
+        """Hand a hand-driven robot back to the technique."""
+        self.manual[robot] = False
+        self.manual_command[robot] = 0.0
+        if self.target_index[robot] >= 0:
+            self.arrived[robot] = False
+            self._arrive()
+
+    def set_target(self, robot: int, target_id: str | None) -> None:
+        self.target_index[robot] = -1 if target_id is None else self.target_ids.index(target_id)
+        self.arrived[robot] = False
+        self._arrive()
+
+    def with_field(self, **changes) -> None:
+        """Change field parameters live (δ, α, ρ0, n, ...)."""
+        self.scenario = self.scenario.with_(field=replace(self.scenario.field, **changes))
+        self.set_obstacles(self.obstacles)
+
+    def set_technique(self, name: str) -> None:
+        """Switch technique live; per-robot escape state starts afresh."""
+        self.technique = make_technique(name)
+        self.technique_name = name
+        self.technique.bind(self)
+
+    # ------------------------------------------------------------------ step
+    def step(self) -> list[Event]:
+        """Advance one Δt; returns the events of this step."""
+        for k, dx, dy in self.motion.advance(self.dt):
+            self.geometry.translate(k, dx, dy)
+        if self.motion.moving:
+            self.index = ObstacleIndex(self.geometry, self.index.reach)
+            self.technique.obstacles_changed(self)
+        v, omega = self.plan()
+        return self.advance(v, omega)
+
+    def plan(self) -> tuple[np.ndarray, np.ndarray]:
+        """Commands for the current poses: speed (N,) [m/s] and turn rate (N,) [rad/s]. Changes no pose.
+
+        In real-robot mode the poses are measured and these commands are sent instead of integrated.
+        """
+        n = self.n_robots
+        self._events: list[Event] = []
+        sensed = self._sense()
+        if self.conflicts is not None:
+            stuck_steps = self.step_count - self._anchor_step
+            self.conflicts.update(self.step_count, self.pos, self.vel, self.radius, sensed.rho_g, self.arrived,
+                                  stuck_steps, sensed.pairs)
+            hold = self.conflicts.hold()
+        else:
+            hold = self.arrived.copy()
+        active = ~hold & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
+        ctx = self._context(sensed, active)
+        steer_by = self.technique.steer_force(self, ctx)
+        speed_cap = np.minimum.reduce([
+            self.max_speed,
+            SPEED_GAIN * np.hypot(steer_by[:, 0], steer_by[:, 1]),
+            sensed.rho_g / self.dt,
+            self._clearance_cap(sensed.clearance),
+        ])
+        heading, speed, omega = steer(self.heading, steer_by, self.max_turn_rate, self.dt, speed_cap)
+        speed = np.where(active, speed, 0.0)
+        omega = np.where(active, omega, 0.0)
+        if self.manual.any():
+            m = self.manual & self.enabled
+            limit = self.max_turn_rate[m]
+            omega[m] = np.clip(self.manual_command[m, 1], -limit, limit)
+            want = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
+            cap = self._clearance_cap(sensed.clearance[m])
+            speed[m] = np.clip(want, -cap, cap)
+        self._ctx = ctx
+        return speed, omega
+
+    def advance(self, speed: np.ndarray, omega: np.ndarray) -> list[Event]:
+        """Integrate the commands over Δt (turn first, then move), then arrivals and metrics."""
+        self.heading = wrap_angle(self.heading + omega * self.dt)
+        self.vel = speed[:, None] * np.column_stack([np.cos(self.heading), np.sin(self.heading)])
+        step = self.vel * self.dt
+        self.pos = self.pos + step
+        self.speed = speed
+        self.turn_rate = omega
+        self.metrics.path_length += np.hypot(step[:, 0], step[:, 1])
+        self.step_count += 1
+        self.time = self.step_count * self.dt
+        moved = np.hypot(*(self.pos - self._anchor).T) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
+        self._anchor[moved] = self.pos[moved]
+        self._anchor_step[moved] = self.step_count
+        self._arrive()
+        self.events.extend(self._events)
+        return self._events
+
+    def stuck_steps(self) -> np.ndarray:
+        """(N,) steps since each robot last moved more than the progress threshold."""
+        return self.step_count - self._anchor_step
+
+    def measure(self) -> None:
+        """Record contacts and clearances of the current state (the last step's result) into the metrics."""
+        self._events = []
+        self._sense()
+        self.events.extend(self._events)
+
+    # --------------------------------------------------------------- helpers
+    def _arrive(self) -> None:
+        has = self.target_index >= 0
+        rho = np.full(self.n_robots, np.inf)
+        rho[has] = np.hypot(*(self.target_pos[self.target_index[has]] - self.pos[has]).T)
+        new = ~self.arrived & ~self.manual & has & (rho <= self.target_radius[np.maximum(self.target_index, 0)])
+        if new.any():
+            self.arrived |= new
+            self.arrival_step[new] = self.step_count
+            self.speed[new] = 0.0
+            self.vel[new] = 0.0
+            for i in np.flatnonzero(new):
+                self._events_append(Event(self.step_count, "arrived", int(i), self.target_ids[self.target_index[i]]))
+
+    def _events_append(self, event: Event) -> None:
+        if hasattr(self, "_events"):
+            self._events.append(event)
+        else:
+            self.events.append(event)
+
+    def _clearance_cap(self, clearance: np.ndarray) -> np.ndarray:
+        """v ≤ ½·c_min/Δt; a robot already in contact may move at full speed so it can get out."""
+        return np.where(clearance > 0, SAFETY_FRACTION * clearance / self.dt, np.inf)
+
+    def _sense(self) -> "_Sensed":
+        n = self.n_robots
+        f = self.scenario.field
+        has = self.target_index >= 0
+        to_goal = np.zeros((n, 2), DTYPE)
+        to_goal[has] = self.target_pos[self.target_index[has]] - self.pos[has]
+        rho_g = np.hypot(to_goal[:, 0], to_goal[:, 1])
+        rho_g[~has] = 0.0
+        goal_unit = np.divide(to_goal, rho_g[:, None], out=np.zeros_like(to_goal), where=rho_g[:, None] > TINY)
+
+        obs = self.index.pairs(self.pos, self.radius + self.safety_range)
+        obs_clear = obs.distance - self.radius[obs.robot]
+        # robot pairs within reach of either the field, the conflict predicate or one step
+        r_max = float(np.max(self.radius, initial=0.0))
+        reach = 2 * r_max + max(self.scenario.field.robot_rho0, float(np.max(self.safety_range, initial=0.0)))
+        if n > 1:
+            pairs = cKDTree(self.pos).query_pairs(reach, output_type="ndarray").T
+        else:
+            pairs = np.empty((2, 0), np.intp)
+        i, j = pairs
+        d_ij = self.pos[i] - self.pos[j]
+        dist_ij = np.hypot(d_ij[:, 0], d_ij[:, 1])
+        rr_clear = dist_ij - self.radius[i] - self.radius[j]
+
+        outside = ((self.pos[:, 0] < 0) | (self.pos[:, 1] < 0) | (self.pos[:, 0] > self.scenario.world.width)
+                   | (self.pos[:, 1] > self.scenario.world.height)) if self.scenario.world.walls \
+            else np.zeros(n, bool)
+        new_obs, new_rr = self.metrics.record_contacts(obs.robot, obs.obstacle, obs_clear,
+                                                       self.geometry.n_obstacles, i, j, rr_clear, outside)
+        for r in np.unique(np.concatenate([new_obs, new_rr])):
+            self._events_append(Event(self.step_count, "collided", int(r)))
+
+        # clearance for the safety cap: everything within one step's reach or sensed
+        clearance = np.full(n, np.inf)
+        sensed_obs = obs_clear <= self.safety_range[obs.robot]
+        np.minimum.at(clearance, obs.robot[sensed_obs], obs_clear[sensed_obs])
+        np.minimum.at(clearance, i, rr_clear)
+        np.minimum.at(clearance, j, rr_clear)
+
+        # forces: each robot sees obstacles and robots within its sensor range only
+        modified = self.technique.repulsion == "modified"
+        n_exp = f.n if modified else None
+        force = fields.attractive_force(to_goal, f.delta, f.m)
+        attractive = force.copy()
+        use = (obs_clear <= np.minimum(f.rho0, self.sensor_range[obs.robot]))
+        r_idx = obs.robot[use]
+        rep = fields.repulsive_force(obs_clear[use], obs.normal[use], f.rho0, self.geometry.alpha[obs.obstacle[use]],
+                                     rho_g=rho_g[r_idx], goal_unit=goal_unit[r_idx], n=n_exp,
+                                     length_scale=f.length_scale)
+        force += _scatter_sum(r_idx, rep, n)
+        if len(i):
+            unit_ij = np.divide(d_ij, dist_ij[:, None], out=np.zeros_like(d_ij), where=dist_ij[:, None] > TINY)
+            for a, b, sign in ((i, j, 1.0), (j, i, -1.0)):
+                seen = rr_clear <= np.minimum(f.robot_rho0, self.sensor_range[a])
+                rep = fields.repulsive_force(rr_clear[seen], sign * unit_ij[seen], f.robot_rho0, f.robot_alpha,
+                                             rho_g=rho_g[a[seen]], goal_unit=goal_unit[a[seen]], n=n_exp,
+                                             length_scale=f.length_scale)
+                force += _scatter_sum(a[seen], rep, n)
+        force[~has] = 0.0
+        return _Sensed(force, attractive, to_goal, rho_g, obs, obs_clear, clearance, pairs)
+
+    def _context(self, sensed: "_Sensed", active: np.ndarray) -> StepContext:
+        n = self.n_robots
+        obs = sensed.obstacles
+        nearest = np.full(n, -1, np.intp)
+        near_clear = np.full(n, np.inf)
+        near_normal = np.zeros((n, 2))
+        near_point = np.zeros((n, 2))
+        seen = sensed.obstacle_clearance <= self.sensor_range[obs.robot]
+        if seen.any():
+            rows = np.flatnonzero(seen)
+            order = rows[np.lexsort((sensed.obstacle_clearance[rows], obs.robot[rows]))]
+            first = np.ones(len(order), bool)
+            first[1:] = obs.robot[order][1:] != obs.robot[order][:-1]
+            pick = order[first]
+            r = obs.robot[pick]
+            nearest[r] = obs.obstacle[pick]
+            near_clear[r] = sensed.obstacle_clearance[pick]
+            near_normal[r] = obs.normal[pick]
+            near_point[r] = obs.nearest[pick]
+        return StepContext(force=sensed.force, attractive=sensed.attractive, to_goal=sensed.to_goal,
+                           rho_g=sensed.rho_g, obstacles=obs, nearest_obstacle=nearest, nearest_clearance=near_clear,
+                           nearest_normal=near_normal, nearest_point=near_point, clearance=sensed.clearance,
+                           stuck_steps=self.stuck_steps(), active=active)
+
+
+@dataclass
+class _Sensed:
+    force: np.ndarray
+    attractive: np.ndarray
+    to_goal: np.ndarray
+    rho_g: np.ndarray
+    obstacles: ObstaclePairs
+    obstacle_clearance: np.ndarray
+    clearance: np.ndarray
+    pairs: np.ndarray
+
+
+def _scatter_sum(index: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
+    """Sum (P, 2) values into (n, 2) rows by index."""
+    out = np.empty((n, 2))
+    out[:, 0] = np.bincount(index, weights=values[:, 0], minlength=n)
+    out[:, 1] = np.bincount(index, weights=values[:, 1], minlength=n)
+    return out

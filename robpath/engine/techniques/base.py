@@ -1,0 +1,70 @@
+"""The technique protocol and the per-step context the simulation hands to it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+
+from robpath.engine.geometry import ObstaclePairs
+
+if TYPE_CHECKING:
+    from robpath.engine.simulation import Simulation
+
+MODE_DESCENDING = 0      # following the potential field
+MODE_WALL_FOLLOWING = 1
+MODE_RANDOM_WALK = 2
+MODE_NAMES = ("descending", "wall-following", "random-walk")
+
+
+@dataclass
+class StepContext:
+    """What a technique may read in one step; every array has the robot index on axis 0.
+
+    force : (N, 2) total potential-field force (attractive + obstacle + robot repulsion)
+    attractive : (N, 2); to_goal : (N, 2) q_g − q [m]; rho_g : (N,) [m]
+    obstacles : the sensed (robot, obstacle) pairs; nearest_obstacle : (N,) index or −1, nearest_clearance (N,)
+    [m] (inf when none is sensed), nearest_normal (N, 2) unit vector away from it, nearest_point (N, 2)
+    clearance : (N,) the smallest sensed clearance to obstacles and robots [m]
+    stuck_steps : (N,) steps since the robot last made net progress; active : (N,) bool robots that navigate
+    """
+
+    force: np.ndarray
+    attractive: np.ndarray
+    to_goal: np.ndarray
+    rho_g: np.ndarray
+    obstacles: ObstaclePairs
+    nearest_obstacle: np.ndarray
+    nearest_clearance: np.ndarray
+    nearest_normal: np.ndarray
+    nearest_point: np.ndarray
+    clearance: np.ndarray
+    stuck_steps: np.ndarray
+    active: np.ndarray
+
+
+class Technique:
+    """A navigation technique. Subclasses set ``name``, ``summary`` and ``repulsion``.
+
+    ``steer_force`` returns the (N, 2) vector each robot steers by; the default is the field force itself.
+    ``mode`` is (N,) int8 of MODE_* values, readable by a view.
+    """
+
+    name: ClassVar[str] = ""
+    summary: ClassVar[str] = ""
+    repulsion: ClassVar[str] = "modified"     # "classic" or "modified"
+    needs_global_map: ClassVar[bool] = False
+
+    def __init__(self) -> None:
+        self.mode = np.zeros(0, np.int8)
+
+    def bind(self, sim: "Simulation") -> None:
+        """Allocate per-robot state for the simulation's robots (also on Start Again)."""
+        self.mode = np.zeros(sim.n_robots, np.int8)
+
+    def steer_force(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
+        return ctx.force
+
+    def obstacles_changed(self, sim: "Simulation") -> None:
+        """Obstacles were moved, added or removed (a drag in the editor, a moving obstacle's new position)."""

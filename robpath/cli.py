@@ -37,6 +37,85 @@ def _cmd_validate(args) -> int:
     return EXIT_BAD_INPUT if failed else EXIT_OK
 
 
+def _cmd_run(args) -> int:
+    import json
+    from pathlib import Path
+
+    from robpath.engine.report import metrics_dict, run_to_end, trajectory_arrays
+    from robpath.engine.simulation import Simulation
+    from robpath.io import load_scenario
+
+    scenario = load_scenario(args.scenario, known_techniques=_technique_names())
+    if args.technique is not None:
+        _check_technique(args.technique)
+    sim = Simulation(scenario, technique=args.technique, seed=args.seed)
+    steps = scenario.sim.max_steps if args.steps is None else args.steps
+    if steps < 0:
+        raise RobpathError(f"--steps: expected a number of steps >= 0, got {steps}")
+    record = [] if args.trajectory else None
+    bar = None
+    if sys.stderr.isatty() and not args.quiet:
+        from tqdm import tqdm
+        bar = tqdm(total=steps, unit="step", file=sys.stderr, leave=False)
+    try:
+        wall = run_to_end(sim, steps, on_step=(lambda _k: bar.update(1)) if bar else None, record=record)
+    finally:
+        if bar is not None:
+            bar.close()
+    report = metrics_dict(sim, Path(args.scenario).name, wall)
+    if args.trajectory:
+        from robpath.io.trajectory import write_trajectory
+        write_trajectory(args.trajectory, trajectory_arrays(sim, record))
+    text = json.dumps(report, indent=2) if args.json else _summary_table(report)
+    if args.out:
+        from robpath.io.atomic import atomic_write_text
+        atomic_write_text(args.out, text + "\n")
+    else:
+        print(text)
+    if args.require_arrival and not report["all_arrived"]:
+        return EXIT_NOT_ARRIVED
+    return EXIT_OK
+
+
+def _summary_table(r: dict) -> str:
+    def fmt(x):
+        return "-" if x is None else f"{x:.3f}"
+    rows = [
+        ("scenario", r["scenario"]), ("technique", r["technique"]), ("seed", r["seed"]),
+        ("robots / targets / obstacles", f"{r['robots']} / {r['targets']} / {r['obstacles']}"),
+        ("steps (simulated time)", f"{r['steps']} ({r['sim_time']:.2f} s)"),
+        ("wall time (steps per second)", f"{r['wall_time']:.2f} s ({r['steps_per_second'] or 0:.0f})"),
+        ("arrived", f"{r['arrived']} of {r['robots']}" + ("  (all)" if r["all_arrived"] else "")),
+        ("collisions robot-obstacle / robot-robot",
+         f"{r['collisions']['robot_obstacle']} / {r['collisions']['robot_robot']}"),
+        ("min clearance obstacle / robot [m]",
+         f"{fmt(r['min_clearance']['obstacle'])} / {fmt(r['min_clearance']['robot'])}"),
+        ("path length mean / max [m]", f"{r['path_length']['mean']:.2f} / {r['path_length']['max']:.2f}"),
+        ("conflicts detected / negotiated / waits",
+         f"{r['conflicts']['detected']} / {r['conflicts']['negotiated']} / {r['conflicts']['waits']}"),
+    ]
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
+
+
+def _check_technique(name: str) -> None:
+    from robpath.engine.techniques import make_technique
+    try:
+        make_technique(name)
+    except RobpathError as err:
+        raise RobpathError(f"--technique: {err.message if hasattr(err, 'message') else err}") from None
+
+
+def _cmd_techniques(args) -> int:
+    from robpath.engine.techniques import technique_summaries
+
+    summaries = technique_summaries()
+    width = max(map(len, summaries))
+    for name, summary in summaries.items():
+        print(f"{name:<{width}}  {summary}")
+    return EXIT_OK
+
+
 def _technique_names():
     try:
         from robpath.engine.techniques import technique_names
@@ -53,6 +132,21 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="check scenario files; prints ok or the errors")
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO")
     p.set_defaults(func=_cmd_validate)
+
+    p = sub.add_parser("run", help="run a scenario headless and report the metrics")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--steps", type=int, default=None, help="step budget (default: the scenario's sim.max_steps)")
+    p.add_argument("--technique", default=None, help="override the scenario's technique")
+    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--out", default=None, metavar="FILE", help="write the report to FILE instead of stdout")
+    p.add_argument("--trajectory", default=None, metavar="FILE", help="write every pose to FILE (.csv or .npz)")
+    p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("techniques", help="list the navigation techniques")
+    p.set_defaults(func=_cmd_techniques)
     return parser
 
 

@@ -306,7 +306,8 @@ class Simulation:
         obs_clear = obs.distance - self.radius[obs.robot]
         # robot pairs within reach of either the field, the conflict predicate or one step
         r_max = float(np.max(self.radius, initial=0.0))
-        reach = 2 * r_max + max(self.scenario.field.robot_rho0, float(np.max(self.safety_range, initial=0.0)))
+        step_reach = 2 * float(np.max(self.max_speed, initial=0.0)) * self.dt
+        reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
         if n > 1:
             pairs = cKDTree(self.pos).query_pairs(reach, output_type="ndarray").T
         else:

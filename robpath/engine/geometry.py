@@ -109,9 +109,10 @@ def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     q, a, b : (P, 2) [m] → (P, 2) [m]. A zero-length segment gives its point.
     """
     ab = b - a
-    len2 = np.einsum("ij,ij->i", ab, ab)
-    t = np.einsum("ij,ij->i", q - a, ab) / np.where(len2 > TINY, len2, 1.0)
-    t = np.clip(t, 0.0, 1.0)
+    aq = q - a
+    len2 = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
+    t = (aq[:, 0] * ab[:, 0] + aq[:, 1] * ab[:, 1]) / np.where(len2 > TINY, len2, 1.0)
+    np.clip(t, 0.0, 1.0, out=t)
     return a + t[:, None] * ab
 
 
@@ -261,16 +262,22 @@ def _expand(first: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarr
 def _nearest_per_pair(pos, robot, seg, g: ObstacleGeometry):
     """Reduce (robot, segment) candidates to (robot, obstacle) with the foot on the obstacle's nearest segment.
 
-    Returns robot (P,), obstacle (P,), foot (P, 2): the nearest point of the segment axis (capsule radius not yet
-    applied), sorted by robot then obstacle.
+    The candidates must come grouped by robot and, within a robot, by obstacle (as BoxGrid.query and _expand
+    give them: segments of one obstacle are contiguous). Returns robot (P,), obstacle (P,), foot (P, 2): the
+    nearest point of the segment axis (capsule radius not yet applied).
     """
-    foot = segment_nearest(pos[robot], g.a[seg], g.b[seg])
-    dist = np.hypot(*(pos[robot] - foot).T) - g.cap[seg]
+    q = pos[robot]
+    foot = segment_nearest(q, g.a[seg], g.b[seg])
+    diff = q - foot
+    dist = np.hypot(diff[:, 0], diff[:, 1]) - g.cap[seg]
     owner = g.owner[seg]
+    if len(seg) == 0:
+        return robot, owner, foot
     key = robot * g.n_obstacles + owner
-    order = np.lexsort((dist, key))
-    ks = key[order]
-    first = np.ones(len(ks), bool)
-    first[1:] = ks[1:] != ks[:-1]
-    pick = order[first]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    group_min = np.minimum.reduceat(dist, starts)
+    counts = np.diff(np.r_[starts, len(key)])
+    is_min = np.flatnonzero(dist == np.repeat(group_min, counts))
+    group = np.repeat(np.arange(len(starts)), counts)[is_min]
+    pick = is_min[np.r_[True, group[1:] != group[:-1]]]
     return robot[pick], owner[pick], foot[pick]

@@ -251,9 +251,32 @@ class Simulation:
         self.metrics.path_length += np.hypot(step[:, 0], step[:, 1])
         self.step_count += 1
         self.time = self.step_count * self.dt
-        moved = np.hypot(*(self.pos - self._anchor).T) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
-        self._anchor[moved] = self.pos[moved]
-        self._anchor_step[moved] = self.step_count
+        self._update_progress()
+        self._arrive()
+        self.events.extend(self._events)
+        return self._events
+
+    def observe(self, pos: np.ndarray, heading: np.ndarray, lost: np.ndarray | None = None) -> list[Event]:
+        """Real-robot mode: take measured poses instead of integrating, then arrivals and metrics.
+
+        pos (N, 2) [m]; heading (N,) [rad]; lost (N,) bool: robots whose pose is stale. A lost robot takes no
+        command and stays where it was last seen, a static obstacle to the others.
+        """
+        self._events = []
+        pos = np.asarray(pos, DTYPE)
+        if lost is not None:
+            self.enabled = ~np.asarray(lost, bool)
+            pos = np.where(self.enabled[:, None], pos, self.pos)
+            heading = np.where(self.enabled, heading, self.heading)
+        moved = pos - self.pos
+        self.vel = moved / self.dt
+        self.speed = np.hypot(self.vel[:, 0], self.vel[:, 1])
+        self.metrics.path_length += np.hypot(moved[:, 0], moved[:, 1])
+        self.pos = pos
+        self.heading = wrap_angle(np.asarray(heading, DTYPE))
+        self.step_count += 1
+        self.time = self.step_count * self.dt
+        self._update_progress()
         self._arrive()
         self.events.extend(self._events)
         return self._events
@@ -269,6 +292,11 @@ class Simulation:
         self.events.extend(self._events)
 
     # --------------------------------------------------------------- helpers
+    def _update_progress(self) -> None:
+        moved = np.hypot(*(self.pos - self._anchor).T) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
+        self._anchor[moved] = self.pos[moved]
+        self._anchor_step[moved] = self.step_count
+
     def _arrive(self) -> None:
         has = self.target_index >= 0
         rho = np.full(self.n_robots, np.inf)

@@ -116,6 +116,29 @@ def _cmd_techniques(args) -> int:
     return EXIT_OK
 
 
+def _cmd_bench(args) -> int:
+    import json
+
+    from robpath.engine.bench import bench_engine
+
+    try:
+        sizes = [int(x) for x in args.robots.split(",") if x.strip()]
+    except ValueError:
+        raise RobpathError(f"--robots: expected numbers separated by commas, got '{args.robots}'") from None
+    if not sizes or min(sizes) < 1:
+        raise RobpathError(f"--robots: expected positive numbers, got '{args.robots}'")
+    results = [bench_engine(n, args.steps, technique=args.technique, conflicts=not args.no_conflicts)
+               for n in sizes]
+    if args.json:
+        print(json.dumps({"engine": results}, indent=2))
+    else:
+        print(f"{'robots':>8}  {'ms/step':>9}  {'x real time':>11}  {'build s':>8}  {'bytes/robot':>11}")
+        for r in results:
+            print(f"{r['robots']:>8}  {r['ms_per_step_median']:>9.3f}  {r['real_time_factor']:>11.1f}  "
+                  f"{r['build_s']:>8.3f}  {r['state_bytes_per_robot']:>11.0f}")
+    return EXIT_OK
+
+
 def _technique_names():
     try:
         from robpath.engine.techniques import technique_names
@@ -144,6 +167,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("bench", help="engine throughput on generated worlds")
+    p.add_argument("--robots", default="1000,10000,100000", help="comma-separated robot counts")
+    p.add_argument("--steps", type=int, default=20, help="timed steps per size")
+    p.add_argument("--technique", default="modified-escape")
+    p.add_argument("--no-conflicts", action="store_true", help="turn the Petri net off")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("techniques", help="list the navigation techniques")
     p.set_defaults(func=_cmd_techniques)

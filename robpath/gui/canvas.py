@@ -1,0 +1,652 @@
+"""The editing canvas: a scene in world metres (y up) with editor modes, and the view that zooms, pans and grids it.
+
+As in Qt's diagramscene example the scene emits signals (an obstacle was drawn, a robot was requested, a drag
+ended) and never touches widgets or the document; the editor controller turns the signals into commands.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QPainter, QPainterPath, QTransform
+from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView
+
+from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
+from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_path
+from robpath.gui.robots_item import DEFAULT_PALETTE, RobotsItem
+from robpath.model.obstacles import (
+    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
+)
+from robpath.model.params import World
+
+
+class Mode(enum.Enum):
+    SELECT = "select"
+    RECT = "rect"
+    CIRCLE = "circle"
+    POINT = "point"
+    POLYGON = "polygon"
+    WALL = "wall"
+    U = "u"
+    L = "l"
+    ROBOT = "robot"
+    ROBOT_AREA = "robot-area"
+    TARGET = "target"
+
+
+DRAG_MODES = {Mode.RECT, Mode.CIRCLE, Mode.U, Mode.L, Mode.ROBOT_AREA}
+POLYLINE_MODES = {Mode.POLYGON, Mode.WALL}
+MIN_DRAG_PIXELS = 3.0        # a press and release closer than this is a click, not a shape
+PICK_PIXELS = 4.0            # a robot is hit when the click is this close to its rim
+DEFAULT_WALL_THICKNESS = 0.3     # [m], as in the file format
+DEFAULT_BAR_THICKNESS = 0.5      # [m] of a drawn U or L, at most a third of its smaller side
+MIN_GRID_PIXELS = 14.0       # grid lines closer than this on screen are too dense to read
+WORLD_FILL = QColor("#fbfbf8")
+OUTSIDE_FILL = QColor("#d9dce1")
+GRID_MINOR = QColor("#ebebe6")
+GRID_MAJOR = QColor("#d3d3cc")
+BORDER = QColor("#2b2f36")
+
+
+def grid_step_for(pixels_per_metre: float) -> float:
+    """The smallest 1-2-5 × 10^k step [m] whose lines are at least MIN_GRID_PIXELS apart."""
+    wanted = MIN_GRID_PIXELS / max(pixels_per_metre, 1e-12)
+    exponent = math.floor(math.log10(wanted))
+    for mantissa in (1, 2, 5, 10):
+        step = mantissa * 10.0 ** exponent
+        if step >= wanted * (1 - 1e-9):
+            return step
+    return 10.0 ** (exponent + 1)
+
+
+class EditorScene(QGraphicsScene):
+    """Obstacles and targets as items, all robots as one RobotsItem, and the editor modes.
+
+    Signals (coordinates in metres): ``obstacleDrawn(obstacle)``, ``robotRequested(x, y)``,
+    ``areaRequested(x0, y0, x1, y1)``, ``targetRequested(x, y)``, ``moveFinished(keys, dx, dy)`` once per drag,
+    ``selectionKeysChanged()``, ``modeChanged(mode)``, ``statusMessage(text)``.
+    """
+
+    obstacleDrawn = Signal(object)
+    robotRequested = Signal(float, float)
+    areaRequested = Signal(float, float, float, float)
+    targetRequested = Signal(float, float)
+    moveFinished = Signal(object, float, float)
+    selectionKeysChanged = Signal()
+    modeChanged = Signal(object)
+    statusMessage = Signal(str)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
+        self.mode = Mode.SELECT
+        self.world = World()
+        self.pixel_size = 0.1          # [m / px] of the view, for pick tolerances and point markers
+        self.grid_step = 1.0           # [m], the visible minor grid, which snapping uses
+        self.snap_enabled = False
+        self.grid_visible = True
+        self.palette = [QColor(c) for c in DEFAULT_PALETTE]
+        self.robots_item = RobotsItem(DEFAULT_PALETTE)
+        self.addItem(self.robots_item)
+        self.robot_entry = np.empty(0, dtype=np.intp)    # expanded robot index -> index in scenario.robots
+        self._obstacle_items: list[ObstacleItem] = []
+        self._target_items: list[TargetItem] = []
+        self._robot_selection: set[int] = set()          # selected entries of scenario.robots
+        self._quiet = False                              # rebuilding: selection signals are bundled
+        self._points: list[QPointF] = []                 # vertices of the polygon or wall being drawn
+        self._drag_start: QPointF | None = None          # anchor of the shape being dragged out
+        self._move_origin: QPointF | None = None         # where a move-drag started
+        self._robot_drag = False
+        self._moving = False
+        self._grab_reference = (0.0, 0.0)
+        self._preview = QGraphicsPathItem()
+        self._preview.setPen(cosmetic_pen("#1f77b4", 1.5, Qt.PenStyle.DashLine))
+        self._preview.setBrush(QColor(31, 119, 180, 40))
+        self._preview.setZValue(20)
+        self._preview.setVisible(False)
+        self.addItem(self._preview)
+        self.selectionChanged.connect(self._on_qt_selection_changed)
+
+    # --- content ----------------------------------------------------------------------------------------------
+    def set_world(self, world: World):
+        self.world = world
+        w, h = world.width, world.height
+        margin = 3 * max(w, h)
+        self.setSceneRect(QRectF(-margin, -margin, w + 2 * margin, h + 2 * margin))
+        self.robots_item.set_bounds(QRectF(-1, -1, w + 2, h + 2))
+
+    def show_scenario(self, scenario, robots, robot_entry):
+        """Rebuild the items from ``scenario``; ``robots`` are its expanded RobotSpecs (every field set) and
+        ``robot_entry`` (N,) int maps each to its index in ``scenario.robots``. The selection is kept by key."""
+        keys = self.selected_keys()
+        self._quiet = True
+        try:
+            if scenario.world != self.world or self.sceneRect().isEmpty():
+                self.set_world(scenario.world)
+            for item in self._obstacle_items + self._target_items:
+                self.removeItem(item)
+            target_colour = {t.id: 1 + i % (len(self.palette) - 1) for i, t in enumerate(scenario.targets)}
+            self._obstacle_items = [ObstacleItem((OBSTACLE, i), o, self.pixel_size)
+                                    for i, o in enumerate(scenario.obstacles)]
+            self._target_items = [TargetItem((TARGET, i), t, self.palette[target_colour[t.id]])
+                                  for i, t in enumerate(scenario.targets)]
+            for item in self._obstacle_items + self._target_items:
+                self.addItem(item)
+            n = len(robots)
+            pos = np.array([r.position for r in robots], dtype=float).reshape(n, 2)
+            heading = np.radians(np.array([r.heading for r in robots], dtype=float))
+            radius = np.array([r.radius for r in robots], dtype=float)
+            colour = np.array([target_colour.get(r.target, 0) for r in robots], dtype=np.intp)
+            self.robot_entry = np.asarray(robot_entry, dtype=np.intp)
+            self.robots_item.set_state(pos, heading, radius, colour)
+            self.robots_item.set_labels([r.id for r in robots])
+            self._apply_keys([k for k in keys if self._key_exists(k, scenario)])
+        finally:
+            self._quiet = False
+        self.selectionKeysChanged.emit()
+
+    def set_pixel_size(self, metres_per_pixel: float, grid_step: float):
+        self.pixel_size = metres_per_pixel
+        self.grid_step = grid_step
+        for item in self._obstacle_items:
+            item.set_pixel_size(metres_per_pixel)
+
+    def obstacle_items(self) -> list[ObstacleItem]:
+        return list(self._obstacle_items)
+
+    def target_items(self) -> list[TargetItem]:
+        return list(self._target_items)
+
+    # --- selection --------------------------------------------------------------------------------------------
+    def selected_keys(self) -> list:
+        keys = [item.key for item in self._obstacle_items + self._target_items if item.isSelected()]
+        return keys + [(ROBOT, i) for i in sorted(self._robot_selection)]
+
+    def select_keys(self, keys):
+        self._quiet = True
+        try:
+            self._apply_keys(keys)
+        finally:
+            self._quiet = False
+        self.selectionKeysChanged.emit()
+
+    def select_all(self):
+        self.select_keys([item.key for item in self._obstacle_items + self._target_items]
+                         + [(ROBOT, int(i)) for i in np.unique(self.robot_entry)])
+
+    def clear_selection(self):
+        self.select_keys([])
+
+    def select_robots_in_rect(self, x0, y0, x1, y1, additive=False):
+        inside = self.robots_item.indices_in_rect(x0, y0, x1, y1)
+        entries = {int(i) for i in np.unique(self.robot_entry[inside])} if len(inside) else set()
+        if not entries and additive:
+            return
+        self._robot_selection = (self._robot_selection | entries) if additive else entries
+        self._update_robot_highlight()
+        self.selectionKeysChanged.emit()
+
+    def _apply_keys(self, keys):
+        keys = set(keys)
+        for item in self._obstacle_items + self._target_items:
+            item.setSelected(item.key in keys)
+        self._robot_selection = {i for kind, i in keys if kind == ROBOT}
+        self._update_robot_highlight()
+
+    def _update_robot_highlight(self):
+        if self._robot_selection and len(self.robot_entry):
+            chosen = np.flatnonzero(np.isin(self.robot_entry, list(self._robot_selection)))
+        else:
+            chosen = np.empty(0, dtype=np.intp)
+        self.robots_item.set_selected(chosen)
+
+    def _key_exists(self, key, scenario) -> bool:
+        kind, i = key
+        count = {OBSTACLE: len(scenario.obstacles), TARGET: len(scenario.targets), ROBOT: len(scenario.robots)}
+        return 0 <= i < count[kind]
+
+    def _on_qt_selection_changed(self):
+        if not self._quiet:
+            self.selectionKeysChanged.emit()
+
+    # --- modes ------------------------------------------------------------------------------------------------
+    def set_mode(self, mode: Mode):
+        self.cancel_drawing()
+        if mode != self.mode:
+            self.mode = mode
+            self.modeChanged.emit(mode)
+
+    def cancel_drawing(self):
+        self._points = []
+        self._drag_start = None
+        self._preview.setVisible(False)
+
+    @property
+    def drawing(self) -> bool:
+        return bool(self._points) or self._drag_start is not None
+
+    def snap(self, p: QPointF) -> QPointF:
+        if not self.snap_enabled or self.grid_step <= 0:
+            return QPointF(p)
+        s = self.grid_step
+        return QPointF(round(p.x() / s) * s, round(p.y() / s) * s)
+
+    def constrain_drag(self, offset: QPointF) -> QPointF:
+        """While items are dragged, snap so that the grabbed entry's reference point lands on the grid."""
+        if not self._moving or not self.snap_enabled:
+            return offset
+        rx, ry = self._grab_reference
+        snapped = self.snap(QPointF(rx + offset.x(), ry + offset.y()))
+        return QPointF(snapped.x() - rx, snapped.y() - ry)
+
+    # --- mouse ------------------------------------------------------------------------------------------------
+    def mousePressEvent(self, event):
+        if event.button() != Qt.MouseButton.LeftButton:
+            super().mousePressEvent(event)
+            return
+        p = event.scenePos()
+        if self.mode == Mode.SELECT:
+            self._press_select(event, p)
+            return
+        event.accept()
+        q = self.snap(p)
+        if self.mode in DRAG_MODES:
+            self._drag_start = q
+            self._update_drag_preview(q)
+        elif self.mode == Mode.POINT:
+            self.obstacleDrawn.emit(PointObstacle(position=(q.x(), q.y())))
+        elif self.mode == Mode.ROBOT:
+            self.robotRequested.emit(q.x(), q.y())
+        elif self.mode == Mode.TARGET:
+            self.targetRequested.emit(q.x(), q.y())
+        elif self.mode in POLYLINE_MODES:
+            if not self._points or self._distance_px(self._points[-1], q) > MIN_DRAG_PIXELS:
+                self._points.append(q)
+            self._update_polyline_preview(q)
+
+    def mouseMoveEvent(self, event):
+        p = event.scenePos()
+        if self.mode == Mode.SELECT:
+            if self._robot_drag:
+                self._drag_selection_to(self.constrain_drag(p - self._move_origin))
+                event.accept()
+                return
+            super().mouseMoveEvent(event)
+            grabber = self.mouseGrabberItem()
+            if self._moving and grabber is not None:
+                offset = grabber.pos()
+                self.robots_item.set_drag_offset(self._selected_robot_indices(), offset.x(), offset.y())
+            return
+        event.accept()
+        q = self.snap(p)
+        if self._drag_start is not None:
+            self._update_drag_preview(q)
+        elif self._points:
+            self._update_polyline_preview(q)
+
+    def mouseReleaseEvent(self, event):
+        if self.mode == Mode.SELECT:
+            if not self._robot_drag:
+                super().mouseReleaseEvent(event)
+            event.accept()
+            self._finish_move()
+            return
+        event.accept()
+        if event.button() == Qt.MouseButton.LeftButton and self._drag_start is not None:
+            start, end = self._drag_start, self.snap(event.scenePos())
+            self.cancel_drawing()
+            if self._distance_px(start, end) >= MIN_DRAG_PIXELS:
+                self._emit_dragged(start, end)
+
+    def mouseDoubleClickEvent(self, event):
+        if self.mode in POLYLINE_MODES:
+            event.accept()
+            self.finish_polyline()
+            return
+        if self.mode == Mode.SELECT:
+            super().mouseDoubleClickEvent(event)
+        else:
+            self.mousePressEvent(event)
+
+    def keyPressEvent(self, event):
+        key = event.key()
+        if key == Qt.Key.Key_Escape:
+            if self.drawing:
+                self.cancel_drawing()
+                self.statusMessage.emit("Drawing cancelled")
+            elif self.mode != Mode.SELECT:
+                self.set_mode(Mode.SELECT)
+            event.accept()
+        elif key in (Qt.Key.Key_Return, Qt.Key.Key_Enter) and self.mode in POLYLINE_MODES:
+            self.finish_polyline()
+            event.accept()
+        elif key == Qt.Key.Key_Backspace and self._points:
+            self._points.pop()
+            self._update_polyline_preview(self._points[-1] if self._points else None)
+            event.accept()
+        else:
+            super().keyPressEvent(event)
+
+    def finish_polyline(self):
+        """End the polygon (at least 3 vertices) or wall (at least 2) being drawn and emit it."""
+        points = tuple((p.x(), p.y()) for p in self._points)
+        self.cancel_drawing()
+        if self.mode == Mode.POLYGON:
+            if len(points) >= 3:
+                self.obstacleDrawn.emit(PolygonObstacle(points=points))
+            else:
+                self.statusMessage.emit("A polygon needs at least 3 points")
+        elif self.mode == Mode.WALL:
+            if len(points) >= 2:
+                self.obstacleDrawn.emit(WallObstacle(points=points, thickness=DEFAULT_WALL_THICKNESS))
+            else:
+                self.statusMessage.emit("A wall needs at least 2 points")
+
+    # --- helpers ----------------------------------------------------------------------------------------------
+    def _press_select(self, event, p: QPointF):
+        additive = bool(event.modifiers() & (Qt.KeyboardModifier.ControlModifier
+                                             | Qt.KeyboardModifier.ShiftModifier))
+        hit = self.robots_item.pick(p.x(), p.y(), PICK_PIXELS * self.pixel_size)
+        if hit >= 0:
+            entry = int(self.robot_entry[hit])
+            if additive:
+                self._robot_selection ^= {entry}
+            elif entry not in self._robot_selection:
+                self._quiet = True
+                for item in self.selectedItems():
+                    item.setSelected(False)
+                self._quiet = False
+                self._robot_selection = {entry}
+            self._update_robot_highlight()
+            self.selectionKeysChanged.emit()
+            self._robot_drag = entry in self._robot_selection
+            self._moving = self._robot_drag
+            self._move_origin = p
+            self._grab_reference = tuple(self.robots_item.pos_xy[hit])
+            event.accept()
+            return
+        item = self._entry_item_at(p)
+        if not additive and (item is None or not item.isSelected()) and self._robot_selection:
+            self._robot_selection = set()
+            self._update_robot_highlight()
+            self.selectionKeysChanged.emit()
+        if item is not None:
+            self._moving = True
+            self._move_origin = p
+            self._grab_reference = item.reference
+        super().mousePressEvent(event)
+
+    def _entry_item_at(self, p: QPointF):
+        for item in self.items(p):          # topmost first
+            if isinstance(item, (ObstacleItem, TargetItem)):
+                return item
+        return None
+
+    def _selected_robot_indices(self) -> np.ndarray:
+        return self.robots_item.selected
+
+    def _drag_selection_to(self, offset: QPointF):
+        for item in self.selectedItems():
+            if isinstance(item, (ObstacleItem, TargetItem)):
+                item.setPos(offset)
+        self.robots_item.set_drag_offset(self._selected_robot_indices(), offset.x(), offset.y())
+
+    def _finish_move(self):
+        """One drag, one signal: read the offset, put everything back, and let a command do the move."""
+        if not self._moving:
+            return
+        offset = QPointF(0.0, 0.0)
+        if self._robot_drag:
+            offset = QPointF(*self.robots_item.drag_offset)
+        else:
+            moved = [i for i in self.selectedItems() if isinstance(i, (ObstacleItem, TargetItem))]
+            if moved:
+                offset = moved[0].pos()
+        self._moving = False
+        self._robot_drag = False
+        keys = self.selected_keys()
+        for item in self._obstacle_items + self._target_items:
+            item.setPos(0.0, 0.0)
+        self.robots_item.clear_drag_offset()
+        if (offset.x() != 0.0 or offset.y() != 0.0) and keys:
+            self.moveFinished.emit(keys, offset.x(), offset.y())
+
+    def _distance_px(self, a: QPointF, b: QPointF) -> float:
+        return math.hypot(a.x() - b.x(), a.y() - b.y()) / max(self.pixel_size, 1e-12)
+
+    def _shape_from_drag(self, start: QPointF, end: QPointF):
+        x0, y0, x1, y1 = start.x(), start.y(), end.x(), end.y()
+        centre = ((x0 + x1) / 2, (y0 + y1) / 2)
+        size = (abs(x1 - x0), abs(y1 - y0))
+        if self.mode == Mode.RECT:
+            return RectObstacle(center=centre, size=size) if min(size) > 0 else None
+        if self.mode == Mode.CIRCLE:
+            radius = math.hypot(x1 - x0, y1 - y0)
+            return CircleObstacle(center=(x0, y0), radius=radius) if radius > 0 else None
+        if self.mode in (Mode.U, Mode.L):
+            if min(size) <= 0:
+                return None
+            thickness = min(DEFAULT_BAR_THICKNESS, min(size) / 3)
+            cls = UObstacle if self.mode == Mode.U else LObstacle
+            return cls(center=centre, size=size, thickness=thickness)
+        return None
+
+    def _emit_dragged(self, start: QPointF, end: QPointF):
+        if self.mode == Mode.ROBOT_AREA:
+            x0, x1 = sorted((start.x(), end.x()))
+            y0, y1 = sorted((start.y(), end.y()))
+            if x1 > x0 and y1 > y0:
+                self.areaRequested.emit(x0, y0, x1, y1)
+            return
+        shape = self._shape_from_drag(start, end)
+        if shape is not None:
+            self.obstacleDrawn.emit(shape)
+
+    def _update_drag_preview(self, end: QPointF):
+        start = self._drag_start
+        path = QPainterPath()
+        if self.mode == Mode.ROBOT_AREA:
+            path.addRect(QRectF(start, end).normalized())
+        else:
+            shape = self._shape_from_drag(start, end)
+            if shape is not None:
+                path = obstacle_path(shape, self.pixel_size)
+        self._preview.setPath(path)
+        self._preview.setVisible(True)
+
+    def _update_polyline_preview(self, cursor: QPointF | None):
+        points = list(self._points) + ([cursor] if cursor is not None else [])
+        path = QPainterPath()
+        if points:
+            path.moveTo(points[0])
+            for p in points[1:]:
+                path.lineTo(p)
+            if self.mode == Mode.POLYGON and len(points) >= 3:
+                path.closeSubpath()
+        self._preview.setPath(path)
+        self._preview.setVisible(bool(points))
+
+
+class EditorView(QGraphicsView):
+    """The canvas widget: y up, zoom at the cursor (wheel), pan (middle button or Space + drag), fit, grid.
+
+    Signals: ``zoomChanged(pixels_per_metre)``, ``cursorMoved(x, y)`` [m].
+    """
+
+    zoomChanged = Signal(float)
+    cursorMoved = Signal(float, float)
+    MIN_SCALE, MAX_SCALE = 0.05, 5000.0      # [px / m]
+    FIT_MARGIN = 0.04                         # fraction of the world left around it by "fit"
+
+    def __init__(self, scene: EditorScene, parent=None):
+        super().__init__(scene, parent)
+        self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+        self.setDragMode(QGraphicsView.DragMode.RubberBandDrag)
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
+        self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.viewport().setMouseTracking(True)
+        self.auto_fit = True          # keep fitting the world on resize until the user zooms or pans
+        self._space_held = False
+        self._pan_from = None
+        self._band = None
+        self.rubberBandChanged.connect(self._on_rubber_band_changed)
+        self.setTransform(QTransform.fromScale(10.0, -10.0))
+        scene.modeChanged.connect(self._on_mode_changed)
+
+    @property
+    def editor_scene(self) -> EditorScene:
+        return self.scene()
+
+    @property
+    def pixels_per_metre(self) -> float:
+        t = self.transform()
+        return math.hypot(t.m11(), t.m12())
+
+    def fit_world(self):
+        world = self.editor_scene.world
+        vw, vh = max(self.viewport().width(), 1), max(self.viewport().height(), 1)
+        m = 1 + 2 * self.FIT_MARGIN
+        s = min(vw / (world.width * m), vh / (world.height * m))
+        self.setTransform(QTransform.fromScale(s, -s))
+        self.centerOn(world.width / 2, world.height / 2)
+        self._zoom_changed()
+
+    def zoom_by(self, factor: float, anchor: QPointF | None = None):
+        """Scale by ``factor`` keeping the scene point under ``anchor`` (viewport pixels; default: the centre)."""
+        s = self.pixels_per_metre
+        factor = min(max(factor, self.MIN_SCALE / s), self.MAX_SCALE / s)
+        viewport_centre = QPointF(self.viewport().rect().center())
+        anchor = viewport_centre if anchor is None else QPointF(anchor)
+        inverse = self.viewportTransform().inverted()[0]
+        fixed, centre = inverse.map(anchor), inverse.map(viewport_centre)
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
+        self.scale(factor, factor)
+        self.centerOn(fixed + (centre - fixed) / factor)
+        self.auto_fit = False
+        self._zoom_changed()
+
+    def set_grid_visible(self, visible: bool):
+        self.editor_scene.grid_visible = bool(visible)
+        self.viewport().update()
+
+    def _zoom_changed(self):
+        s = self.pixels_per_metre
+        self.editor_scene.set_pixel_size(1.0 / s, grid_step_for(s))
+        self.zoomChanged.emit(s)
+
+    # --- events -----------------------------------------------------------------------------------------------
+    def wheelEvent(self, event):
+        steps = event.angleDelta().y() / 120.0
+        if steps:
+            self.zoom_by(1.2 ** steps, event.position())
+        event.accept()
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        if self.auto_fit:
+            self.fit_world()
+
+    def keyPressEvent(self, event):
+        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
+            self._space_held = True
+            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
+            event.accept()
+            return
+        super().keyPressEvent(event)
+
+    def keyReleaseEvent(self, event):
+        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
+            self._space_held = False
+            self._on_mode_changed(self.editor_scene.mode)
+            event.accept()
+            return
+        super().keyReleaseEvent(event)
+
+    def mousePressEvent(self, event):
+        if event.button() == Qt.MouseButton.MiddleButton or (
+                event.button() == Qt.MouseButton.LeftButton and self._space_held):
+            self._pan_from = event.position()
+            self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
+            event.accept()
+            return
+        self.setFocus()
+        super().mousePressEvent(event)
+
+    def mouseMoveEvent(self, event):
+        p = self.mapToScene(event.position().toPoint())
+        self.cursorMoved.emit(p.x(), p.y())
+        if self._pan_from is not None:
+            delta = event.position() - self._pan_from
+            self._pan_from = event.position()
+            self.horizontalScrollBar().setValue(self.horizontalScrollBar().value() - round(delta.x()))
+            self.verticalScrollBar().setValue(self.verticalScrollBar().value() - round(delta.y()))
+            self.auto_fit = False
+            event.accept()
+            return
+        super().mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event):
+        if self._pan_from is not None:
+            self._pan_from = None
+            self._on_mode_changed(self.editor_scene.mode)
+            event.accept()
+            return
+        super().mouseReleaseEvent(event)
+
+    def _on_mode_changed(self, mode):
+        select = mode == Mode.SELECT
+        self.setDragMode(QGraphicsView.DragMode.RubberBandDrag if select else QGraphicsView.DragMode.NoDrag)
+        if self._space_held:
+            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
+        else:
+            self.viewport().setCursor(Qt.CursorShape.ArrowCursor if select else Qt.CursorShape.CrossCursor)
+
+    def _on_rubber_band_changed(self, rect, from_scene, to_scene):
+        # Qt selects the items under the band; the robots, which Qt does not pick, are added when it ends.
+        if not rect.isNull():
+            self._band = (from_scene, to_scene)
+            return
+        if self._band is not None:
+            a, b = self._band
+            self._band = None
+            additive = bool(QApplication.keyboardModifiers() & Qt.KeyboardModifier.ControlModifier)
+            self.editor_scene.select_robots_in_rect(a.x(), a.y(), b.x(), b.y(), additive=additive)
+
+    # --- drawing ----------------------------------------------------------------------------------------------
+    def drawBackground(self, painter: QPainter, rect: QRectF):
+        painter.fillRect(rect, OUTSIDE_FILL)
+        world = self.editor_scene.world
+        world_rect = QRectF(0.0, 0.0, world.width, world.height)
+        painter.fillRect(world_rect, WORLD_FILL)
+        visible = rect.intersected(world_rect)
+        if self.editor_scene.grid_visible and not visible.isEmpty():
+            self._draw_grid(painter, visible)
+        pen = cosmetic_pen(BORDER, 3.0 if world.walls else 1.5,
+                           Qt.PenStyle.SolidLine if world.walls else Qt.PenStyle.DashLine)
+        painter.setPen(pen)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawRect(world_rect)
+
+    def _draw_grid(self, painter: QPainter, visible: QRectF):
+        step = grid_step_for(self.pixels_per_metre)
+        mantissa = round(step / 10.0 ** math.floor(math.log10(step) + 1e-9))
+        major = step * (2 if mantissa == 5 else 5)
+        x0, x1, y0, y1 = visible.left(), visible.right(), visible.top(), visible.bottom()
+        xs = np.arange(math.ceil(x0 / step), math.floor(x1 / step) + 1) * step
+        ys = np.arange(math.ceil(y0 / step), math.floor(y1 / step) + 1) * step
+        for colour, is_major in ((GRID_MINOR, False), (GRID_MAJOR, True)):
+            painter.setPen(cosmetic_pen(colour, 1.0))
+            pick_x = np.isclose(np.mod(xs + major / 2, major) - major / 2, 0, atol=step * 1e-6)
+            pick_y = np.isclose(np.mod(ys + major / 2, major) - major / 2, 0, atol=step * 1e-6)
+            for x in xs[pick_x == is_major]:
+                painter.drawLine(QPointF(x, y0), QPointF(x, y1))
+            for y in ys[pick_y == is_major]:
+                painter.drawLine(QPointF(x0, y), QPointF(x1, y))

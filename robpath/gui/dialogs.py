@@ -1,0 +1,114 @@
+"""The editor's dialogs, each behind a classmethod that tests replace (no modal dialog ever runs in a test)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from PySide6.QtWidgets import (
+    QCheckBox, QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QMessageBox, QSpinBox,
+)
+
+SCENARIO_FILTER = "Scenarios (*.yaml *.yml);;All files (*)"
+MAX_AREA_ROBOTS = 1000
+
+
+class MessageBox:
+    @classmethod
+    def show_error(cls, parent, text: str):
+        QMessageBox.critical(parent, "RobPath", text)
+
+
+class UnsavedChanges:
+    SAVE, DISCARD, CANCEL = "save", "discard", "cancel"
+
+    @classmethod
+    def ask(cls, parent, name: str) -> str:
+        """"save", "discard" or "cancel" for the unsaved document called ``name``."""
+        box = QMessageBox(QMessageBox.Icon.Warning, "RobPath", f"Save the changes to {name}?",
+                          QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
+                          | QMessageBox.StandardButton.Cancel, parent)
+        answer = box.exec()
+        return {QMessageBox.StandardButton.Save: cls.SAVE,
+                QMessageBox.StandardButton.Discard: cls.DISCARD}.get(QMessageBox.StandardButton(answer), cls.CANCEL)
+
+
+class FileDialogs:
+    @classmethod
+    def open_path(cls, parent, directory: str = "") -> str | None:
+        path, _ = QFileDialog.getOpenFileName(parent, "Open scenario", directory, SCENARIO_FILTER)
+        return path or None
+
+    @classmethod
+    def save_path(cls, parent, suggestion: str = "") -> str | None:
+        path, _ = QFileDialog.getSaveFileName(parent, "Save scenario", suggestion, SCENARIO_FILTER)
+        return path or None
+
+
+@dataclass(frozen=True)
+class AreaPlacement:
+    count: int
+    kind: str            # "grid" | "random"
+    as_group: bool       # keep one group entry, or write the robots out one by one
+
+
+class PlaceRobotsDialog(QDialog):
+    """How many robots to put in the dragged area, and how."""
+
+    def __init__(self, parent=None, count: int = 20):
+        super().__init__(parent)
+        self.setWindowTitle("Place robots in area")
+        self.setObjectName("placeRobotsDialog")
+        form = QFormLayout(self)
+        self.count = QSpinBox(objectName="robotCountSpin")
+        self.count.setRange(1, MAX_AREA_ROBOTS)
+        self.count.setValue(count)
+        self.kind = QComboBox(objectName="robotLayoutCombo")
+        self.kind.addItem("Grid", "grid")
+        self.kind.addItem("Random", "random")
+        self.as_group = QCheckBox("Keep as one group entry in the file", objectName="robotGroupCheck")
+        self.as_group.setChecked(True)
+        form.addRow("Number of robots", self.count)
+        form.addRow("Layout", self.kind)
+        form.addRow(self.as_group)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+
+    def placement(self) -> AreaPlacement:
+        return AreaPlacement(self.count.value(), self.kind.currentData(), self.as_group.isChecked())
+
+    @classmethod
+    def ask(cls, parent, area) -> AreaPlacement | None:
+        dialog = cls(parent)
+        return dialog.placement() if dialog.exec() == QDialog.DialogCode.Accepted else None
+
+
+NEAREST = None          # the "nearest target at start" choice of AssignTargetDialog
+
+
+class AssignTargetDialog(QDialog):
+    """Choose a target id, or "nearest", for the selected robots."""
+
+    def __init__(self, parent, target_ids):
+        super().__init__(parent)
+        self.setWindowTitle("Assign target")
+        self.setObjectName("assignTargetDialog")
+        form = QFormLayout(self)
+        self.target = QComboBox(objectName="assignTargetCombo")
+        self.target.addItem("Nearest at start", NEAREST)
+        for target_id in target_ids:
+            self.target.addItem(target_id, target_id)
+        form.addRow("Target", self.target)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+
+    @classmethod
+    def ask(cls, parent, target_ids) -> tuple[bool, str | None]:
+        """(accepted, target id or None for the nearest)."""
+        dialog = cls(parent, target_ids)
+        if dialog.exec() != QDialog.DialogCode.Accepted:
+            return False, None
+        return True, dialog.target.currentData()

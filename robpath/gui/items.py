@@ -1,0 +1,127 @@
+"""Graphics items for obstacles and targets, drawn in world coordinates [m] from the model's entries."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QPointF, Qt
+from PySide6.QtGui import QBrush, QColor, QPainterPath, QPen, QPolygonF
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsSimpleTextItem, QStyle
+
+from robpath.model.obstacles import CircleObstacle, PointObstacle, reference_point
+from robpath.model.shapes import obstacle_region
+
+OBSTACLE_FILL = QColor("#59606b")
+OBSTACLE_EDGE = QColor("#2b2f36")
+MOVING_FILL = QColor("#8a6d3b")
+SELECTED_EDGE = QColor("#ffb000")
+POINT_PIXEL_RADIUS = 7.0     # [px] a point obstacle has no size, so it is shown at a fixed screen size
+
+
+def cosmetic_pen(colour, width: float = 1.0, style=Qt.PenStyle.SolidLine) -> QPen:
+    """A pen whose width is in screen pixels whatever the zoom."""
+    pen = QPen(QColor(colour), width, style)
+    pen.setCosmetic(True)
+    pen.setJoinStyle(Qt.PenJoinStyle.MiterJoin)
+    return pen
+
+
+def polygon_path(geometry) -> QPainterPath:
+    """A QPainterPath of a shapely Polygon or MultiPolygon (holes kept by the odd-even fill)."""
+    path = QPainterPath()
+    polygons = list(geometry.geoms) if hasattr(geometry, "geoms") else [geometry]
+    for polygon in polygons:
+        for ring in [polygon.exterior, *polygon.interiors]:
+            path.addPolygon(QPolygonF([QPointF(x, y) for x, y in ring.coords]))
+            path.closeSubpath()
+    return path
+
+
+def obstacle_path(obstacle, pixel_size: float = 0.1) -> QPainterPath:
+    """The obstacle's outline [m]; circles are exact and points get a disc of a few screen pixels."""
+    path = QPainterPath()
+    if isinstance(obstacle, CircleObstacle):
+        path.addEllipse(QPointF(*obstacle.center), obstacle.radius, obstacle.radius)
+    elif isinstance(obstacle, PointObstacle):
+        # A diamond, so that a point obstacle is not mistaken for a robot.
+        r = POINT_PIXEL_RADIUS * pixel_size
+        x, y = obstacle.position
+        path.addPolygon(QPolygonF([QPointF(x + r, y), QPointF(x, y + r), QPointF(x - r, y), QPointF(x, y - r)]))
+        path.closeSubpath()
+    else:
+        path = polygon_path(obstacle_region(obstacle))
+    return path
+
+
+class _EntryItem(QGraphicsPathItem):
+    """A selectable, movable item for one scenario entry; its geometry is in world coordinates at pos (0, 0).
+
+    A drag moves the item's pos; the scene reads the offset when the drag ends and turns it into one command.
+    """
+
+    def __init__(self, key, reference: tuple[float, float]):
+        super().__init__()
+        self.key = key
+        self.reference = reference         # the point snapping aligns to the grid [m]
+        self.setFlags(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable
+                      | QGraphicsItem.GraphicsItemFlag.ItemIsMovable
+                      | QGraphicsItem.GraphicsItemFlag.ItemSendsGeometryChanges)
+
+    def itemChange(self, change, value):
+        scene = self.scene()
+        if change == QGraphicsItem.GraphicsItemChange.ItemPositionChange and scene is not None \
+                and hasattr(scene, "constrain_drag"):
+            return scene.constrain_drag(value)
+        return super().itemChange(change, value)
+
+    def paint(self, painter, option, widget=None):
+        selected = bool(option.state & QStyle.StateFlag.State_Selected)
+        # Qt's own selection marker is a dashed bounding box; a highlighted outline reads better on shapes.
+        option.state &= ~QStyle.StateFlag.State_Selected
+        if selected:
+            keep = self.pen()
+            self.setPen(cosmetic_pen(SELECTED_EDGE, 3.0))
+            super().paint(painter, option, widget)
+            self.setPen(keep)
+        else:
+            super().paint(painter, option, widget)
+
+
+class ObstacleItem(_EntryItem):
+    def __init__(self, key, obstacle, pixel_size: float = 0.1):
+        super().__init__(key, reference_point(obstacle))
+        self.obstacle = obstacle
+        self.setPath(obstacle_path(obstacle, pixel_size))
+        self.setPen(cosmetic_pen(OBSTACLE_EDGE, 1.5))
+        self.setBrush(QBrush(MOVING_FILL if obstacle.motion is not None else OBSTACLE_FILL))
+        self.setZValue(1)
+        self.setToolTip(f"{obstacle.id or 'obstacle'} ({obstacle.type})")
+
+    def set_pixel_size(self, pixel_size: float):
+        """Rescale a point obstacle's marker after a zoom (other shapes have a real size)."""
+        if isinstance(self.obstacle, PointObstacle):
+            self.setPath(obstacle_path(self.obstacle, pixel_size))
+
+
+class TargetItem(_EntryItem):
+    def __init__(self, key, target, colour: QColor):
+        super().__init__(key, target.position)
+        self.target = target
+        (x, y), r = target.position, target.radius
+        path = QPainterPath()
+        path.addEllipse(QPointF(x, y), r, r)
+        arm = 0.6 * r
+        path.moveTo(x - arm, y)
+        path.lineTo(x + arm, y)
+        path.moveTo(x, y - arm)
+        path.lineTo(x, y + arm)
+        self.setPath(path)
+        fill = QColor(colour)
+        fill.setAlpha(60)
+        self.setBrush(QBrush(fill))
+        self.setPen(cosmetic_pen(colour, 2.0))
+        self.setZValue(2)
+        label = QGraphicsSimpleTextItem(target.id, self)
+        # The view flips y; ignoring transformations keeps the text upright and at a readable size.
+        label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations, True)
+        label.setBrush(QBrush(QColor(colour).darker(140)))
+        label.setPos(x + 1.1 * r, y + 0.4 * r)
+        self.setToolTip(f"target {target.id}")

@@ -1,0 +1,286 @@
+"""The property panel: edit the selected entry's numbers (or the scenario's, when nothing is selected).
+
+Every change is one undo command; consecutive changes of one field merge into one step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Callable
+
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import (
+    QCheckBox, QComboBox, QDockWidget, QDoubleSpinBox, QFormLayout, QLabel, QLineEdit, QSpinBox, QWidget,
+)
+
+from robpath.errors import ScenarioError
+from robpath.gui import edits
+from robpath.model.entities import GROUP_KINDS, RobotGroup, RobotSpec, Target
+from robpath.model.obstacles import (
+    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle, translated,
+)
+from robpath.model.placement import expand_robots
+
+BIG = 1e6            # [m] spin-box bound: large enough for any world, finite so the box stays usable
+DEFAULT_TEXT = "default"
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """One editable number (or text, flag, choice) of an entry. ``kind``: float | int | optional | text | bool |
+    target | choice. ``optional`` floats show "default" for None (the robot_defaults value)."""
+
+    name: str
+    label: str
+    get: Callable
+    set: Callable
+    kind: str = "float"
+    minimum: float = -BIG
+    maximum: float = BIG
+    decimals: int = 3
+    suffix: str = ""
+    choices: tuple = ()
+
+
+def _coord(attr: str, i: int, label: str, **kw) -> FieldSpec:
+    def get(e):
+        return getattr(e, attr)[i]
+
+    def set_(e, v):
+        values = list(getattr(e, attr))
+        values[i] = v
+        return replace(e, **{attr: tuple(values)})
+    return FieldSpec(f"{attr}.{i}", label, get, set_, **kw)
+
+
+def _attr(attr: str, label: str, **kw) -> FieldSpec:
+    return FieldSpec(attr, label, lambda e: getattr(e, attr), lambda e, v: replace(e, **{attr: v}), **kw)
+
+
+def _first_vertex(i: int, label: str) -> FieldSpec:
+    def set_(e, v):
+        delta = v - e.points[0][i]
+        return translated(e, delta if i == 0 else 0.0, delta if i == 1 else 0.0)
+    return FieldSpec(f"points.0.{i}", label, lambda e: e.points[0][i], set_, suffix=" m")
+
+
+_CENTRE = [_coord("center", 0, "Centre x", suffix=" m"), _coord("center", 1, "Centre y", suffix=" m")]
+_SIZE = [_coord("size", 0, "Width", minimum=1e-3, suffix=" m"), _coord("size", 1, "Height", minimum=1e-3,
+                                                                       suffix=" m")]
+_ANGLE = _attr("angle", "Angle", minimum=-360, maximum=360, decimals=1, suffix="°")
+_THICK = _attr("thickness", "Thickness", minimum=1e-3, suffix=" m")
+_POSITION = [_coord("position", 0, "x", suffix=" m"), _coord("position", 1, "y", suffix=" m")]
+_ROBOT_COMMON = [
+    _attr("heading", "Heading", minimum=-360, maximum=360, decimals=1, suffix="°"),
+    _attr("max_speed", "Max speed", kind="optional", minimum=0, maximum=1e3, suffix=" m/s"),
+    _attr("radius", "Radius", kind="optional", minimum=0, maximum=1e3, suffix=" m"),
+    _attr("target", "Target", kind="target"),
+]
+
+FIELDS: dict[type, list[FieldSpec]] = {
+    RectObstacle: _CENTRE + _SIZE + [_ANGLE],
+    CircleObstacle: _CENTRE + [_attr("radius", "Radius", minimum=1e-3, suffix=" m")],
+    PointObstacle: _POSITION,
+    PolygonObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y")],
+    WallObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y"), _THICK],
+    UObstacle: _CENTRE + _SIZE + [_THICK, _ANGLE],
+    LObstacle: _CENTRE + _SIZE + [_THICK, _ANGLE],
+    Target: _POSITION + [_attr("radius", "Radius", minimum=1e-3, suffix=" m")],
+    RobotSpec: _POSITION + _ROBOT_COMMON,
+    RobotGroup: [_attr("kind", "Layout", kind="choice", choices=GROUP_KINDS),
+                 _attr("count", "Count", kind="int", minimum=1, maximum=1_000_000)]
+                + [_coord("area", i, label, suffix=" m") for i, label in enumerate(("Area x0", "Area y0", "Area x1",
+                                                                                    "Area y1"))]
+                + _ROBOT_COMMON,
+}
+
+
+def _world(attr, label, **kw):
+    return FieldSpec(f"world.{attr}", label, lambda s: getattr(s.world, attr),
+                     lambda s, v: s.with_(world=replace(s.world, **{attr: v})), **kw)
+
+
+def _defaults(attr, label, **kw):
+    return FieldSpec(f"robot_defaults.{attr}", label, lambda s: getattr(s.robot_defaults, attr),
+                     lambda s, v: s.with_(robot_defaults=replace(s.robot_defaults, **{attr: v})), **kw)
+
+
+SCENARIO_FIELDS = [
+    FieldSpec("name", "Name", lambda s: s.name, lambda s, v: s.with_(name=v), kind="text"),
+    _world("width", "World width", minimum=0.1, suffix=" m"),
+    _world("height", "World height", minimum=0.1, suffix=" m"),
+    _world("walls", "Border is a wall", kind="bool"),
+    _defaults("radius", "Robot radius", minimum=0, maximum=1e3, suffix=" m"),
+    _defaults("max_speed", "Robot max speed", minimum=0, maximum=1e3, suffix=" m/s"),
+]
+
+
+class PropertyPanel(QDockWidget):
+    """A dock with one form for the selection. ``statusMessage(text)`` reports a refused edit."""
+
+    statusMessage = Signal(str)
+
+    def __init__(self, document, scene, parent=None):
+        super().__init__("Properties", parent)
+        self.setObjectName("propertiesDock")
+        self.document = document
+        self.scene = scene
+        self._key = None             # the entry shown: a key, or None for the scenario itself
+        self._signature = None       # what the form was built for; a different one rebuilds it
+        self._fields: list[FieldSpec] = []
+        self._editors: list[QWidget] = []
+        self._body = QWidget()
+        self._body.setObjectName("propertiesBody")
+        self._form = QFormLayout(self._body)
+        self.setWidget(self._body)
+        document.changed.connect(self.refresh)
+        scene.selectionKeysChanged.connect(self.refresh)
+        self.refresh()
+
+    def editor(self, name: str) -> QWidget:
+        """The editor widget of field ``name`` in the current form (for scripts and tests)."""
+        for spec, widget in zip(self._fields, self._editors):
+            if spec.name == name:
+                return widget
+        raise KeyError(name)
+
+    # --- form -------------------------------------------------------------------------------------------------
+    def refresh(self):
+        scenario = self.document.scenario
+        keys = self.scene.selected_keys()
+        if len(keys) > 1:
+            self._show_message(f"{len(keys)} items selected")
+            return
+        self._key = keys[0] if keys else None
+        value = scenario if self._key is None else edits.entry(scenario, self._key)
+        fields = SCENARIO_FIELDS if self._key is None else FIELDS[type(value)]
+        signature = (self._key, type(value), tuple(t.id for t in scenario.targets))
+        if signature != self._signature:
+            self._build(fields, signature)
+        self._load(value)
+
+    def _show_message(self, text: str):
+        self._clear()
+        self._signature = ("message", text)
+        self._form.addRow(QLabel(text))
+
+    def _clear(self):
+        while self._form.rowCount():
+            self._form.removeRow(0)
+        self._fields, self._editors = [], []
+
+    def _build(self, fields, signature):
+        self._clear()
+        self._signature = signature
+        title = "Scenario" if self._key is None else self._title(signature)
+        heading = QLabel(f"<b>{title}</b>")
+        heading.setObjectName("propertiesTitle")
+        self._form.addRow(heading)
+        for index, spec in enumerate(fields):
+            widget = self._make_editor(spec)
+            widget.setObjectName(f"property_{spec.name}")
+            widget.setProperty("fieldIndex", index)
+            self._fields.append(spec)
+            self._editors.append(widget)
+            self._form.addRow(spec.label, widget)
+
+    def _title(self, signature) -> str:
+        key, cls = signature[0], signature[1]
+        entry = edits.entry(self.document.scenario, key)
+        kind = getattr(cls, "type", None) or {RobotSpec: "robot", RobotGroup: "robot group", Target: "target"}[cls]
+        name = getattr(entry, "id", "") or getattr(entry, "id_prefix", "") or ""
+        return f"{kind} {name}".strip()
+
+    def _make_editor(self, spec: FieldSpec) -> QWidget:
+        if spec.kind in ("float", "optional"):
+            box = QDoubleSpinBox()
+            box.setDecimals(spec.decimals)
+            low = spec.minimum - (1.0 if spec.kind == "optional" else 0.0)
+            box.setRange(low, spec.maximum)
+            box.setSingleStep(0.1 if spec.decimals >= 2 else 1.0)
+            box.setSuffix(spec.suffix)
+            if spec.kind == "optional":
+                box.setSpecialValueText(DEFAULT_TEXT)     # shown at the minimum, which stands for None
+            box.setKeyboardTracking(False)
+            box.valueChanged.connect(self._on_edited)
+            return box
+        if spec.kind == "int":
+            box = QSpinBox()
+            box.setRange(int(spec.minimum), int(spec.maximum))
+            box.setKeyboardTracking(False)
+            box.valueChanged.connect(self._on_edited)
+            return box
+        if spec.kind == "text":
+            line = QLineEdit()
+            line.editingFinished.connect(self._on_edited)
+            return line
+        if spec.kind == "bool":
+            check = QCheckBox()
+            check.toggled.connect(self._on_edited)
+            return check
+        combo = QComboBox()
+        if spec.kind == "target":
+            combo.addItem("nearest at start", None)
+            for target in self.document.scenario.targets:
+                combo.addItem(target.id, target.id)
+        else:
+            for choice in spec.choices:
+                combo.addItem(choice, choice)
+        combo.currentIndexChanged.connect(self._on_edited)
+        return combo
+
+    def _load(self, value):
+        for spec, widget in zip(self._fields, self._editors):
+            current = spec.get(value)
+            widget.blockSignals(True)
+            try:
+                if isinstance(widget, QDoubleSpinBox):
+                    widget.setValue(widget.minimum() if current is None else float(current))
+                elif isinstance(widget, QSpinBox):
+                    widget.setValue(int(current))
+                elif isinstance(widget, QLineEdit):
+                    if widget.text() != current:
+                        widget.setText(current)
+                elif isinstance(widget, QCheckBox):
+                    widget.setChecked(bool(current))
+                elif isinstance(widget, QComboBox):
+                    widget.setCurrentIndex(max(0, widget.findData(current)))
+            finally:
+                widget.blockSignals(False)
+
+    # --- edits ------------------------------------------------------------------------------------------------
+    def _on_edited(self, *_):
+        widget = self.sender()
+        index = widget.property("fieldIndex") if widget is not None else None
+        if index is None or index >= len(self._fields):
+            return
+        spec = self._fields[index]
+        value = self._read(spec, widget)
+        scenario = self.document.scenario
+        if self._key is None:
+            after = spec.set(scenario, value)
+        else:
+            after = edits.replace_entry(scenario, self._key, spec.set(edits.entry(scenario, self._key), value))
+        if self._key is not None and self._key[0] == edits.ROBOT and isinstance(edits.entry(after, self._key),
+                                                                               RobotGroup):
+            try:
+                expand_robots(after)
+            except ScenarioError as err:
+                self.statusMessage.emit(str(err))
+                self.refresh()
+                return
+        self.document.push(after, f"Edit {spec.label.lower()}", merge_key=(self._key, spec.name))
+
+    def _read(self, spec: FieldSpec, widget):
+        if isinstance(widget, QDoubleSpinBox):
+            v = widget.value()
+            return None if spec.kind == "optional" and v <= widget.minimum() else float(v)
+        if isinstance(widget, QSpinBox):
+            return int(widget.value())
+        if isinstance(widget, QLineEdit):
+            return widget.text()
+        if isinstance(widget, QCheckBox):
+            return widget.isChecked()
+        return widget.currentData()
+
+

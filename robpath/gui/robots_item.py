@@ -1,0 +1,205 @@
+"""All robots as one graphics item, painted from NumPy arrays with a few ``drawPixmapFragments`` calls.
+
+One Qt item per robot costs 10–100× the frame time at 10,000 robots; here each frame is one fragment array per
+(colour, on-screen size) and a pixmap drawn once per such pair.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shiboken6
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QPainter, QPainterPath, QPen, QPixmap
+from PySide6.QtWidgets import QGraphicsItem
+
+# Index 0 is for robots without a target; the others cycle over targets.
+DEFAULT_PALETTE = ("#8a8f98", "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#e377c2",
+                   "#8c564b", "#bcbd22")
+MIN_PIXEL_RADIUS = 4.0      # [px] a robot never shrinks below this on screen, or a zoomed-out swarm vanishes
+RADIUS_STEP = 0.5           # [px] on-screen radii are rounded to this, so zooming reuses a handful of pixmaps
+PIXMAP_CACHE_LIMIT = 256    # pixmaps kept; each is at most a few kB
+SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond this only the first ones
+_FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
+
+
+class RobotsItem(QGraphicsItem):
+    """Every robot of a scene, in world coordinates [m].
+
+    ``set_state(pos, heading, radius, colour_index)`` takes the engine's arrays by reference (no copy):
+    pos : (N, 2) float [m]; heading : (N,) float [rad], counter-clockwise from +x; radius : (N,) or scalar [m];
+    colour_index : (N,) int, an index into ``palette``. Call it again (or ``update()``) after the arrays change.
+    """
+
+    def __init__(self, palette=DEFAULT_PALETTE, parent=None):
+        super().__init__(parent)
+        self.palette = [QColor(c) for c in palette]
+        self.pos_xy = np.empty((0, 2))
+        self.heading = np.empty(0)
+        self.radius = np.empty(0)
+        self.colour_index = np.empty(0, dtype=np.intp)
+        self.labels: list[str] | None = None
+        self.selected = np.empty(0, dtype=np.intp)
+        self._offset_indices = np.empty(0, dtype=np.intp)
+        self._offset = (0.0, 0.0)
+        self._bounds = QRectF()
+        self._pixmaps: dict[tuple, QPixmap] = {}
+        self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)   # picking is done by `pick`, not by Qt
+        self.setZValue(10)
+
+    # --- data -------------------------------------------------------------------------------------------------
+    def set_bounds(self, rect: QRectF):
+        """The area robots can be in [m] (the world); painting outside it is not guaranteed."""
+        self.prepareGeometryChange()
+        self._bounds = QRectF(rect)
+
+    def set_state(self, pos, heading, radius, colour_index):
+        """Show N robots; see the class docstring for shapes and units. Arrays are kept, not copied."""
+        pos = np.asarray(pos, dtype=float)
+        n = len(pos)
+        self.pos_xy = pos.reshape(n, 2)
+        self.heading = np.broadcast_to(np.asarray(heading, dtype=float), (n,))
+        self.radius = np.broadcast_to(np.asarray(radius, dtype=float), (n,))
+        self.colour_index = np.broadcast_to(np.asarray(colour_index, dtype=np.intp), (n,))
+        if len(self.selected) and self.selected.max() >= n:
+            self.selected = self.selected[self.selected < n]
+        self.update()
+
+    def set_labels(self, labels):
+        """Names shown next to selected robots (a sequence of N strings), or None."""
+        self.labels = list(labels) if labels is not None else None
+        self.update()
+
+    def set_selected(self, indices):
+        self.selected = np.unique(np.asarray(indices, dtype=np.intp).ravel())
+        self.update()
+
+    def set_drag_offset(self, indices, dx: float, dy: float):
+        """Draw the robots at ``indices`` shifted by (dx, dy) [m] while the user drags them."""
+        self._offset_indices = np.asarray(indices, dtype=np.intp).ravel()
+        self._offset = (float(dx), float(dy))
+        self.update()
+
+    @property
+    def drag_offset(self) -> tuple[float, float]:
+        """The (dx, dy) [m] the dragged robots are drawn shifted by."""
+        return self._offset
+
+    def clear_drag_offset(self):
+        self.set_drag_offset([], 0.0, 0.0)
+
+    @property
+    def count(self) -> int:
+        return len(self.pos_xy)
+
+    # --- picking ----------------------------------------------------------------------------------------------
+    def pick(self, x: float, y: float, tolerance: float = 0.0) -> int:
+        """Index of the robot whose disc (grown by ``tolerance`` [m]) contains (x, y) and is nearest; -1 if none."""
+        if self.count == 0:
+            return -1
+        reach = np.hypot(self.pos_xy[:, 0] - x, self.pos_xy[:, 1] - y) - self.radius
+        best = int(np.argmin(reach))
+        return best if reach[best] <= tolerance else -1
+
+    def indices_in_rect(self, x0: float, y0: float, x1: float, y1: float) -> np.ndarray:
+        """Indices of robots whose centre lies in the rectangle (corners in any order) [m]."""
+        (x0, x1), (y0, y1) = sorted((x0, x1)), sorted((y0, y1))
+        p = self.pos_xy
+        return np.flatnonzero((p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1))
+
+    # --- QGraphicsItem ----------------------------------------------------------------------------------------
+    def boundingRect(self) -> QRectF:
+        return self._bounds
+
+    def shape(self) -> QPainterPath:
+        return QPainterPath()      # never hit by Qt's item picking or rubber band
+
+    def paint(self, painter: QPainter, option, widget=None):
+        n = self.count
+        if n == 0:
+            return
+        t = painter.worldTransform()
+        scale = math.hypot(t.m11(), t.m12())           # [px / m]
+        if scale <= 0:
+            return
+        dpr = painter.device().devicePixelRatioF() if painter.device() else 1.0
+        xy = self._display_positions()
+        r_px = np.maximum(self.radius * scale, MIN_PIXEL_RADIUS)
+        steps = np.rint(r_px / RADIUS_STEP).astype(np.intp)
+        colours = np.clip(self.colour_index, 0, len(self.palette) - 1)
+        combined = colours * (int(steps.max()) + 1) + steps
+        unique, inverse = np.unique(combined, return_inverse=True)
+        painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, True)
+        rotation = np.degrees(self.heading)
+        for k, code in enumerate(unique):
+            members = np.flatnonzero(inverse == k) if len(unique) > 1 else slice(None)
+            colour, step = divmod(int(code), int(steps.max()) + 1)
+            pixmap = self._pixmap(colour, step * RADIUS_STEP, dpr)
+            size = float(pixmap.width())
+            fragments = np.empty((len(xy[members]), _FRAGMENT_FIELDS))
+            fragments[:, 0:2] = xy[members]
+            fragments[:, 2:4] = 0.0
+            fragments[:, 4:6] = size
+            fragments[:, 6:8] = 1.0 / (scale * dpr)
+            fragments[:, 8] = rotation[members]
+            fragments[:, 9] = 1.0
+            # The fragment array is handed to Qt as a pointer to its first PixmapFragment; it stays alive here.
+            first = shiboken6.wrapInstance(fragments.ctypes.data, QPainter.PixmapFragment)
+            painter.drawPixmapFragments(first, len(fragments), pixmap)
+        self._paint_selection(painter, xy, scale)
+
+    # --- helpers ----------------------------------------------------------------------------------------------
+    def _display_positions(self) -> np.ndarray:
+        if len(self._offset_indices) == 0 or self._offset == (0.0, 0.0):
+            return self.pos_xy
+        xy = np.array(self.pos_xy, dtype=float)
+        xy[self._offset_indices] += self._offset
+        return xy
+
+    def _pixmap(self, colour: int, radius_px: float, dpr: float) -> QPixmap:
+        """A disc of ``radius_px`` screen pixels with a heading marker pointing to +x, drawn once and cached."""
+        key = (colour, radius_px, dpr)
+        cached = self._pixmaps.get(key)
+        if cached is not None:
+            return cached
+        if len(self._pixmaps) >= PIXMAP_CACHE_LIMIT:
+            self._pixmaps.clear()
+        r = radius_px * dpr
+        side = int(math.ceil(2 * r + 4))
+        pixmap = QPixmap(side, side)
+        pixmap.fill(Qt.GlobalColor.transparent)
+        fill = self.palette[colour]
+        p = QPainter(pixmap)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        c = side / 2.0
+        p.setPen(QPen(fill.darker(170), max(1.0, 0.12 * r)))
+        p.setBrush(fill)
+        p.drawEllipse(QPointF(c, c), r, r)
+        p.setPen(QPen(QColor("white") if fill.lightness() < 150 else QColor("black"), max(1.0, 0.22 * r),
+                      Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
+        p.drawLine(QPointF(c, c), QPointF(c + 0.9 * r, c))
+        p.end()
+        self._pixmaps[key] = pixmap
+        return pixmap
+
+    def _paint_selection(self, painter: QPainter, xy: np.ndarray, scale: float):
+        chosen = self.selected[self.selected < len(xy)][:SELECTION_RING_LIMIT]
+        if len(chosen) == 0:
+            return
+        pen = QPen(QColor("#ffb000"), 2.0)
+        pen.setCosmetic(True)
+        painter.setPen(pen)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        for i in chosen:
+            r = max(float(self.radius[i]), MIN_PIXEL_RADIUS / scale) + 3.0 / scale
+            painter.drawEllipse(QPointF(float(xy[i, 0]), float(xy[i, 1])), r, r)
+        if len(chosen) == 1 and self.labels is not None and chosen[0] < len(self.labels):
+            i = int(chosen[0])
+            r = max(float(self.radius[i]), MIN_PIXEL_RADIUS / scale)
+            anchor = painter.worldTransform().map(QPointF(float(xy[i, 0]) + r, float(xy[i, 1]) + r))
+            painter.save()
+            painter.resetTransform()        # text upright although the view flips y
+            painter.setPen(QColor("#202020"))
+            painter.drawText(anchor + QPointF(3, -3), self.labels[i])
+            painter.restore()

@@ -192,6 +192,19 @@ class PairGeometry(NamedTuple):
         return (self.dist > self.r_c) | (self.d_min >= self.d_safe + self.hysteresis) | separating
 
 
+def _closest_approach_xy(dpx, dpy, dvx, dvy, horizon: float):
+    """closest_approach on separate x and y components (P,) each; returns d_min, t*, Δp·Δv."""
+    dot = dpx * dvx + dpy * dvy
+    dv2 = dvx * dvx + dvy * dvy
+    moving = dv2 > REL_SPEED_EPS
+    t_star = -dot / np.where(moving, dv2, 1.0)
+    np.clip(t_star, 0.0, horizon, out=t_star)
+    t_star[~moving] = 0.0
+    cx = dpx + t_star * dvx
+    cy = dpy + t_star * dvy
+    return np.sqrt(cx * cx + cy * cy), t_star, dot
+
+
 def closest_approach(dp: np.ndarray, dv: np.ndarray, horizon: float) -> tuple[np.ndarray, np.ndarray]:
     """Constant-velocity closest approach of pairs within ``horizon``.
 
@@ -199,12 +212,10 @@ def closest_approach(dp: np.ndarray, dv: np.ndarray, horizon: float) -> tuple[np
     Returns d_min (P,) [m] = |dp + t* dv| and t* (P,) [s] = clamp(−dp·dv/|dv|², 0, T); t* = 0 when |dv|² is
     below REL_SPEED_EPS (no relative motion, so the distance never changes).
     """
-    dot = np.einsum("ij,ij->i", dp, dv)
-    dv2 = np.einsum("ij,ij->i", dv, dv)
-    moving = dv2 > REL_SPEED_EPS
-    t_star = np.where(moving, np.clip(-dot / np.where(moving, dv2, 1.0), 0.0, horizon), 0.0)
-    closest = dp + t_star[:, None] * dv
-    return np.hypot(closest[:, 0], closest[:, 1]), t_star
+    dp = np.asarray(dp, dtype=float)
+    dv = np.asarray(dv, dtype=float)
+    d_min, t_star, _ = _closest_approach_xy(dp[:, 0], dp[:, 1], dv[:, 0], dv[:, 1], horizon)
+    return d_min, t_star
 
 
 def pair_geometry(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.ndarray,
@@ -215,20 +226,25 @@ def pair_geometry(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, i: np.nd
     Swapping i and j negates Δp and Δv, which leaves every field bit-for-bit unchanged (the predicates are
     exactly symmetric).
     """
-    dp = pos[j] - pos[i]
-    dv = vel[j] - vel[i]
-    d_min, t_star = closest_approach(dp, dv, settings.horizon)
-    r_sum = radius[i] + radius[j]
-    r_max = np.maximum(radius[i], radius[j])
+    # Gathering per component keeps the temporaries 1-D and contiguous: at 10^4 robots the gathers are
+    # most of the cost of an update.
+    x, y = pos[:, 0], pos[:, 1]
+    u, w = vel[:, 0], vel[:, 1]
+    dpx = x[j] - x[i]
+    dpy = y[j] - y[i]
+    d_min, t_star, dot = _closest_approach_xy(dpx, dpy, u[j] - u[i], w[j] - w[i], settings.horizon)
+    ri, rj = radius[i], radius[j]
+    r_sum = ri + rj
+    r_max = np.maximum(ri, rj)
     margin = r_max if settings.margin is None else settings.margin
     return PairGeometry(
-        dist=np.hypot(dp[:, 0], dp[:, 1]),
+        dist=np.sqrt(dpx * dpx + dpy * dpy),
         d_min=d_min,
         t_star=t_star,
         r_c=settings.rho0 + r_sum,
         d_safe=r_sum + margin,
         hysteresis=settings.hysteresis_factor * r_max,
-        approach_dot=np.einsum("ij,ij->i", dp, dv),
+        approach_dot=dot,
     )
 
 
@@ -287,7 +303,7 @@ def greedy_matching(n_robots: int, i: np.ndarray, j: np.ndarray, d_min: np.ndarr
         matched[a[won]] = True
         matched[b[won]] = True
         alive = alive[~(matched[aa] | matched[bb])]
-    return order[np.concatenate(accepted)]
+    return order[np.sort(np.concatenate(accepted))]
 
 
 class ConflictNet:
@@ -583,7 +599,8 @@ class ConflictNet:
         s = self.settings
         place = self.place
         if place.shape != (n,) or not np.all((place >= _P1) & (place <= _P6)):
-            problems.append(f"P-invariant: tokens outside P1..P6 at robots {np.flatnonzero((place < 0) | (place > 5))[:10]}")
+            outside = np.flatnonzero((place < _P1) | (place > _P6))[:10]
+            problems.append(f"P-invariant: tokens outside P1..P6 at robots {outside}")
             return problems
 
         # Pairing.

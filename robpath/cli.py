@@ -116,6 +116,12 @@ def _cmd_techniques(args) -> int:
     return EXIT_OK
 
 
+def _cmd_field(args) -> int:
+    from robpath.plots.field_plot import cmd_field
+
+    return cmd_field(args)
+
+
 def _cmd_bench(args) -> int:
     import json
 
@@ -167,6 +173,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("field", help="plot the total potential one robot sees (classic and modified side by side)")
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--out", required=True, metavar="FILE", help="the figure file (.png, .svg or .pdf)")
+    p.add_argument("--kind", choices=("contour", "surface", "line"), default=None)
+    p.add_argument("--robot", default=None, metavar="ID", help="whose view (default: the first robot)")
+    p.set_defaults(func=_cmd_field)
 
     p = sub.add_parser("bench", help="engine throughput on generated worlds")
     p.add_argument("--robots", default="1000,10000,100000", help="comma-separated robot counts")

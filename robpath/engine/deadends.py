@@ -12,7 +12,7 @@ Units: metres, degrees in the scenario (as in the file format).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import shapely
@@ -125,3 +125,30 @@ def shortest_path_length(scenario: Scenario, start, goal, radius: float, goal_ra
                                                 for p in points])
     total = np.where(direct, dist + to_disc, np.inf)
     return float(np.min(total))
+
+
+def packed(scenes: list[DeadEnd], technique: str, spacing: float = WORLD_SIZE) -> Scenario:
+    """Many scenes side by side in one world, one robot each, to run them in one vectorised simulation.
+
+    Scene k is translated to its own ``spacing`` × ``spacing`` cell; its robot is ``s<k>`` and its target
+    ``t<k>``. The cells are far apart compared with the sensor range, so the robots never sense each other or
+    another cell's obstacles; only the scene's own border walls are missing (they are ≥ 10 m from any dead end).
+    Robot k of the packed simulation is scene k.
+    """
+    from robpath.model.obstacles import translated
+
+    cols = max(1, math.ceil(math.sqrt(len(scenes))))
+    rows = max(1, math.ceil(len(scenes) / cols))
+    obstacles, robots, targets = [], [], []
+    for k, scene in enumerate(scenes):
+        dx, dy = (k % cols) * spacing, (k // cols) * spacing
+        sc = scene.scenario
+        for o in sc.obstacles:
+            obstacles.append(replace(translated(o, dx, dy), id=f"s{k}-{o.id}"))
+        (r,), (t,) = sc.robots, sc.targets
+        robots.append(replace(r, id=f"s{k}", position=(r.position[0] + dx, r.position[1] + dy), target=f"t{k}"))
+        targets.append(replace(t, id=f"t{k}", position=(t.position[0] + dx, t.position[1] + dy)))
+    first = scenes[0].scenario
+    return first.with_(world=World(cols * spacing, rows * spacing), name=f"{len(scenes)} dead ends",
+                       technique=technique, obstacles=tuple(obstacles), robots=tuple(robots),
+                       targets=tuple(targets))

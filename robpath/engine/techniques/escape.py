@@ -1,0 +1,364 @@
+"""``modified-escape``: the modified repulsion with a dead-end escape layer (``design/potential-field.md`` §3).
+
+Every robot is in one of three modes, kept as arrays over robots:
+
+* **descending** — it steers by the potential-field force, like ``modified``.
+* **wall following** — entered when the robot is stuck (no net progress for W = 60 active steps, no gain in
+  target distance for a long while, or a heading that stays against the force while the robot stands still).
+  It steers along the tangent of the nearest obstacle (its outward normal turned by ±90°) with a proportional
+  term that holds the rim clearance at ½·ρ0, so it neither touches the wall nor loses it. The direction is the
+  tangent closer to the target bearing; a seeded coin decides when both are about as close. It leaves
+  (Bug2-like) once it is closer to the target than at the hit point by a margin *and* the target lies on the
+  free side of the wall (to_goal · n > 0), and descends again.
+* **random walk** — after K failed follow cycles (a cycle fails when it lasts longer than a time proportional to
+  the followed obstacle's perimeter, or comes back to its hit point), the robot drives in random headings for a
+  duration that doubles on every walk, then descends again.
+
+Everything is vectorised over robots; the escape state is reset for robots whose followed obstacle is dragged,
+removed or no longer sensed (``obstacles_changed``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from robpath.engine.geometry import TINY
+from robpath.engine.techniques import register
+from robpath.engine.techniques.base import (
+    MODE_DESCENDING, MODE_RANDOM_WALK, MODE_WALL_FOLLOWING, StepContext, Technique,
+)
+
+if TYPE_CHECKING:
+    from robpath.engine.simulation import Simulation
+
+STUCK_WINDOW = 60            # W [steps] without net progress (only active steps count) before escaping
+NO_GAIN_WINDOW = 160         # [steps] without beating the best target distance by GAIN_MARGIN: stuck, even while
+                             # the robot chatters along a crease far enough to keep resetting the progress anchor
+GAIN_MARGIN = 0.1            # [m]
+MISALIGNED_WINDOW = 30       # [steps] heading against the force (cos e ≤ 0) while standing still: stuck
+CLEARANCE_SHARE = 0.5        # hold the rim clearance at this share of ρ0 while following a wall
+ROBOT_CLEARANCE = 0.3        # [m] the clearance held along standing robots: small, so a robot slips into the
+                             # gaps of a crowd parked round a target instead of circling the whole crowd
+CLEARANCE_GAIN = 1.5         # weight of the clearance error (relative to ρ*) against the unit tangent
+LEAVE_MARGIN = 0.5           # [m] closer to the target than at the hit point before leaving the wall
+FLIP_COS = -0.3              # the tangent turned back on itself: the nearest wall switched across a corridor
+RETURN_AWAY = 3.0            # [m] a cycle counts as "back at the hit point" only after leaving it by this much
+RETURN_NEAR = 1.0            # [m] ... and coming back within this distance
+CYCLE_PERIMETERS = 2.5       # a follow cycle fails after this many perimeters of the hit obstacle ...
+CYCLE_MIN_STEPS = 600        # ... and never before this many steps
+CYCLE_MAX_STEPS = 8000       # the most a cycle grows to as it reaches further obstacles of one boundary
+MAX_FAILED_CYCLES = 2        # K: failed cycles before a random walk
+WALK_FIRST_STEPS = 60        # first random-walk duration [steps]; it doubles on every walk
+WALK_MAX_STEPS = 1920
+WALK_SEGMENT = 20            # [steps] a random walk draws a new heading this often
+TIE_COS = 0.15               # |cos| gap between the two tangents' goal bearings below which the coin decides
+ROBOT_GAIN = 2.0             # weight of the push away from nearby robots against the unit escape direction
+STALE_MOVE = 0.05            # [m] a followed obstacle displaced by more than this is stale
+
+
+@register
+class ModifiedEscape(Technique):
+    name = "modified-escape"
+    summary = ("the paper's modified repulsion plus dead-end escape: stuck detection, wall following with a "
+               "Bug2-like leave rule, random walk after repeated failures")
+    repulsion = "modified"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._allocate(0)
+        self._ids: list[str] = []
+        self._bounds = np.zeros((0, 4))
+        self._perimeter = np.zeros(0)
+
+    # ------------------------------------------------------------------ state
+    def _allocate(self, n: int) -> None:
+        """Per-robot escape state, robot index on axis 0."""
+        self.mode = np.zeros(n, np.int8)
+        self.follow_dir = np.ones(n)                  # ±1: which way round the tangent is taken
+        self.hit_point = np.zeros((n, 2))             # [m] where the current follow episode started
+        self.hit_distance = np.full(n, np.inf)        # [m] target distance at the hit point
+        self.follow_start = np.zeros(n, np.int64)     # step of the start of the current follow cycle
+        self.followed = np.full(n, -1, np.intp)       # obstacle index being followed (−1: none)
+        self.followed_bounds = np.zeros((n, 4))       # [m] its bounding box when last seen
+        self.cycle_limit = np.zeros(n, np.int64)      # [steps] length of a follow cycle before it fails
+        self.left_hit = np.zeros(n, bool)             # went farther than RETURN_AWAY from the hit point
+        self.prev_tangent = np.zeros((n, 2))
+        self.failed_cycles = np.zeros(n, np.int64)
+        self.walk_left = np.zeros(n, np.int64)        # [steps] remaining in the random walk
+        self.walk_length = np.full(n, WALK_FIRST_STEPS, np.int64)
+        self.walk_heading = np.zeros(n)               # [rad]
+        self.idle = np.zeros(n, np.int64)             # active steps since the last net progress
+        self.best_distance = np.full(n, np.inf)       # [m] best target distance since descending began
+        self.no_gain = np.zeros(n, np.int64)          # active steps since best_distance last improved
+        self.misaligned = np.zeros(n, np.int64)
+
+    def bind(self, sim: "Simulation") -> None:
+        self._allocate(sim.n_robots)
+        self._cache_geometry(sim)
+
+    def _cache_geometry(self, sim: "Simulation") -> None:
+        g = sim.geometry
+        self._ids = list(g.ids)
+        self._bounds = g.bounds() if g.n_obstacles else np.zeros((0, 4))
+        edge = np.hypot(*(g.b - g.a).T) + 2 * np.pi * g.cap
+        self._perimeter = np.bincount(g.owner, weights=edge, minlength=g.n_obstacles)
+
+    # ------------------------------------------------------------------ steering
+    def steer_force(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
+        """(N, 2) steering vector: the field force while descending, an escape vector of length v_max [m/s]
+        while following a wall or walking at random."""
+        act = ctx.active
+        self.mode[~act & sim.arrived] = MODE_DESCENDING
+        self._sense_neighbours(sim, ctx)
+        self._detect_stuck(sim, ctx)
+        self._update_following(sim, ctx)
+        self._update_walk(sim, ctx)
+
+        out = ctx.force.copy()
+        follow = act & (self.mode == MODE_WALL_FOLLOWING)
+        if follow.any():
+            out[follow] = self._follow_vector(sim, ctx, follow)
+        walk = act & (self.mode == MODE_RANDOM_WALK)
+        if walk.any():
+            out[walk] = self._walk_vector(sim, ctx, walk)
+        return out
+
+    def _detect_stuck(self, sim: "Simulation", ctx: StepContext) -> None:
+        act = ctx.active
+        progressed = ctx.stuck_steps == 0
+        self.idle = np.where(progressed, 0, self.idle + act)
+        gained = ctx.rho_g < self.best_distance - GAIN_MARGIN
+        self.best_distance = np.where(gained, ctx.rho_g, self.best_distance)
+        self.no_gain = np.where(gained, 0, self.no_gain + act)
+        facing = np.column_stack([np.cos(sim.heading), np.sin(sim.heading)])
+        against = np.einsum("ij,ij->i", facing, ctx.force) <= 0
+        self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
+
+        descending = act & (self.mode == MODE_DESCENDING)
+        stuck = descending & ((self.idle >= STUCK_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
+                              | (self.misaligned >= MISALIGNED_WINDOW))
+        # wall following needs a wall; a robot stuck in the open (robots around it) walks at random instead
+        walled = stuck & (self._wall_clearance < np.inf)
+        if walled.any():
+            self._start_following(sim, ctx, walled, new_hit=True)
+        blind = stuck & ~walled
+        if blind.any():
+            self._start_walk(sim, blind)
+
+    def _start_following(self, sim: "Simulation", ctx: StepContext, start: np.ndarray, new_hit: bool) -> None:
+        idx = np.flatnonzero(start)
+        n_out = self._wall_normal[idx]
+        tangent = _rot90(n_out)
+        goal = _unit(ctx.to_goal[idx])
+        gap = np.einsum("ij,ij->i", tangent, goal)        # cos to the goal of +tangent; −tangent has −gap
+        coin = np.where(sim.rng.random(len(idx)) < 0.5, 1.0, -1.0)
+        choose = np.where(np.abs(gap) < TIE_COS, coin, np.sign(gap))
+        if new_hit:
+            self.follow_dir[idx] = choose
+            self.hit_point[idx] = sim.pos[idx]
+            self.hit_distance[idx] = ctx.rho_g[idx]
+            self.failed_cycles[idx] = 0
+        else:                                           # the next cycle goes the other way round
+            self.follow_dir[idx] = -self.follow_dir[idx]
+        self.mode[idx] = MODE_WALL_FOLLOWING
+        self.follow_start[idx] = sim.step_count
+        obstacle = self._wall_obstacle[idx]
+        self.followed[idx] = obstacle
+        on_obstacle = obstacle >= 0
+        self.followed_bounds[idx[on_obstacle]] = self._bounds[obstacle[on_obstacle]]
+        speed = np.maximum(sim.max_speed[idx] * sim.dt, TINY)
+        perimeter = np.where(on_obstacle, self._perimeter[np.maximum(obstacle, 0)], 0.0)
+        steps = CYCLE_PERIMETERS * perimeter / speed
+        self.cycle_limit[idx] = np.maximum(CYCLE_MIN_STEPS, np.ceil(steps)).astype(np.int64)
+        self.left_hit[idx] = False
+        self.prev_tangent[idx] = self.follow_dir[idx, None] * tangent
+        self.idle[idx] = 0
+        self.misaligned[idx] = 0
+
+    def _update_following(self, sim: "Simulation", ctx: StepContext) -> None:
+        follow = ctx.active & (self.mode == MODE_WALL_FOLLOWING)
+        if not follow.any():
+            return
+        lost = follow & ~(self._wall_clearance < np.inf)
+        seen = follow & ~lost
+        # a boundary made of several obstacles (walls meeting at corners) is as long as all of them together:
+        # each newly reached obstacle extends the cycle by its own share
+        switched = seen & (self._wall_obstacle >= 0) & (self._wall_obstacle != self.followed)
+        if switched.any():
+            speed = np.maximum(sim.max_speed[switched] * sim.dt, TINY)
+            extra = np.ceil(CYCLE_PERIMETERS * self._perimeter[self._wall_obstacle[switched]] / speed)
+            self.cycle_limit[switched] = np.minimum(self.cycle_limit[switched] + extra.astype(np.int64),
+                                                    CYCLE_MAX_STEPS)
+        self.followed[seen] = self._wall_obstacle[seen]
+        on_obstacle = seen & (self._wall_obstacle >= 0)
+        self.followed_bounds[on_obstacle] = self._bounds[self._wall_obstacle[on_obstacle]]
+        away = np.hypot(*(sim.pos - self.hit_point).T)
+        self.left_hit |= follow & (away > RETURN_AWAY)
+        closer = ctx.rho_g < self.hit_distance - LEAVE_MARGIN
+        goal_free = np.einsum("ij,ij->i", ctx.to_goal, self._wall_normal) > 0
+        leave = seen & closer & goal_free
+        self._descend(leave | lost)
+
+        follow &= ~(leave | lost)
+        too_long = sim.step_count - self.follow_start > self.cycle_limit
+        back = self.left_hit & (away < RETURN_NEAR)
+        # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
+        blocked = self.idle >= STUCK_WINDOW
+        failed = follow & (too_long | back | blocked)
+        if failed.any():
+            self.failed_cycles[failed] += 1
+            give_up = failed & (self.failed_cycles >= MAX_FAILED_CYCLES)
+            if give_up.any():
+                self._start_walk(sim, give_up)
+            retry = failed & ~give_up
+            if retry.any():
+                self._start_following(sim, ctx, retry, new_hit=False)
+
+    def _follow_vector(self, sim: "Simulation", ctx: StepContext, follow: np.ndarray) -> np.ndarray:
+        """(F, 2) [m/s]: along the wall's tangent, corrected toward the clearance ρ* = CLEARANCE_SHARE·ρ0."""
+        idx = np.flatnonzero(follow)
+        n_out = self._wall_normal[idx]
+        tangent = self.follow_dir[idx, None] * _rot90(n_out)
+        # the nearest wall jumped to the opposite side of a passage: keep going the same way along the new one
+        flipped = np.einsum("ij,ij->i", tangent, self.prev_tangent[idx]) < FLIP_COS
+        self.follow_dir[idx[flipped]] *= -1
+        tangent[flipped] *= -1
+        self.prev_tangent[idx] = tangent
+        target_clearance = np.where(self._wall_obstacle[idx] >= 0, CLEARANCE_SHARE * sim.scenario.field.rho0,
+                                    ROBOT_CLEARANCE)
+        error = np.clip((self._wall_clearance[idx] - target_clearance) / target_clearance, -1.0, 1.0)
+        direction = _unit(tangent - CLEARANCE_GAIN * error[:, None] * n_out)
+        direction = _unit(direction + ROBOT_GAIN * self._robot_push[idx])
+        return sim.max_speed[idx, None] * direction
+
+    # ------------------------------------------------------------------ random walk
+    def _start_walk(self, sim: "Simulation", start: np.ndarray) -> None:
+        idx = np.flatnonzero(start)
+        self.mode[idx] = MODE_RANDOM_WALK
+        self.walk_left[idx] = self.walk_length[idx]
+        self.walk_length[idx] = np.minimum(2 * self.walk_length[idx], WALK_MAX_STEPS)
+        self.walk_heading[idx] = sim.rng.uniform(-np.pi, np.pi, len(idx))
+        self.failed_cycles[idx] = 0
+        self.followed[idx] = -1
+
+    def _update_walk(self, sim: "Simulation", ctx: StepContext) -> None:
+        walk = ctx.active & (self.mode == MODE_RANDOM_WALK)
+        if not walk.any():
+            return
+        self.walk_left[walk] -= 1
+        done = walk & (self.walk_left <= 0)
+        self._descend(done)
+        redraw = walk & ~done & (self.walk_left % WALK_SEGMENT == 0)
+        if redraw.any():
+            self.walk_heading[redraw] = sim.rng.uniform(-np.pi, np.pi, int(redraw.sum()))
+
+    def _walk_vector(self, sim: "Simulation", ctx: StepContext, walk: np.ndarray) -> np.ndarray:
+        """(R, 2) [m/s]: the random heading, pushed off a wall closer than ρ*."""
+        idx = np.flatnonzero(walk)
+        heading = np.column_stack([np.cos(self.walk_heading[idx]), np.sin(self.walk_heading[idx])])
+        target_clearance = CLEARANCE_SHARE * sim.scenario.field.rho0
+        push = np.clip(1.0 - ctx.nearest_clearance[idx] / target_clearance, 0.0, 1.0)
+        away = heading + 2.0 * push[:, None] * ctx.nearest_normal[idx] + ROBOT_GAIN * self._robot_push[idx]
+        return sim.max_speed[idx, None] * _unit(away)
+
+    def _sense_neighbours(self, sim: "Simulation", ctx: StepContext) -> None:
+        """The boundary to follow and the push away from robots, for this step.
+
+        ``_wall_normal`` (N, 2), ``_wall_clearance`` (N,) [m] (inf: nothing sensed), ``_wall_obstacle`` (N,)
+        (−1 when the boundary is a robot or nothing): the nearest sensed obstacle, or the nearest robot that
+        stands still (parked, waiting, or a negotiation's loser) when that is nearer; a standing robot is a
+        static disc, so a crowd of them is a boundary to go round like any other.
+        ``_robot_push`` (N, 2): Σ (1 − c/ρ0,r)² · unit vector away from every robot within ρ0,r (rim clearance
+        c), 1 at contact and fading out at the influence distance. The escape vectors replace the field force,
+        which carried the robot–robot repulsion, so it is put back with this.
+        """
+        n = sim.n_robots
+        self._wall_normal = ctx.nearest_normal.copy()
+        self._wall_clearance = ctx.nearest_clearance.copy()
+        self._wall_obstacle = ctx.nearest_obstacle.copy()
+        self._robot_push = np.zeros((n, 2))
+        if n < 2:
+            return
+        f = sim.scenario.field
+        r_max = float(np.max(sim.radius))
+        reach = 2 * r_max + max(f.robot_rho0, 2 * CLEARANCE_SHARE * f.rho0)
+        i, j = cKDTree(sim.pos).query_pairs(reach, output_type="ndarray").T
+        if len(i) == 0:
+            return
+        a = np.concatenate([i, j])
+        b = np.concatenate([j, i])
+        unit = _unit(sim.pos[a] - sim.pos[b])
+        clearance = np.hypot(*(sim.pos[a] - sim.pos[b]).T) - sim.radius[a] - sim.radius[b]
+        weight = np.clip(1.0 - clearance / f.robot_rho0, 0.0, 1.0) ** 2
+        np.add.at(self._robot_push, a, weight[:, None] * unit)
+        static = ~ctx.active[b] & (clearance <= sim.sensor_range[a])
+        a, b, unit, clearance = a[static], b[static], unit[static], clearance[static]
+        if len(a) == 0:
+            return
+        order = np.lexsort((clearance, a))
+        first = np.ones(len(order), bool)
+        first[1:] = a[order][1:] != a[order][:-1]
+        pick = order[first]
+        nearer = clearance[pick] < self._wall_clearance[a[pick]]
+        rows, pick = a[pick][nearer], pick[nearer]
+        self._wall_normal[rows] = unit[pick]
+        self._wall_clearance[rows] = clearance[pick]
+        self._wall_obstacle[rows] = -1
+
+    # ------------------------------------------------------------------ transitions
+    def _descend(self, mask: np.ndarray) -> None:
+        """Back to the field: the progress bookkeeping starts afresh so the detector gives the field a chance."""
+        if not mask.any():
+            return
+        self.mode[mask] = MODE_DESCENDING
+        self.followed[mask] = -1
+        self.idle[mask] = 0
+        self.no_gain[mask] = 0
+        self.misaligned[mask] = 0
+        self.best_distance[mask] = np.inf
+
+    def obstacles_changed(self, sim: "Simulation") -> None:
+        """Drop wall following whose obstacle was removed, displaced by more than STALE_MOVE or is out of sight."""
+        old_ids = self._ids
+        self._cache_geometry(sim)
+        if len(self.mode) != sim.n_robots:
+            return
+        follow = (self.mode == MODE_WALL_FOLLOWING) & (self.followed >= 0)
+        if not follow.any():
+            return
+        new_index = {oid: k for k, oid in enumerate(self._ids)}
+        remap = np.array([new_index.get(oid, -1) for oid in old_ids], np.intp)
+        idx = np.flatnonzero(follow)
+        now = remap[self.followed[idx]] if len(remap) else np.full(len(idx), -1, np.intp)
+        gone = now < 0
+        moved = np.zeros(len(idx), bool)
+        ok = ~gone
+        moved[ok] = np.abs(self._bounds[now[ok]] - self.followed_bounds[idx[ok]]).max(axis=1) > STALE_MOVE
+        far = np.zeros(len(idx), bool)
+        keep = ok & ~moved
+        if keep.any():
+            rows = idx[keep]
+            pairs = sim.index.pairs(sim.pos[rows], sim.sensor_range[rows] + sim.radius[rows])
+            seen_keys = pairs.robot * max(len(self._ids), 1) + pairs.obstacle
+            want = np.arange(len(rows)) * max(len(self._ids), 1) + now[keep]
+            far[np.flatnonzero(keep)] = ~np.isin(want, seen_keys)
+        stale = gone | moved | far
+        self.followed[idx[~stale]] = now[~stale]
+        drop = np.zeros(sim.n_robots, bool)
+        drop[idx[stale]] = True
+        self._descend(drop)
+        self.failed_cycles[drop] = 0
+
+
+def _rot90(v: np.ndarray) -> np.ndarray:
+    """(P, 2) vectors turned by +90° (counter-clockwise)."""
+    return np.column_stack([-v[:, 1], v[:, 0]])
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    """(P, 2) unit vectors; zero rows stay zero."""
+    length = np.hypot(v[:, 0], v[:, 1])
+    return np.divide(v, length[:, None], out=np.zeros_like(v), where=length[:, None] > TINY)

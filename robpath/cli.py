@@ -122,6 +122,18 @@ def _cmd_field(args) -> int:
     return cmd_field(args)
 
 
+def _cmd_emulate(args) -> int:
+    from robpath.hardware.emulator import cmd_emulate
+
+    return cmd_emulate(args)
+
+
+def _cmd_real(args) -> int:
+    from robpath.hardware.realmode import cmd_real
+
+    return cmd_real(args)
+
+
 def _cmd_bench(args) -> int:
     import json
 
@@ -188,6 +200,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-conflicts", action="store_true", help="turn the Petri net off")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=_cmd_bench)
+
+    p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")
+    from robpath.hardware.emulator import add_emulate_arguments
+    add_emulate_arguments(p)
+    p.set_defaults(func=_cmd_emulate)
+
+    p = sub.add_parser("real", help="drive real robots (or the emulator) over the scenario's hardware link")
+    from robpath.hardware.realmode import add_real_arguments
+    add_real_arguments(p)
+    p.set_defaults(func=_cmd_real)
 
     p = sub.add_parser("techniques", help="list the navigation techniques")
     p.set_defaults(func=_cmd_techniques)

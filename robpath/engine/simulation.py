@@ -27,6 +27,7 @@ from robpath.model.shapes import bounding_box
 
 SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots slow where the field flattens
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
+CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move away
 STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
 
@@ -219,7 +220,8 @@ class Simulation:
         else:
             hold = self.arrived.copy()
         active = ~hold & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
-        ctx = self._context(sensed, active)
+        self._held = hold & ~self.arrived
+        ctx = self._context(sensed, active, self._held)
         steer_by = self.technique.steer_force(self, ctx)
         speed_cap = np.minimum.reduce([
             self.max_speed,
@@ -237,8 +239,27 @@ class Simulation:
             want = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
             cap = self._clearance_cap(sensed.clearance[m])
             speed[m] = np.clip(want, -cap, cap)
+        speed = self._stop_into_contacts(speed, omega, sensed)
         self._ctx = ctx
         return speed, omega
+
+    def _stop_into_contacts(self, speed: np.ndarray, omega: np.ndarray, sensed: "_Sensed") -> np.ndarray:
+        """Zero the speed of a robot in contact (gap ≤ CONTACT_FLOOR) whose motion would close that contact."""
+        obs = sensed.obstacles
+        o_touch = sensed.obstacle_clearance <= CONTACT_FLOOR
+        r_touch = sensed.robot_clearance <= CONTACT_FLOOR
+        if not (o_touch.any() or r_touch.any()):
+            return speed
+        i, j = sensed.pairs[:, r_touch]
+        unit = sensed.robot_unit[r_touch]
+        robot = np.concatenate([obs.robot[o_touch], i, j])
+        away = np.concatenate([obs.normal[o_touch], unit, -unit])
+        heading = self.heading[robot] + omega[robot] * self.dt
+        direction = np.sign(speed[robot])[:, None] * np.column_stack([np.cos(heading), np.sin(heading)])
+        closing = np.einsum("ij,ij->i", direction, away) < 0
+        speed = speed.copy()
+        speed[robot[closing]] = 0.0
+        return speed
 
     def advance(self, speed: np.ndarray, omega: np.ndarray) -> list[Event]:
         """Integrate the commands over Δt (turn first, then move), then arrivals and metrics."""
@@ -293,7 +314,9 @@ class Simulation:
 
     # --------------------------------------------------------------- helpers
     def _update_progress(self) -> None:
+        """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts."""
         moved = np.hypot(*(self.pos - self._anchor).T) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
+        moved |= getattr(self, "_held", False)
         self._anchor[moved] = self.pos[moved]
         self._anchor_step[moved] = self.step_count
 
@@ -317,8 +340,8 @@ class Simulation:
             self.events.append(event)
 
     def _clearance_cap(self, clearance: np.ndarray) -> np.ndarray:
-        """v ≤ ½·c_min/Δt; a robot already in contact may move at full speed so it can get out."""
-        return np.where(clearance > 0, SAFETY_FRACTION * clearance / self.dt, np.inf)
+        """v ≤ ½·(c_min − floor)/Δt; a robot in contact is not capped here (it may only move away from it)."""
+        return np.where(clearance > CONTACT_FLOOR, SAFETY_FRACTION * (clearance - CONTACT_FLOOR) / self.dt, np.inf)
 
     def _sense(self) -> "_Sensed":
         n = self.n_robots
@@ -379,10 +402,12 @@ class Simulation:
                                              rho_g=rho_g[a[seen]], goal_unit=goal_unit[a[seen]], n=n_exp,
                                              length_scale=f.length_scale)
                 force += _scatter_sum(a[seen], rep, n)
+        else:
+            unit_ij = np.empty((0, 2))
         force[~has] = 0.0
-        return _Sensed(force, attractive, to_goal, rho_g, obs, obs_clear, clearance, pairs)
+        return _Sensed(force, attractive, to_goal, rho_g, obs, obs_clear, clearance, pairs, rr_clear, unit_ij)
 
-    def _context(self, sensed: "_Sensed", active: np.ndarray) -> StepContext:
+    def _context(self, sensed: "_Sensed", active: np.ndarray, held: np.ndarray) -> StepContext:
         n = self.n_robots
         obs = sensed.obstacles
         nearest = np.full(n, -1, np.intp)
@@ -404,7 +429,8 @@ class Simulation:
         return StepContext(force=sensed.force, attractive=sensed.attractive, to_goal=sensed.to_goal,
                            rho_g=sensed.rho_g, obstacles=obs, nearest_obstacle=nearest, nearest_clearance=near_clear,
                            nearest_normal=near_normal, nearest_point=near_point, clearance=sensed.clearance,
-                           stuck_steps=self.stuck_steps(), active=active)
+                           stuck_steps=self.stuck_steps(), active=active, held=held,
+                           robot_pairs=sensed.pairs, robot_clearance=sensed.robot_clearance)
 
 
 @dataclass
@@ -416,7 +442,9 @@ class _Sensed:
     obstacles: ObstaclePairs
     obstacle_clearance: np.ndarray
     clearance: np.ndarray
-    pairs: np.ndarray
+    pairs: np.ndarray          # (2, P) robot pairs i < j within reach
+    robot_clearance: np.ndarray  # (P,) rim to rim [m]
+    robot_unit: np.ndarray     # (P, 2) unit vector from j to i
 
 
 def _scatter_sum(index: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:

@@ -28,6 +28,8 @@ class StepContext:
     [m] (inf when none is sensed), nearest_normal (N, 2) unit vector away from it, nearest_point (N, 2)
     clearance : (N,) the smallest sensed clearance to obstacles and robots [m]
     stuck_steps : (N,) steps since the robot last made net progress; active : (N,) bool robots that navigate
+    held : (N,) bool robots the Petri net holds still this step (not parked ones)
+    robot_pairs : (2, P) robot pairs i < j within the engine's robot reach; robot_clearance : (P,) rim to rim [m]
     """
 
     force: np.ndarray
@@ -42,6 +44,9 @@ class StepContext:
     clearance: np.ndarray
     stuck_steps: np.ndarray
     active: np.ndarray
+    held: np.ndarray
+    robot_pairs: np.ndarray
+    robot_clearance: np.ndarray
 
 
 class Technique:

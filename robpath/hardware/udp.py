@@ -1,0 +1,181 @@
+"""The UDP link: JSON datagrams between RobPath's one socket and each robot (see docs/hardware.md).
+
+A non-blocking socket and no thread: ``poll`` drains whatever has arrived, ``poses`` drains and answers. A
+robot's address is configured or learned from its pose datagrams. Every datagram that does not fit the protocol
+is counted in ``stats`` and dropped; nothing a peer sends can raise.
+"""
+
+from __future__ import annotations
+
+import errno
+import math
+import select
+import socket
+import time
+from typing import Callable, Iterable, Mapping
+
+from robpath.errors import HardwareError
+from robpath.hardware import wire
+from robpath.hardware.link import LinkStats, Pose
+
+DRAIN_LIMIT = 4096        # datagrams read per poll at most, so a flood cannot starve the control loop
+STOP_REPEATS = 3          # stop commands are sent this many times (fresh seq each) to get through packet loss
+
+Address = tuple[str, int]
+
+
+def open_udp_socket(host: str, port: int) -> socket.socket:
+    """A non-blocking UDP socket bound to (host, port); port 0 lets the system choose. Raises HardwareError."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_DGRAM)
+    try:
+        sock.setblocking(False)
+        sock.bind((host, port))
+    except OSError as err:
+        sock.close()
+        raise HardwareError(f"cannot open UDP {host}:{port}: {err.strerror or err}; check hardware.bind "
+                            f"(another RobPath may be running, or the address is not this machine's)") from None
+    return sock
+
+
+def receive(sock: socket.socket) -> tuple[bytes, Address] | str | None:
+    """One datagram (data, sender), wire.OVERSIZED, "error" for a reported network error, or None when empty."""
+    try:
+        return sock.recvfrom(wire.RECV_BUFFER)
+    except (BlockingIOError, InterruptedError):
+        return None
+    except (ConnectionRefusedError, ConnectionResetError):
+        return "error"         # an ICMP "port unreachable" for an earlier send, reported on this socket
+    except OSError as err:
+        if err.errno == errno.EMSGSIZE:   # Windows reports an oversized datagram as an error
+            return wire.OVERSIZED
+        return "error"
+
+
+class UdpLink:
+    """RobPath's side of the UDP protocol for the robots ``robot_ids``.
+
+    bind : (host, port) of RobPath's socket; addresses : {robot_id: (host, port)} known before the first pose;
+    restart_after [s] : a robot silent this long may restart its seq from anywhere; clock : the time source of
+    the poses' stamps [s].
+    """
+
+    def __init__(self, robot_ids: Iterable[str], bind: Address = ("127.0.0.1", 0),
+                 addresses: Mapping[str, Address] | None = None, restart_after: float = 0.5,
+                 clock: Callable[[], float] = time.monotonic):
+        self.robot_ids = tuple(robot_ids)
+        self._known = set(self.robot_ids)
+        self.bind = (str(bind[0]), int(bind[1]))
+        self._configured = dict(addresses or {})
+        self._learned: dict[str, Address] = {}
+        self._poses: dict[str, Pose] = {}
+        self._seq = dict.fromkeys(self.robot_ids, 0)
+        self._filter = wire.SequenceFilter(restart_after)
+        self.clock = clock
+        self.stats = LinkStats()
+        self.sock: socket.socket | None = None
+
+    @classmethod
+    def from_config(cls, config, robot_ids: Iterable[str], clock: Callable[[], float] = time.monotonic) -> "UdpLink":
+        return cls(robot_ids, config.bind, config.addresses(), restart_after=config.pose_timeout, clock=clock)
+
+    # --------------------------------------------------------------- protocol
+    def connect(self) -> None:
+        if self.sock is None:
+            self.sock = open_udp_socket(*self.bind)
+
+    @property
+    def address(self) -> Address:
+        """The (host, port) RobPath listens on, with the port the system chose when bind asked for 0."""
+        if self.sock is None:
+            raise HardwareError("the UDP link is not connected; call connect() first")
+        return self.sock.getsockname()[:2]
+
+    def poll(self, timeout: float = 0.0) -> None:
+        """Wait up to ``timeout`` [s] for datagrams and process everything that has arrived."""
+        sock = self._socket()
+        if timeout > 0:
+            try:
+                select.select([sock], [], [], timeout)
+            except InterruptedError:
+                pass
+        for _ in range(DRAIN_LIMIT):
+            got = receive(sock)
+            if got is None:
+                break
+            if got == "error":
+                continue
+            self.stats.received += 1
+            if got == wire.OVERSIZED:
+                self.stats.dropped_oversized += 1
+                continue
+            self._handle(*got)
+
+    def poses(self) -> dict[str, Pose]:
+        self.poll(0.0)
+        return dict(self._poses)
+
+    def send(self, commands: Mapping[str, tuple[float, float]]) -> None:
+        """Send (v [m/s], w [deg/s]) to each robot that has an address; non-finite values are sent as 0."""
+        sock = self._socket()
+        for rid, (v, w) in commands.items():
+            address = self._configured.get(rid) or self._learned.get(rid)
+            if address is None or rid not in self._known:
+                continue
+            v = float(v) if math.isfinite(v) else 0.0
+            w = float(w) if math.isfinite(w) else 0.0
+            self._seq[rid] += 1
+            try:
+                sock.sendto(wire.encode("cmd", rid, self._seq[rid], (v, w)), address)
+            except OSError:
+                self.stats.send_errors += 1
+            else:
+                self.stats.sent += 1
+
+    def stop_all(self) -> None:
+        if self.sock is None:
+            return
+        for _ in range(STOP_REPEATS):
+            self.send({rid: (0.0, 0.0) for rid in self.robot_ids})
+
+    def close(self) -> None:
+        if self.sock is not None:
+            self.sock.close()
+            self.sock = None
+
+    def __enter__(self) -> "UdpLink":
+        self.connect()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --------------------------------------------------------------- helpers
+    def reachable(self) -> set[str]:
+        """Ids of the robots commands can be sent to now."""
+        return {rid for rid in self.robot_ids if rid in self._configured or rid in self._learned}
+
+    def _socket(self) -> socket.socket:
+        if self.sock is None:
+            raise HardwareError("the UDP link is not connected; call connect() first")
+        return self.sock
+
+    def _handle(self, data: bytes, sender: Address) -> None:
+        message = wire.decode(data, "pose")
+        if message == wire.OVERSIZED:
+            self.stats.dropped_oversized += 1
+            return
+        if message == wire.MALFORMED:
+            self.stats.dropped_malformed += 1
+            return
+        if message.id not in self._known:
+            self.stats.dropped_unknown_id += 1
+            return
+        now = self.clock()
+        if not self._filter.accept(message.id, message.seq, now):
+            self.stats.dropped_stale_seq += 1
+            return
+        if message.id not in self._configured:
+            self._learned[message.id] = sender[:2]
+        x, y, heading = message.values
+        self._poses[message.id] = Pose(x, y, heading, now)

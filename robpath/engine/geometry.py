@@ -213,22 +213,22 @@ class ObstacleIndex:
 
         in_robot, in_obstacle = self._solid_containing(pos)
         if len(in_robot):
+            # inside a polygon: the candidates may miss its nearest edge (they are only the edges near the
+            # robot's cell), so take the exit from all of its edges; such pairs are rare
             n_obs = g.n_obstacles
-            in_solid = np.isin(robot * n_obs + owner, in_robot * n_obs + in_obstacle)
-            dist = np.where(in_solid, -dist, dist)
-            normal = np.where(in_solid[:, None], -unit, unit)
-            deep = ~np.isin(in_robot * n_obs + in_obstacle, robot * n_obs + owner)
-            if deep.any():   # inside, farther than the reach from the boundary: find its exit all the same
-                d_robot, d_obstacle = in_robot[deep], in_obstacle[deep]
-                segs_of, segs = _expand(g.starts[d_obstacle], g.starts[d_obstacle + 1] - g.starts[d_obstacle])
-                d_r, d_o, d_foot = _nearest_per_pair(pos, d_robot[segs_of], segs, g)
-                to_boundary = d_foot - pos[d_r]
-                length = np.hypot(to_boundary[:, 0], to_boundary[:, 1])
-                d_normal = np.divide(to_boundary, length[:, None], out=np.zeros_like(to_boundary),
-                                     where=length[:, None] > TINY)
-                robot, owner = np.concatenate([robot, d_r]), np.concatenate([owner, d_o])
-                dist, nearest = np.concatenate([dist, -length]), np.concatenate([nearest, d_foot])
-                normal = np.concatenate([normal, d_normal])
+            keep = ~np.isin(robot * n_obs + owner, in_robot * n_obs + in_obstacle)
+            robot, owner, dist, nearest, normal = robot[keep], owner[keep], dist[keep], nearest[keep], normal[keep]
+            seg_of, segs = _expand(g.starts[in_obstacle], g.starts[in_obstacle + 1] - g.starts[in_obstacle])
+            d_robot, d_owner, d_foot = _nearest_per_pair(pos, in_robot[seg_of], segs, g)
+            to_boundary = d_foot - pos[d_robot]
+            length = np.hypot(to_boundary[:, 0], to_boundary[:, 1])
+            d_normal = np.divide(to_boundary, length[:, None], out=np.zeros_like(to_boundary),
+                                 where=length[:, None] > TINY)
+            robot, owner = np.concatenate([robot, d_robot]), np.concatenate([owner, d_owner])
+            dist, nearest = np.concatenate([dist, -length]), np.concatenate([nearest, d_foot])
+            normal = np.concatenate([normal, d_normal])
+            order = np.lexsort((owner, robot))          # keep pairs sorted by robot, then obstacle
+            robot, owner, dist, nearest, normal = robot[order], owner[order], dist[order], nearest[order], normal[order]
         inside = np.zeros(n, bool)
         inside[robot[dist < 0]] = True
         keep = (dist <= reach[robot]) | (dist < 0)

@@ -5,6 +5,8 @@ The engine takes boundary edges from these polygons; validation and placement us
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import shapely
 from shapely import affinity
@@ -30,7 +32,9 @@ def obstacle_region(obstacle: Obstacle):
         (cx, cy), (w, h) = obstacle.center, obstacle.size
         return _rotated(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), obstacle.angle, (cx, cy))
     if isinstance(obstacle, CircleObstacle):
-        return Point(obstacle.center).buffer(obstacle.radius, quad_segs=CIRCLE_QUAD_SEGMENTS)
+        # circumscribed, so that "clear of the polygon" implies clear of the true circle
+        grown = obstacle.radius / math.cos(math.pi / (4 * CIRCLE_QUAD_SEGMENTS))
+        return Point(obstacle.center).buffer(grown, quad_segs=CIRCLE_QUAD_SEGMENTS)
     if isinstance(obstacle, PointObstacle):
         return Point(obstacle.position)
     if isinstance(obstacle, PolygonObstacle):

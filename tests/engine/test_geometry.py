@@ -187,8 +187,6 @@ def test_deep_inside_a_big_axis_aligned_polygon():
     assert pairs.inside.all()
 
 
-@pytest.mark.xfail(strict=True, reason="ObstacleIndex.pairs: deep inside a polygon whose bounding box of some far "
-                                       "edge covers the point, the distance is taken to that edge only")
 def test_deep_inside_a_big_triangle():
     """The hypotenuse's box covers the whole triangle, the legs' boxes do not reach (10, 40)."""
     g = build_geometry((PolygonObstacle(id="tri", points=((0, 0), (100, 0), (0, 100))),), World(walls=False), 1.0)
@@ -222,8 +220,6 @@ def deep_inside_mismatches(seeds):
     return bad
 
 
-@pytest.mark.xfail(strict=True, reason="ObstacleIndex.pairs: deep inside a polygon, the distance comes from a far "
-                                       "edge whose grid box covers the point instead of the nearest edge")
 def test_deep_inside_big_random_polygons():
     bad = deep_inside_mismatches(range(5))
     assert not bad, f"{len(bad)} deep points wrong, e.g. {bad[:3]}"

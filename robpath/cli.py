@@ -21,6 +21,12 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(f"robpath: error: {message}") from None
 
 
+def _cmd_gui(args) -> int:
+    from robpath.gui.app import run_gui     # Qt is imported only for this command
+
+    return run_gui(args)
+
+
 def _cmd_validate(args) -> int:
     from robpath.io import load_scenario
 
@@ -170,6 +176,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"robpath {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
 
+    p = sub.add_parser("gui", help="open the editor and live simulator")
+    p.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO")
+    p.add_argument("--run", action="store_true", help="start the simulation at once")
+    p.add_argument("--steps", type=int, default=None, metavar="N", help="run N ticks, save and exit")
+    p.add_argument("--screenshot", default=None, metavar="FILE.png", help="with --steps: save the window here")
+    p.add_argument("--record", default=None, metavar="FILE", help="with --steps: record the run (.gif or .mp4)")
+    p.set_defaults(func=_cmd_gui)
+
     p = sub.add_parser("validate", help="check scenario files; prints ok or the errors")
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO")
     p.set_defaults(func=_cmd_validate)
@@ -226,10 +240,7 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_BAD_INPUT
         return int(stop.code or 0)
     if args.command is None:
-        args = parser.parse_args(["gui"]) if "gui" in parser._subparsers._group_actions[0].choices else None
-        if args is None:
-            parser.print_help()
-            return EXIT_OK
+        args = parser.parse_args(["gui"])
     try:
         return args.func(args)
     except RobpathError as err:

@@ -43,6 +43,7 @@ MIN_DRAG_PIXELS = 3.0        # a press and release closer than this is a click, 
 PICK_PIXELS = 4.0            # a robot is hit when the click is this close to its rim
 DEFAULT_WALL_THICKNESS = 0.3     # [m], as in the file format
 DEFAULT_BAR_THICKNESS = 0.5      # [m] of a drawn U or L, at most a third of its smaller side
+TARGET_LABEL_LIMIT = 100     # more targets than this are drawn without their ids (the tooltip still names them)
 MIN_GRID_PIXELS = 14.0       # grid lines closer than this on screen are too dense to read
 WORLD_FILL = QColor("#fbfbf8")
 OUTSIDE_FILL = QColor("#d9dce1")
@@ -131,7 +132,8 @@ class EditorScene(QGraphicsScene):
             target_colour = {t.id: 1 + i % (len(self.palette) - 1) for i, t in enumerate(scenario.targets)}
             self._obstacle_items = [ObstacleItem((OBSTACLE, i), o, self.pixel_size)
                                     for i, o in enumerate(scenario.obstacles)]
-            self._target_items = [TargetItem((TARGET, i), t, self.palette[target_colour[t.id]])
+            labels = len(scenario.targets) <= TARGET_LABEL_LIMIT
+            self._target_items = [TargetItem((TARGET, i), t, self.palette[target_colour[t.id]], labels)
                                   for i, t in enumerate(scenario.targets)]
             for item in self._obstacle_items + self._target_items:
                 self.addItem(item)
@@ -535,6 +537,7 @@ class EditorView(QGraphicsView):
 
     def set_grid_visible(self, visible: bool):
         self.editor_scene.grid_visible = bool(visible)
+        self.resetCachedContent()
         self.viewport().update()
 
     def _zoom_changed(self):

@@ -105,9 +105,14 @@ class EditorController(QObject):
     # --- edits from actions -----------------------------------------------------------------------------------
     def delete_selection(self):
         keys = self.scene.selected_keys()
+        if keys:
+            self.scene.clear_selection()
+            self.delete_keys(keys)
+
+    def delete_keys(self, keys):
+        """Delete the entries named by ``keys`` as one undo step."""
         if not keys:
             return
-        self.scene.clear_selection()
         self.document.push(edits.delete(self.document.scenario, keys),
                            f"Delete {len(keys)} item{'s' if len(keys) != 1 else ''}")
 

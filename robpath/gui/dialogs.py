@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 from PySide6.QtWidgets import (
-    QCheckBox, QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QMessageBox, QSpinBox,
+    QCheckBox, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog, QFormLayout, QMessageBox,
+    QSpinBox,
 )
 
 SCENARIO_FILTER = "Scenarios (*.yaml *.yml);;All files (*)"
@@ -16,6 +17,10 @@ class MessageBox:
     @classmethod
     def show_error(cls, parent, text: str):
         QMessageBox.critical(parent, "RobPath", text)
+
+    @classmethod
+    def show_info(cls, parent, text: str):
+        QMessageBox.information(parent, "RobPath", text)
 
 
 class UnsavedChanges:
@@ -42,6 +47,14 @@ class FileDialogs:
     def save_path(cls, parent, suggestion: str = "") -> str | None:
         path, _ = QFileDialog.getSaveFileName(parent, "Save scenario", suggestion, SCENARIO_FILTER)
         return path or None
+
+    @classmethod
+    def record_path(cls, parent, suggestion: str = "run.gif") -> str | None:
+        path, _ = QFileDialog.getSaveFileName(parent, "Record the run", suggestion, RECORDING_FILTER)
+        return path or None
+
+
+RECORDING_FILTER = "Animations (*.gif *.mp4);;All files (*)"
 
 
 @dataclass(frozen=True)
@@ -112,3 +125,49 @@ class AssignTargetDialog(QDialog):
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return False, None
         return True, dialog.target.currentData()
+
+
+# (FieldParams attribute, label, minimum, maximum, decimals, suffix) of the Parameters dialog
+FIELD_ROWS = (
+    ("delta", "Attractive gain δ", 0.0, 1e4, 3, " 1/s"),
+    ("alpha", "Obstacle repulsive gain α", 0.0, 1e6, 3, ""),
+    ("rho0", "Obstacle influence ρ0", 0.0, 1e3, 3, " m"),
+    ("n", "Target-factor exponent n", 0.0, 20.0, 2, ""),
+    ("length_scale", "Length scale L_g", 1e-3, 1e4, 3, " m"),
+    ("robot_alpha", "Robot repulsive gain α", 0.0, 1e6, 3, ""),
+    ("robot_rho0", "Robot influence ρ0", 0.0, 1e3, 3, " m"),
+)
+
+
+class ParametersDialog(QDialog):
+    """The potential-field parameters (δ, α, ρ0, n, L_g, robot α, robot ρ0) of the scenario."""
+
+    def __init__(self, parent, field_params):
+        super().__init__(parent)
+        self.setWindowTitle("Field parameters")
+        self.setObjectName("parametersDialog")
+        self._params = field_params
+        form = QFormLayout(self)
+        self.boxes: dict[str, QDoubleSpinBox] = {}
+        for name, label, low, high, decimals, suffix in FIELD_ROWS:
+            box = QDoubleSpinBox(objectName=f"parameter_{name}Spin")
+            box.setRange(low, high)
+            box.setDecimals(decimals)
+            box.setSuffix(suffix)
+            box.setValue(float(getattr(field_params, name)))
+            self.boxes[name] = box
+            form.addRow(label, box)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+
+    def params(self):
+        names = {f.name for f in fields(self._params)}
+        return replace(self._params, **{k: box.value() for k, box in self.boxes.items() if k in names})
+
+    @classmethod
+    def ask(cls, parent, field_params):
+        """The edited FieldParams, or None when cancelled."""
+        dialog = cls(parent, field_params)
+        return dialog.params() if dialog.exec() == QDialog.DialogCode.Accepted else None

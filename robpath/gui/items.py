@@ -64,6 +64,8 @@ class _EntryItem(QGraphicsPathItem):
         self.setFlags(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable
                       | QGraphicsItem.GraphicsItemFlag.ItemIsMovable
                       | QGraphicsItem.GraphicsItemFlag.ItemSendsGeometryChanges)
+        # Antialiased paths cost about a millisecond each; a live run repaints them every frame, so keep a pixmap.
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
 
     def itemChange(self, change, value):
         scene = self.scene()
@@ -102,7 +104,9 @@ class ObstacleItem(_EntryItem):
 
 
 class TargetItem(_EntryItem):
-    def __init__(self, key, target, colour: QColor):
+    """A target region; ``label`` False leaves out its id (text costs ~60 µs a frame per label)."""
+
+    def __init__(self, key, target, colour: QColor, label: bool = True):
         super().__init__(key, target.position)
         self.target = target
         (x, y), r = target.position, target.radius
@@ -119,9 +123,11 @@ class TargetItem(_EntryItem):
         self.setBrush(QBrush(fill))
         self.setPen(cosmetic_pen(colour, 2.0))
         self.setZValue(2)
+        self.setToolTip(f"target {target.id}")
+        if not label:
+            return
         label = QGraphicsSimpleTextItem(target.id, self)
         # The view flips y; ignoring transformations keeps the text upright and at a readable size.
         label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations, True)
         label.setBrush(QBrush(QColor(colour).darker(140)))
         label.setPos(x + 1.1 * r, y + 0.4 * r)
-        self.setToolTip(f"target {target.id}")

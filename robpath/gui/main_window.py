@@ -13,8 +13,11 @@ from robpath.gui.canvas import EditorScene, EditorView
 from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import FileDialogs, MessageBox, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
+from robpath.gui.live_menus import LiveActions
+from robpath.gui.live_tools import LiveTools
 from robpath.gui.menus import EditorActions
 from robpath.gui.properties import PropertyPanel
+from robpath.gui.simulation_controller import SimulationController
 from robpath.model.scenario import Scenario
 
 RECENT_KEY = "recentFiles"
@@ -25,8 +28,9 @@ APP_NAME = "RobPath"
 class MainWindow(QMainWindow):
     """``MainWindow(scenario=None, path=None, settings=None)``; ``settings`` (a QSettings) keeps Open Recent.
 
-    Parts for later features: ``document``, ``scene`` (with ``robots_item``), ``view``, ``controller``,
-    ``actions`` (by object name) and ``menuBar()``.
+    Parts: ``document``, ``scene`` (with ``robots_item``), ``view``, ``controller`` (edits), ``simulation``
+    (the live SimulationController), ``live_tools`` (Drag Obs, Obs Delete, robot picking), ``actions`` and
+    ``live_actions`` (by object name) and ``menuBar()``.
     """
 
     def __init__(self, scenario: Scenario | None = None, path: str | Path | None = None,
@@ -43,7 +47,13 @@ class MainWindow(QMainWindow):
         self.controller = EditorController(self.document, self.scene, self)
         self.properties = PropertyPanel(self.document, self.scene, self)
         self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.properties)
+        self.simulation = SimulationController(self.document, self.scene, self.view, self.controller, self)
+        self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
         self.actions = EditorActions(self)
+        self.live_actions = LiveActions(self)
+        self._sim_label = QLabel()
+        self._sim_label.setObjectName("simulationLabel")
+        self.statusBar().addPermanentWidget(self._sim_label)
         self._cursor_label = QLabel()
         self._cursor_label.setObjectName("cursorLabel")
         self._cursor_label.setMinimumWidth(150)
@@ -54,6 +64,9 @@ class MainWindow(QMainWindow):
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)
         self.scene.statusMessage.connect(self.show_status)
+        self.simulation.statusMessage.connect(self.show_status)
+        self.simulation.statusChanged.connect(self._show_simulation)
+        self.live_tools.statusMessage.connect(self.show_status)
         self.view.cursorMoved.connect(self._show_cursor)
         self.document.pathChanged.connect(self._update_title)
         self.document.dirtyChanged.connect(self._update_title)
@@ -64,6 +77,7 @@ class MainWindow(QMainWindow):
     # --- file commands ----------------------------------------------------------------------------------------
     def new_scenario(self):
         if self.maybe_save():
+            self.simulation.discard()
             self.document.reset(Scenario())
             self.view.fit_world()
 
@@ -78,6 +92,7 @@ class MainWindow(QMainWindow):
     def open_scenario(self, path: str | Path) -> bool:
         """Load ``path`` into the window; a bad file is reported and the current document stays as it was."""
         try:
+            self.simulation.discard()
             self.document.load(path)
         except (RobpathError, OSError) as err:
             MessageBox.show_error(self, str(err) if isinstance(err, RobpathError) else f"{path}: {err.strerror}")
@@ -123,6 +138,8 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event):
         if self.maybe_save():
+            self.simulation.pause()
+            self.live_actions.stop_recording()
             event.accept()
         else:
             event.ignore()
@@ -184,6 +201,9 @@ class MainWindow(QMainWindow):
         s = self.document.scenario
         robots = len(self.scene.robots_item.pos_xy)
         self._counts_label.setText(f"{len(s.obstacles)} obstacles · {robots} robots · {len(s.targets)} targets")
+
+    def _show_simulation(self):
+        self._sim_label.setText(self.simulation.status_text())
 
     def _show_cursor(self, x: float, y: float):
         self._cursor_label.setText(f"x {x:8.2f} m   y {y:8.2f} m")

@@ -1,7 +1,7 @@
 """All robots as one graphics item, painted from NumPy arrays with a few ``drawPixmapFragments`` calls.
 
-One Qt item per robot costs 10–100× the frame time at 10,000 robots; here each frame is one fragment array per
-(colour, on-screen size) and a pixmap drawn once per such pair.
+One Qt item per robot costs 10–100× the frame time at 10,000 robots; here each frame is one fragment array, drawn
+in runs per (colour, on-screen size, heading bin), with a pixmap drawn once per such triple.
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ DEFAULT_PALETTE = ("#8a8f98", "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f
                    "#8c564b", "#bcbd22")
 MIN_PIXEL_RADIUS = 4.0      # [px] a robot never shrinks below this on screen, or a zoomed-out swarm vanishes
 RADIUS_STEP = 0.5           # [px] on-screen radii are rounded to this, so zooming reuses a handful of pixmaps
-PIXMAP_CACHE_LIMIT = 256    # pixmaps kept; each is at most a few kB
+PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; each is at most a few kB
+HEADING_BINS = 48           # heading markers are pre-drawn every 7.5°
 SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond this only the first ones
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
 
@@ -53,6 +54,14 @@ class RobotsItem(QGraphicsItem):
         """The area robots can be in [m] (the world); painting outside it is not guaranteed."""
         self.prepareGeometryChange()
         self._bounds = QRectF(rect)
+
+    def set_palette(self, palette):
+        """Colours (anything QColor takes) that ``colour_index`` indexes; the cached robot pixmaps are redrawn."""
+        colours = [QColor(c) for c in palette]
+        if [c.rgba() for c in colours] != [c.rgba() for c in self.palette]:
+            self.palette = colours
+            self._pixmaps.clear()
+            self.update()
 
     def set_state(self, pos, heading, radius, colour_index):
         """Show N robots; see the class docstring for shapes and units. Arrays are kept, not copied."""
@@ -125,28 +134,42 @@ class RobotsItem(QGraphicsItem):
             return
         dpr = painter.device().devicePixelRatioF() if painter.device() else 1.0
         xy = self._display_positions()
+        # Positions and headings in device pixels: every fragment is then a plain translated blit of a pixmap
+        # drawn once per (colour, size, heading bin), the fast path of the raster engine; rotating and scaling
+        # each fragment costs ~20× more.
+        dx = t.m11() * xy[:, 0] + t.m21() * xy[:, 1] + t.dx()
+        dy = t.m12() * xy[:, 0] + t.m22() * xy[:, 1] + t.dy()
+        screen_heading = np.arctan2(t.m12() * np.cos(self.heading) + t.m22() * np.sin(self.heading),
+                                    t.m11() * np.cos(self.heading) + t.m21() * np.sin(self.heading))
+        bins = np.rint(screen_heading * (HEADING_BINS / (2 * math.pi))).astype(np.intp) % HEADING_BINS
         r_px = np.maximum(self.radius * scale, MIN_PIXEL_RADIUS)
         steps = np.rint(r_px / RADIUS_STEP).astype(np.intp)
         colours = np.clip(self.colour_index, 0, len(self.palette) - 1)
-        combined = colours * (int(steps.max()) + 1) + steps
+        n_steps = int(steps.max()) + 1
+        combined = (colours * n_steps + steps) * HEADING_BINS + bins
         unique, inverse = np.unique(combined, return_inverse=True)
-        painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, True)
-        rotation = np.degrees(self.heading)
+        order = np.argsort(inverse, kind="stable")
+        bounds = np.searchsorted(inverse[order], np.arange(len(unique) + 1))
+        fragments = np.empty((n, _FRAGMENT_FIELDS))
+        fragments[:, 0] = dx[order]
+        fragments[:, 1] = dy[order]
+        fragments[:, 2:4] = 0.0
+        fragments[:, 6:8] = 1.0 / dpr
+        fragments[:, 8] = 0.0
+        fragments[:, 9] = 1.0
+        painter.save()
+        painter.resetTransform()
+        row_bytes = fragments.strides[0]
         for k, code in enumerate(unique):
-            members = np.flatnonzero(inverse == k) if len(unique) > 1 else slice(None)
-            colour, step = divmod(int(code), int(steps.max()) + 1)
-            pixmap = self._pixmap(colour, step * RADIUS_STEP, dpr)
-            size = float(pixmap.width())
-            fragments = np.empty((len(xy[members]), _FRAGMENT_FIELDS))
-            fragments[:, 0:2] = xy[members]
-            fragments[:, 2:4] = 0.0
-            fragments[:, 4:6] = size
-            fragments[:, 6:8] = 1.0 / (scale * dpr)
-            fragments[:, 8] = rotation[members]
-            fragments[:, 9] = 1.0
-            # The fragment array is handed to Qt as a pointer to its first PixmapFragment; it stays alive here.
-            first = shiboken6.wrapInstance(fragments.ctypes.data, QPainter.PixmapFragment)
-            painter.drawPixmapFragments(first, len(fragments), pixmap)
+            lo, hi = int(bounds[k]), int(bounds[k + 1])
+            rest, heading_bin = divmod(int(code), HEADING_BINS)
+            colour, step = divmod(rest, n_steps)
+            pixmap = self._pixmap(colour, step * RADIUS_STEP, dpr, heading_bin)
+            fragments[lo:hi, 4:6] = float(pixmap.width())
+            # The fragment rows are handed to Qt as a pointer to the first PixmapFragment; they stay alive here.
+            first = shiboken6.wrapInstance(fragments.ctypes.data + lo * row_bytes, QPainter.PixmapFragment)
+            painter.drawPixmapFragments(first, hi - lo, pixmap)
+        painter.restore()
         self._paint_selection(painter, xy, scale)
 
     # --- helpers ----------------------------------------------------------------------------------------------
@@ -157,9 +180,10 @@ class RobotsItem(QGraphicsItem):
         xy[self._offset_indices] += self._offset
         return xy
 
-    def _pixmap(self, colour: int, radius_px: float, dpr: float) -> QPixmap:
-        """A disc of ``radius_px`` screen pixels with a heading marker pointing to +x, drawn once and cached."""
-        key = (colour, radius_px, dpr)
+    def _pixmap(self, colour: int, radius_px: float, dpr: float, heading_bin: int = 0) -> QPixmap:
+        """A disc of ``radius_px`` screen pixels with a heading marker at the screen angle
+        ``heading_bin`` · 360° / HEADING_BINS (y pointing down, as on screen); drawn once and cached."""
+        key = (colour, radius_px, dpr, heading_bin)
         cached = self._pixmaps.get(key)
         if cached is not None:
             return cached
@@ -178,7 +202,8 @@ class RobotsItem(QGraphicsItem):
         p.drawEllipse(QPointF(c, c), r, r)
         p.setPen(QPen(QColor("white") if fill.lightness() < 150 else QColor("black"), max(1.0, 0.22 * r),
                       Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
-        p.drawLine(QPointF(c, c), QPointF(c + 0.9 * r, c))
+        angle = heading_bin * 2 * math.pi / HEADING_BINS      # screen angle: y grows downward
+        p.drawLine(QPointF(c, c), QPointF(c + 0.9 * r * math.cos(angle), c + 0.9 * r * math.sin(angle)))
         p.end()
         self._pixmaps[key] = pixmap
         return pixmap

@@ -36,6 +36,24 @@ SHORTCUTS: dict[str, str] = {
     # Target
     "placeTargetAction": "T",
     "assignTargetAction": "Ctrl+T",
+    # Run
+    "startAction": "F5",
+    "pauseAction": "F6",
+    "stepAction": "F10",
+    "fasterAction": "]",
+    "slowerAction": "[",
+    "recordAction": "Ctrl+Shift+R",
+    # Techniques
+    "parametersAction": "Ctrl+P",
+    # Manual Command
+    "startAgainAction": "Ctrl+R",
+    "refreshScreenAction": "Ctrl+L",
+    "robotBehaviourAction": "Ctrl+M",
+    "dragObsAction": "Ctrl+D",
+    "obsDeleteAction": "Ctrl+Shift+D",
+    # View (live)
+    "showTrailsAction": "Ctrl+Shift+T",
+    "potentialOverlayAction": "Ctrl+Shift+P",
 }
 
 CANVAS_KEYS: dict[str, str] = {

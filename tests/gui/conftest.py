@@ -13,7 +13,8 @@ from robpath.gui import dialogs
 
 
 # The offscreen platform cannot resize native windows and says so; nothing else Qt says is expected.
-IGNORED_QT_MESSAGES = ("This plugin does not support propagateSizeHints()",)
+IGNORED_QT_MESSAGES = ("This plugin does not support propagateSizeHints()",
+                       "This plugin does not support raise()")
 
 
 @pytest.fixture(autouse=True)
@@ -35,6 +36,9 @@ class DialogLog:
         self.unsaved_asked = 0
         self.placement: dialogs.AreaPlacement | None = None
         self.assign: tuple[bool, str | None] = (False, None)
+        self.infos: list[str] = []
+        self.parameters = None              # what the Parameters dialog answers (FieldParams or None)
+        self.record_path: str | None = None
 
 
 @pytest.fixture
@@ -57,12 +61,24 @@ def dialog_log(monkeypatch):
     def no_file_dialog(cls, parent, *args):
         raise AssertionError("a test opened a file dialog")
 
+    def show_info(cls, parent, text):
+        log.infos.append(text)
+
+    def ask_parameters(cls, parent, field_params):
+        return log.parameters
+
+    def ask_record_path(cls, parent, *args):
+        return log.record_path
+
     monkeypatch.setattr(dialogs.MessageBox, "show_error", classmethod(show_error))
     monkeypatch.setattr(dialogs.UnsavedChanges, "ask", classmethod(ask_unsaved))
     monkeypatch.setattr(dialogs.PlaceRobotsDialog, "ask", classmethod(ask_placement))
     monkeypatch.setattr(dialogs.AssignTargetDialog, "ask", classmethod(ask_assign))
     monkeypatch.setattr(dialogs.FileDialogs, "open_path", classmethod(no_file_dialog))
     monkeypatch.setattr(dialogs.FileDialogs, "save_path", classmethod(no_file_dialog))
+    monkeypatch.setattr(dialogs.MessageBox, "show_info", classmethod(show_info))
+    monkeypatch.setattr(dialogs.ParametersDialog, "ask", classmethod(ask_parameters))
+    monkeypatch.setattr(dialogs.FileDialogs, "record_path", classmethod(ask_record_path))
     return log
 
 
@@ -81,6 +97,7 @@ def window(qtbot, dialog_log, settings):
     win.view.fit_world()
     yield win
     # Teardown closes the window; the replaced prompt answers "discard".
+    win.simulation.pause()
     win.document.undo_stack.setClean()
 
 

@@ -1,0 +1,130 @@
+"""``robpath gui``: open the window on a scenario (the bundled default without one), optionally run, record or
+take a screenshot and exit.
+
+``run_gui(args)`` reads these fields of an argparse namespace (missing ones take the defaults):
+
+- ``scenario`` : str or None, the scenario file; None opens the bundled ``default.yaml``
+- ``run`` : bool, start the simulation at once
+- ``steps`` : int or None, with ``screenshot`` or ``record``: run this many ticks (each ``steps_per_tick`` engine
+  steps, one frame), then save and exit with 0 instead of staying open
+- ``screenshot`` : str or None, a PNG file of the main window after the run
+- ``record`` : str or None, a GIF or MP4 of the run (needs imageio)
+
+It raises RobpathError for a bad scenario or file; the command line turns that into its exit code.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from robpath.errors import RobpathError
+
+DEFAULT_SCENARIO = "default.yaml"
+MAX_TICK_WAIT_MS = 600_000     # a batch run (--steps) gives up after this long
+
+
+def default_scenario_path() -> Path:
+    """The bundled default scenario: package data ``robpath.scenarios``, or ``scenarios/`` of a source tree."""
+    try:
+        from importlib.resources import files
+        path = files("robpath.scenarios") / DEFAULT_SCENARIO
+        if path.is_file():
+            return Path(str(path))
+    except ModuleNotFoundError:
+        pass
+    return Path(__file__).resolve().parents[2] / "scenarios" / DEFAULT_SCENARIO
+
+
+def add_gui_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """The options of ``robpath gui`` (for cli.py: ``add_gui_arguments(sub.add_parser("gui"))``)."""
+    parser.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO",
+                        help="scenario file (default: the bundled default scenario)")
+    parser.add_argument("--run", action="store_true", help="start the simulation at once")
+    parser.add_argument("--steps", type=int, default=None, metavar="N",
+                        help="with --screenshot or --record: run N ticks, save, exit")
+    parser.add_argument("--screenshot", default=None, metavar="FILE.png", help="save the window as a PNG")
+    parser.add_argument("--record", default=None, metavar="FILE", help="record the run as .gif or .mp4")
+    return parser
+
+
+def run_gui(args) -> int:
+    """Show the main window for ``args`` (see the module docstring); returns the exit code."""
+    from PySide6.QtCore import QEventLoop, QTimer
+    from PySide6.QtWidgets import QApplication
+
+    from robpath.gui.main_window import MainWindow
+    from robpath.io import load_scenario
+
+    path = getattr(args, "scenario", None)
+    steps = getattr(args, "steps", None)
+    screenshot = getattr(args, "screenshot", None)
+    record = getattr(args, "record", None)
+    if steps is not None and steps < 0:
+        raise RobpathError(f"--steps: expected a number of ticks >= 0, got {steps}")
+    if screenshot and Path(screenshot).suffix.lower() != ".png":
+        raise RobpathError(f"--screenshot: expected a file ending in .png, got '{screenshot}'")
+    batch = steps is not None and bool(screenshot or record)
+    scenario_path = Path(path) if path else default_scenario_path()
+    scenario = load_scenario(scenario_path)
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    window = MainWindow(scenario, path if path else None)
+    window.resize(1280, 800)
+    window.show()
+    window.view.fit_world()
+    simulation = window.simulation
+    if record and not window.live_actions.start_recording(record):
+        window.close()
+        raise RobpathError(f"--record: cannot record to {record}")
+    if not batch:
+        if getattr(args, "run", False):
+            simulation.start()
+        return int(app.exec())
+
+    loop = QEventLoop()
+    ticks_done = [0]
+    start_ticks = simulation.tick_count
+
+    def on_stepped(_step):
+        ticks_done[0] = simulation.tick_count - start_ticks
+        if ticks_done[0] >= steps:
+            simulation.pause()
+            loop.quit()
+
+    simulation.stepped.connect(on_stepped)
+    simulation.finished.connect(loop.quit)
+    if steps > 0:
+        simulation.start()
+        if simulation.running:
+            QTimer.singleShot(MAX_TICK_WAIT_MS, loop.quit)
+            loop.exec()
+    simulation.pause()
+    simulation.stepped.disconnect(on_stepped)
+    simulation.finished.disconnect(loop.quit)
+    app.processEvents()
+    window.live_actions.stop_recording()
+    if screenshot:
+        if not window.grab().save(str(screenshot)):
+            window.close()
+            raise RobpathError(f"--screenshot: could not write {screenshot}")
+    window.document.undo_stack.setClean()
+    window.close()
+    window.deleteLater()
+    return 0
+
+
+def main(argv=None) -> int:
+    """``python -m robpath.gui.app [SCENARIO] [--run] [--steps N --screenshot FILE.png] [--record FILE]``."""
+    parser = add_gui_arguments(argparse.ArgumentParser(prog="robpath gui", description="The RobPath window."))
+    args = parser.parse_args(argv)
+    try:
+        return run_gui(args)
+    except RobpathError as err:
+        print(f"robpath: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

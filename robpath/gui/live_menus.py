@@ -1,0 +1,248 @@
+"""The live-simulation menus: Run, Techniques and Manual Command, and the View menu's live entries.
+
+Every action has an object name (``findChild``) and, where it has one, its key from ``shortcuts.SHORTCUTS``.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtWidgets import QMenu
+
+from robpath.errors import RobpathError
+from robpath.gui.dialogs import FileDialogs, MessageBox, ParametersDialog
+from robpath.gui.live_tools import Tool
+from robpath.gui.shortcuts import SHORTCUTS
+
+REAL_ROBOTS_UNAVAILABLE = ("Real robots mode is not available yet: the window cannot drive real robots in this "
+                           "version. Use 'robpath run' with a hardware section, or stay in Simulation mode.")
+
+
+def technique_action_name(name: str) -> str:
+    return f"technique_{name.replace('-', '_')}Action"
+
+
+class LiveActions:
+    """Creates the live actions and menus on ``window`` (a MainWindow with ``simulation`` and ``live_tools``)."""
+
+    def __init__(self, window):
+        self.window = window
+        self.simulation = window.simulation
+        self.tools = window.live_tools
+        self.by_name: dict[str, QAction] = {}
+        self.manual_dialog = None
+        self.recorder = None
+        self._make_run_menu()
+        self._make_techniques_menu()
+        self._make_manual_menu()
+        self._extend_view_menu()
+        self.simulation.stateChanged.connect(self._show_running)
+        self.tools.toolChanged.connect(self._show_tool)
+        self.tools.robotPicked.connect(self._on_robot_picked)
+        self.tools.refreshRequested.connect(self.simulation.refresh_screen)
+        window.document.changed.connect(self._show_technique)
+        self._show_running(False)
+        self._show_technique()
+
+    def __getitem__(self, name: str) -> QAction:
+        return self.by_name[name]
+
+    def _action(self, name, text, slot=None, checkable=False, tip="", group=None) -> QAction:
+        action = QAction(text, self.window)
+        action.setObjectName(name)
+        if name in SHORTCUTS:
+            action.setShortcut(QKeySequence(SHORTCUTS[name]))
+        if tip:
+            action.setStatusTip(tip)
+        action.setCheckable(checkable)
+        if group is not None:
+            group.addAction(action)
+        if slot is not None:
+            (action.toggled if checkable and group is None else action.triggered).connect(slot)
+        self.by_name[name] = action
+        return action
+
+    def _menu(self, title: str, name: str) -> QMenu:
+        menu = self.window.menuBar().addMenu(title)
+        menu.setObjectName(name)
+        return menu
+
+    # --- Run ------------------------------------------------------------------------------------------------
+    def _make_run_menu(self):
+        s = self.simulation
+        menu = self._menu("&Run", "runMenu")
+        for action in (self._action("startAction", "&Start", s.start, tip="Run the simulation"),
+                       self._action("pauseAction", "&Pause", s.pause, tip="Stop the clock"),
+                       self._action("stepAction", "S&tep", s.step_once, tip="Advance exactly one step"),
+                       None,
+                       self._action("fasterAction", "&Faster", s.faster, tip="Twice the steps per frame"),
+                       self._action("slowerAction", "S&lower", s.slower, tip="Half the steps per frame"),
+                       None):
+            menu.addSeparator() if action is None else menu.addAction(action)
+        modes = QActionGroup(self.window)
+        modes.setExclusive(True)
+        self._action("simulationModeAction", "Si&mulation", self._simulation_mode, checkable=True, group=modes,
+                     tip="The engine integrates the robots' motion").setChecked(True)
+        self._action("realRobotsModeAction", "&Real Robots", self._real_robots_mode, checkable=True, group=modes,
+                     tip="Drive real robots (not available yet)")
+        menu.addActions(modes.actions())
+        menu.addSeparator()
+        menu.addAction(self._action("recordAction", "&Record...", self._toggle_record, checkable=True,
+                                    tip="Record the run as a GIF or MP4"))
+
+    def _simulation_mode(self):
+        self.window.show_status("Simulation mode")
+
+    def _real_robots_mode(self):
+        self.by_name["simulationModeAction"].setChecked(True)
+        MessageBox.show_info(self.window, REAL_ROBOTS_UNAVAILABLE)
+
+    def _show_running(self, running: bool):
+        self.by_name["startAction"].setEnabled(not running)
+        self.by_name["pauseAction"].setEnabled(running)
+
+    def _toggle_record(self, on: bool):
+        if on:
+            path = FileDialogs.record_path(self.window)
+            if not path or not self.start_recording(path):
+                self._set_checked("recordAction", False)
+        else:
+            self.stop_recording()
+
+    def start_recording(self, path) -> bool:
+        from robpath.gui.recorder import Recorder
+
+        try:
+            self.recorder = Recorder(path)
+        except RobpathError as err:
+            MessageBox.show_error(self.window, str(err))
+            return False
+        self.simulation.frame_hook = self.recorder.add
+        self._set_checked("recordAction", True)
+        self.window.show_status(f"Recording to {path}")
+        return True
+
+    def stop_recording(self):
+        if self.recorder is None:
+            return
+        recorder, self.recorder = self.recorder, None
+        self.simulation.frame_hook = None
+        recorder.close()
+        self._set_checked("recordAction", False)
+        self.window.show_status(f"Recorded {recorder.frames} frames to {recorder.path}")
+
+    def _set_checked(self, name: str, checked: bool):
+        action = self.by_name[name]
+        action.blockSignals(True)
+        action.setChecked(checked)
+        action.blockSignals(False)
+
+    # --- Techniques -----------------------------------------------------------------------------------------
+    def _make_techniques_menu(self):
+        from robpath.engine.techniques import technique_summaries
+
+        menu = self._menu("T&echniques", "techniquesMenu")
+        self.technique_group = QActionGroup(self.window)
+        self.technique_group.setExclusive(True)
+        self._technique_of: dict[QAction, str] = {}
+        for name, summary in technique_summaries().items():
+            action = self._action(technique_action_name(name), name, checkable=True, tip=summary,
+                                  group=self.technique_group)
+            self._technique_of[action] = name
+            menu.addAction(action)
+        self.technique_group.triggered.connect(self._on_technique)
+        menu.addSeparator()
+        menu.addAction(self._action("parametersAction", "&Parameters...", self.edit_parameters,
+                                    tip="δ, α, ρ0, n, L_g and the robots' α, ρ0, applied live"))
+
+    def _on_technique(self, action: QAction):
+        name = self._technique_of.get(action)
+        document = self.window.document
+        if name and name != document.scenario.technique:
+            document.push(document.scenario.with_(technique=name), f"Technique {name}")
+            self.window.show_status(f"Technique: {name}")
+
+    def _show_technique(self):
+        current = self.window.document.scenario.technique
+        for action, name in self._technique_of.items():
+            if name == current and not action.isChecked():
+                action.setChecked(True)
+
+    def edit_parameters(self):
+        document = self.window.document
+        params = ParametersDialog.ask(self.window, document.scenario.field)
+        if params is not None and document.push(document.scenario.with_(field=params), "Edit field parameters"):
+            self.window.show_status("Field parameters applied")
+
+    # --- Manual Command -------------------------------------------------------------------------------------
+    def _make_manual_menu(self):
+        s = self.simulation
+        menu = self._menu("&Manual Command", "manualMenu")
+        menu.addAction(self._action("startAgainAction", "Start &Again", s.start_again,
+                                    tip="Back to the initial state"))
+        menu.addAction(self._action("refreshScreenAction", "&Refresh Screen", s.refresh_screen,
+                                    tip="Clear the trails and redraw (also: right-click on empty canvas)"))
+        menu.addAction(self._action("robotBehaviourAction", "Robot &Behaviour...", self.show_manual_dialog,
+                                    tip="Drive one robot by hand while the others navigate"))
+        menu.addSeparator()
+        menu.addAction(self._action("dragObsAction", "&Drag Obs", self._drag_tool, checkable=True,
+                                    tip="Drag any obstacle, also while running"))
+        menu.addAction(self._action("obsDeleteAction", "Obs D&elete", self._delete_tool, checkable=True,
+                                    tip="Click an obstacle to delete it, also while running"))
+
+    def _drag_tool(self, on: bool):
+        self.tools.set_tool(Tool.DRAG_OBSTACLE if on else Tool.NONE)
+        if on:
+            self.window.show_status("Drag Obs: drag any obstacle; the robots react at once")
+
+    def _delete_tool(self, on: bool):
+        self.tools.set_tool(Tool.DELETE_OBSTACLE if on else Tool.NONE)
+        if on:
+            self.window.show_status("Obs Delete: click an obstacle to delete it")
+
+    def _show_tool(self, tool):
+        self._set_checked("dragObsAction", tool == Tool.DRAG_OBSTACLE)
+        self._set_checked("obsDeleteAction", tool == Tool.DELETE_OBSTACLE)
+
+    def show_manual_dialog(self):
+        from robpath.gui.manual import RobotBehaviourDialog
+
+        if self.manual_dialog is None:
+            self.manual_dialog = RobotBehaviourDialog(self.simulation, self.window)
+            self.manual_dialog.pickRequested.connect(self._pick_robot)
+        self.manual_dialog.show()
+        self.manual_dialog.raise_()
+        return self.manual_dialog
+
+    def _pick_robot(self):
+        self.tools.set_tool(Tool.PICK_ROBOT)
+        self.window.show_status("Click the robot to drive")
+
+    def _on_robot_picked(self, index: int):
+        if self.manual_dialog is not None:
+            self.manual_dialog.choose(index)
+
+    # --- View -----------------------------------------------------------------------------------------------
+    def _extend_view_menu(self):
+        s = self.simulation
+        menu = self.window.findChild(QMenu, "viewMenu")
+        menu.addSeparator()
+        colouring = QActionGroup(self.window)
+        colouring.setExclusive(True)
+        self._colouring_of: dict[QAction, str] = {}
+        for name, text, kind in (("colourByStateAction", "Colour by Petri-net &State", "state"),
+                                 ("colourByModeAction", "Colour by Escape &Mode", "mode"),
+                                 ("colourByTargetAction", "Colour by &Target", "target")):
+            action = self._action(name, text, checkable=True, group=colouring)
+            self._colouring_of[action] = kind
+            menu.addAction(action)
+        self.by_name["colourByStateAction"].setChecked(True)
+        colouring.triggered.connect(self._on_colouring)
+        menu.addSeparator()
+        trails = self._action("showTrailsAction", "Show T&rails", s.set_trails, checkable=True)
+        trails.setChecked(s.trails_on)
+        menu.addAction(trails)
+        menu.addAction(self._action("potentialOverlayAction", "&Potential Overlay", s.set_overlay, checkable=True,
+                                    tip="The potential U of the field under the robots"))
+
+    def _on_colouring(self, action: QAction):
+        self.simulation.set_colouring(self._colouring_of[action])

@@ -1,0 +1,220 @@
+"""Robot Behaviour: drive one robot by hand (keys or buttons, or "go to a point") while the others navigate.
+
+``ManualDriver`` holds the hand commands and turns a go-to point into (v, ω) before every engine step;
+``RobotBehaviourDialog`` is the non-modal window that sets them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import (
+    QDialog, QDoubleSpinBox, QFormLayout, QGridLayout, QHBoxLayout, QLabel, QLineEdit, QPushButton, QVBoxLayout,
+)
+
+GOAL_TOLERANCE = 0.15     # [m] a go-to robot stops this close to its point
+TURN_GAIN = 3.0           # [1/s] ω = gain · heading error, within the robot's turn-rate limit
+DEFAULT_SPEED = 0.6       # [m/s] of the arrow keys and buttons
+DEFAULT_TURN = 60.0       # [deg/s]
+
+
+class ManualDriver:
+    """Hand commands of robots, applied to a Simulation with ``apply(sim)`` before each step."""
+
+    def __init__(self):
+        self.goals: dict[int, tuple[float, float]] = {}
+
+    def clear(self):
+        self.goals.clear()
+
+    def go_to(self, sim, robot: int, x: float, y: float):
+        self.goals[robot] = (float(x), float(y))
+        sim.drive(robot, 0.0, 0.0)
+
+    def drive(self, sim, robot: int, v: float, omega_deg: float):
+        self.goals.pop(robot, None)
+        sim.drive(robot, v, omega_deg)
+
+    def release(self, sim, robot: int):
+        self.goals.pop(robot, None)
+        if 0 <= robot < sim.n_robots:
+            sim.release(robot)
+
+    def apply(self, sim):
+        """Steer every go-to robot toward its point: turn toward it, slow down when facing away, stop on it."""
+        for robot, (x, y) in list(self.goals.items()):
+            if robot >= sim.n_robots:
+                del self.goals[robot]
+                continue
+            dx, dy = x - sim.pos[robot, 0], y - sim.pos[robot, 1]
+            distance = math.hypot(dx, dy)
+            if distance <= GOAL_TOLERANCE:
+                sim.drive(robot, 0.0, 0.0)
+                continue
+            error = math.atan2(math.sin(math.atan2(dy, dx) - sim.heading[robot]),
+                               math.cos(math.atan2(dy, dx) - sim.heading[robot]))
+            limit = float(sim.max_turn_rate[robot])
+            omega = float(np.clip(TURN_GAIN * error, -limit, limit))
+            v = float(sim.max_speed[robot]) * max(0.0, math.cos(error)) ** 2
+            v = min(v, distance / sim.dt)
+            sim.drive(robot, v, math.degrees(omega))
+
+    def reached(self, sim, robot: int) -> bool:
+        goal = self.goals.get(robot)
+        return goal is not None and math.hypot(goal[0] - sim.pos[robot, 0],
+                                               goal[1] - sim.pos[robot, 1]) <= GOAL_TOLERANCE
+
+
+class RobotBehaviourDialog(QDialog):
+    """Pick a robot (by id, or by clicking it on the canvas) and drive it. Non-modal.
+
+    Signals: ``pickRequested()`` (the next canvas click picks the robot), ``closedByUser()``.
+    ``simulation`` is the SimulationController it drives through.
+    """
+
+    pickRequested = Signal()
+    closedByUser = Signal()
+
+    def __init__(self, simulation, parent=None):
+        super().__init__(parent)
+        self.setObjectName("robotBehaviourDialog")
+        self.setWindowTitle("Robot behaviour")
+        self.setModal(False)
+        self.simulation = simulation
+        self.robot = -1
+        self._v = 0.0
+        self._omega = 0.0
+        layout = QVBoxLayout(self)
+        form = QFormLayout()
+        row = QHBoxLayout()
+        self.id_edit = QLineEdit(objectName="manualRobotIdEdit")
+        self.id_edit.setPlaceholderText("robot id")
+        self.id_edit.returnPressed.connect(self._on_id_entered)
+        pick = QPushButton("Pick on canvas", objectName="manualPickButton")
+        pick.clicked.connect(self.pickRequested)
+        row.addWidget(self.id_edit)
+        row.addWidget(pick)
+        form.addRow("Robot", row)
+        self.speed = QDoubleSpinBox(objectName="manualSpeedSpin", minimum=0.0, maximum=10.0, value=DEFAULT_SPEED,
+                                    singleStep=0.1, suffix=" m/s")
+        self.turn = QDoubleSpinBox(objectName="manualTurnSpin", minimum=0.0, maximum=720.0, value=DEFAULT_TURN,
+                                   singleStep=10.0, suffix=" °/s")
+        form.addRow("Speed", self.speed)
+        form.addRow("Turn rate", self.turn)
+        layout.addLayout(form)
+        pad = QGridLayout()
+        for name, text, r, c, slot in (("manualForwardButton", "Forward ↑", 0, 1, self.forward),
+                                       ("manualLeftButton", "← Left", 1, 0, self.left),
+                                       ("manualStopButton", "Stop", 1, 1, self.stop),
+                                       ("manualRightButton", "Right →", 1, 2, self.right),
+                                       ("manualBackButton", "Back ↓", 2, 1, self.back)):
+            button = QPushButton(text, objectName=name)
+            button.setFocusPolicy(Qt.FocusPolicy.NoFocus)     # the arrow keys stay with the dialog
+            button.clicked.connect(slot)
+            pad.addWidget(button, r, c)
+        layout.addLayout(pad)
+        goto = QHBoxLayout()
+        self.goal_x = QDoubleSpinBox(objectName="manualGoalXSpin", minimum=-1e6, maximum=1e6, decimals=2)
+        self.goal_y = QDoubleSpinBox(objectName="manualGoalYSpin", minimum=-1e6, maximum=1e6, decimals=2)
+        go = QPushButton("Go to point", objectName="manualGoButton")
+        go.clicked.connect(self.go)
+        goto.addWidget(QLabel("x"))
+        goto.addWidget(self.goal_x)
+        goto.addWidget(QLabel("y"))
+        goto.addWidget(self.goal_y)
+        goto.addWidget(go)
+        layout.addLayout(goto)
+        release = QPushButton("Release (back to the technique)", objectName="manualReleaseButton")
+        release.clicked.connect(self.release)
+        layout.addWidget(release)
+        self.status = QLabel("No robot chosen", objectName="manualStatusLabel")
+        layout.addWidget(self.status)
+
+    # --- choosing -------------------------------------------------------------------------------------------
+    def choose(self, robot: int) -> bool:
+        """Drive robot ``robot`` (an index into the simulation's robots) from now on; the previous one is released."""
+        sim = self.simulation.ensure_simulation()
+        if sim is None or not 0 <= robot < sim.n_robots:
+            self.status.setText("No such robot")
+            return False
+        if self.robot >= 0 and self.robot != robot:
+            self.release()
+        self.robot = int(robot)
+        self._v = self._omega = 0.0
+        self.id_edit.setText(sim.ids[robot])
+        self.goal_x.setValue(float(sim.pos[robot, 0]))
+        self.goal_y.setValue(float(sim.pos[robot, 1]))
+        self.simulation.drive(self.robot, 0.0, 0.0)
+        self.status.setText(f"Driving {sim.ids[robot]}: arrows or the buttons; Release hands it back")
+        return True
+
+    def choose_id(self, robot_id: str) -> bool:
+        sim = self.simulation.ensure_simulation()
+        if sim is None or robot_id not in sim.ids:
+            self.status.setText(f"No robot called {robot_id!r}")
+            return False
+        return self.choose(sim.ids.index(robot_id))
+
+    def _on_id_entered(self):
+        self.choose_id(self.id_edit.text().strip())
+
+    # --- commands -------------------------------------------------------------------------------------------
+    def _send(self):
+        if self.robot >= 0:
+            self.simulation.drive(self.robot, self._v, self._omega)
+
+    def forward(self):
+        self._v = self.speed.value()
+        self._send()
+
+    def back(self):
+        self._v = -self.speed.value()
+        self._send()
+
+    def left(self):
+        self._omega = self.turn.value()
+        self._send()
+
+    def right(self):
+        self._omega = -self.turn.value()
+        self._send()
+
+    def stop(self):
+        self._v = self._omega = 0.0
+        self._send()
+
+    def go(self):
+        if self.robot >= 0:
+            self.simulation.go_to(self.robot, self.goal_x.value(), self.goal_y.value())
+            self.status.setText(f"Going to ({self.goal_x.value():.2f}, {self.goal_y.value():.2f})")
+
+    def release(self):
+        if self.robot >= 0:
+            self.simulation.release(self.robot)
+            self.status.setText("Released: the technique drives it again")
+        self.robot = -1
+
+    def keyPressEvent(self, event):
+        actions = {Qt.Key.Key_Up: self.forward, Qt.Key.Key_Down: self.back, Qt.Key.Key_Left: self.left,
+                   Qt.Key.Key_Right: self.right, Qt.Key.Key_Space: self.stop}
+        action = actions.get(Qt.Key(event.key()))
+        if action is None:
+            super().keyPressEvent(event)
+            return
+        action()
+        event.accept()
+
+    def keyReleaseEvent(self, event):
+        if event.key() in (Qt.Key.Key_Left, Qt.Key.Key_Right) and not event.isAutoRepeat():
+            self._omega = 0.0        # turning lasts while the key is held; speed stays until Stop
+            self._send()
+            event.accept()
+            return
+        super().keyReleaseEvent(event)
+
+    def done(self, result):
+        self.release()
+        self.closedByUser.emit()
+        super().done(result)

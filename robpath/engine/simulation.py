@@ -81,8 +81,11 @@ class Simulation:
 
     # ----------------------------------------------------------------- state
     def reset(self) -> None:
-        """Back to the initial state exactly (the GUI's Start Again); obstacles stay as they are now."""
+        """Back to the initial state exactly (the GUI's Start Again): robots at their starts, moving obstacles
+        back at their start positions; edits made to the obstacles and targets are kept."""
         n = self.n_robots
+        if hasattr(self, "motion") and self.motion.moving:
+            self.set_obstacles(self.obstacles, keep_motion=False)
         self.pos = self._initial_pos.copy()
         self.heading = self._initial_heading.copy()
         self.vel = np.zeros((n, 2), DTYPE)
@@ -130,21 +133,61 @@ class Simulation:
         return bool(np.all(self.arrived[reachable])) and bool(reachable.any())
 
     # ------------------------------------------------------------- obstacles
-    def set_obstacles(self, obstacles) -> None:
-        """Replace the obstacles (an edit in the GUI); the robots react from the next step on."""
+    def set_obstacles(self, obstacles, keep_motion: bool = True) -> None:
+        """Replace the obstacles (an edit in the GUI); the robots react from the next step on.
+
+        ``obstacles`` are at their start positions; moving obstacles keep how far they have got (matched by id)
+        unless ``keep_motion`` is False.
+        """
         self.obstacles = tuple(obstacles)
         f = self.scenario.field
         self.geometry = build_geometry(self.obstacles, self.scenario.world, f.alpha)
-        reach = float(np.max(self.radius + np.maximum(self.safety_range, 0), initial=0.0))
-        reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
-        self.index = ObstacleIndex(self.geometry, reach)
         old = getattr(self, "motion", None)
         bounds = np.array([bounding_box(o) for o in self.obstacles], DTYPE).reshape(-1, 4)
         self.motion = ObstacleMotion([o.motion for o in self.obstacles], bounds,
                                      (self.scenario.world.width, self.scenario.world.height))
-        if old is not None:
+        if old is not None and keep_motion:
             self.motion.time = old.time
+            was = {o.id: k for k, o in enumerate(self._motion_ids)}
+            for k, o in enumerate(self.obstacles):
+                j = was.get(o.id)
+                if j is not None and o.motion is not None and o.motion == self._motion_ids[j].motion:
+                    self.motion.offset[k] = old.offset[j]
+                    self.motion.velocity[k] = old.velocity[j]
+                    self.geometry.translate(k, *old.offset[j])
+        self._motion_ids = self.obstacles
+        reach = float(np.max(self.radius + np.maximum(self.safety_range, 0), initial=0.0))
+        reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
+        self.index = ObstacleIndex(self.geometry, reach)
         self.technique.obstacles_changed(self)
+
+    def set_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
+        """Replace the targets (an edit in the GUI) and, optionally, every robot's target id (None: none).
+
+        Robots keep their poses; a robot whose target changed, or that no longer lies inside its target, is no
+        longer parked.
+        """
+        self._target_names = list(self.target_ids)
+        self.target_ids = [t.id for t in targets]
+        self.target_pos = np.array([t.position for t in targets], DTYPE).reshape(-1, 2)
+        self.target_radius = np.array([t.radius for t in targets], DTYPE)
+        if robot_targets is None:
+            robot_targets = self._robot_target_names()
+        index_of = {tid: k for k, tid in enumerate(self.target_ids)}
+        new_index = np.array([index_of.get(t, -1) if t is not None else -1 for t in robot_targets], np.intp)
+        changed = new_index != self.target_index
+        self.target_index = new_index
+        has = new_index >= 0
+        rho = np.full(self.n_robots, np.inf)
+        rho[has] = np.hypot(*(self.target_pos[new_index[has]] - self.pos[has]).T)
+        still_in = has & (rho <= self.target_radius[np.maximum(new_index, 0)])
+        unpark = self.arrived & (changed | ~still_in)
+        self.arrived[unpark] = False
+        self.arrival_step[unpark] = -1
+        self._arrive()
+
+    def _robot_target_names(self) -> list[str | None]:
+        return [self._target_names[k] if k >= 0 else None for k in self.target_index]
 
     def move_obstacle(self, obstacle_id: str, dx: float, dy: float) -> None:
         """Translate one obstacle by (dx, dy) [m] at once (a drag)."""
@@ -263,10 +306,10 @@ class Simulation:
 
     def advance(self, speed: np.ndarray, omega: np.ndarray) -> list[Event]:
         """Integrate the commands over Δt (turn first, then move), then arrivals and metrics."""
-        self.heading = wrap_angle(self.heading + omega * self.dt)
+        self.heading[:] = wrap_angle(self.heading + omega * self.dt)
         self.vel = speed[:, None] * np.column_stack([np.cos(self.heading), np.sin(self.heading)])
         step = self.vel * self.dt
-        self.pos = self.pos + step
+        self.pos += step             # in place: a view may hold this array
         self.speed = speed
         self.turn_rate = omega
         self.metrics.path_length += np.hypot(step[:, 0], step[:, 1])
@@ -293,14 +336,20 @@ class Simulation:
         self.vel = moved / self.dt
         self.speed = np.hypot(self.vel[:, 0], self.vel[:, 1])
         self.metrics.path_length += np.hypot(moved[:, 0], moved[:, 1])
-        self.pos = pos
-        self.heading = wrap_angle(np.asarray(heading, DTYPE))
+        self.pos[:] = pos
+        self.heading[:] = wrap_angle(np.asarray(heading, DTYPE))
         self.step_count += 1
         self.time = self.step_count * self.dt
         self._update_progress()
         self._arrive()
         self.events.extend(self._events)
         return self._events
+
+    @property
+    def last_force(self) -> np.ndarray | None:
+        """(N, 2) the total field force of the last planned step (None before the first)."""
+        ctx = getattr(self, "_ctx", None)
+        return None if ctx is None else ctx.force
 
     def stuck_steps(self) -> np.ndarray:
         """(N,) steps since each robot last moved more than the progress threshold."""

@@ -346,6 +346,9 @@ def min_clearance(world: RefWorld, i: int) -> float:
     return c
 
 
+CONTACT_FLOOR = 1e-6   # [m]
+
+
 def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float, rho_g: float, c_min: float,
               dt: float, speed_gain: float = 1.0) -> tuple[tuple[float, float], float, float]:
     """§1.8 for one robot: (new position, new heading, speed)."""
@@ -357,9 +360,11 @@ def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float
     turn = min(max(want, -limit), limit)
     new_heading = wrap(heading + turn)
     residual = want - turn
-    if c_min <= 0:
+    if c_min <= CONTACT_FLOOR:
         raise ValueError("collision state: the reference does not step a robot in contact (§1.5)")
-    v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt, 0.5 * c_min / dt) * max(0.0, math.cos(residual))
+    # §1.5's half-clearance cap, measured above the engine's documented contact floor of 1 µm
+    cap = 0.5 * (c_min - CONTACT_FLOOR) / dt
+    v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt, cap) * max(0.0, math.cos(residual))
     new_pos = (pos[0] + v * dt * math.cos(new_heading), pos[1] + v * dt * math.sin(new_heading))
     return new_pos, new_heading, v
 

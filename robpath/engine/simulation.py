@@ -252,7 +252,6 @@ class Simulation:
 
         In real-robot mode the poses are measured and these commands are sent instead of integrated.
         """
-        n = self.n_robots
         self._events: list[Event] = []
         sensed = self._sense()
         if self.conflicts is not None:
@@ -407,7 +406,7 @@ class Simulation:
         # robot pairs within reach of either the field, the conflict predicate or one step
         r_max = float(np.max(self.radius, initial=0.0))
         step_reach = 2 * float(np.max(self.max_speed, initial=0.0)) * self.dt
-        reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
+        reach = 2 * r_max + max(f.robot_rho0, step_reach, self.technique.extra_robot_reach(self)) + 1e-9
         if n > 1:
             pairs = cKDTree(self.pos).query_pairs(reach, output_type="ndarray").T
         else:
@@ -479,7 +478,8 @@ class Simulation:
                            rho_g=sensed.rho_g, obstacles=obs, nearest_obstacle=nearest, nearest_clearance=near_clear,
                            nearest_normal=near_normal, nearest_point=near_point, clearance=sensed.clearance,
                            stuck_steps=self.stuck_steps(), active=active, held=held,
-                           robot_pairs=sensed.pairs, robot_clearance=sensed.robot_clearance)
+                           robot_pairs=sensed.pairs, robot_clearance=sensed.robot_clearance,
+                           robot_unit=sensed.robot_unit)
 
 
 @dataclass

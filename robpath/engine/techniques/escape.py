@@ -23,7 +23,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from robpath.engine.geometry import TINY
 from robpath.engine.techniques import register
@@ -264,6 +263,11 @@ class ModifiedEscape(Technique):
         away = heading + 2.0 * push[:, None] * ctx.nearest_normal[idx] + ROBOT_GAIN * self._robot_push[idx]
         return sim.max_speed[idx, None] * _unit(away)
 
+    def extra_robot_reach(self, sim: "Simulation") -> float:
+        """Rim distance [m] of the robot pairs this technique reads: standing robots count as walls, followed
+        at up to 2·CLEARANCE_SHARE·ρ0."""
+        return 2 * CLEARANCE_SHARE * sim.scenario.field.rho0
+
     def _sense_neighbours(self, sim: "Simulation", ctx: StepContext) -> None:
         """The boundary to follow and the push away from robots, for this step.
 
@@ -280,20 +284,17 @@ class ModifiedEscape(Technique):
         self._wall_clearance = ctx.nearest_clearance.copy()
         self._wall_obstacle = ctx.nearest_obstacle.copy()
         self._robot_push = np.zeros((n, 2))
-        if n < 2:
-            return
-        f = sim.scenario.field
-        r_max = float(np.max(sim.radius))
-        reach = 2 * r_max + max(f.robot_rho0, 2 * CLEARANCE_SHARE * f.rho0)
-        i, j = cKDTree(sim.pos).query_pairs(reach, output_type="ndarray").T
+        i, j = ctx.robot_pairs
         if len(i) == 0:
             return
+        f = sim.scenario.field
         a = np.concatenate([i, j])
         b = np.concatenate([j, i])
-        unit = _unit(sim.pos[a] - sim.pos[b])
-        clearance = np.hypot(*(sim.pos[a] - sim.pos[b]).T) - sim.radius[a] - sim.radius[b]
+        unit = np.concatenate([ctx.robot_unit, -ctx.robot_unit])
+        clearance = np.concatenate([ctx.robot_clearance, ctx.robot_clearance])
         weight = np.clip(1.0 - clearance / f.robot_rho0, 0.0, 1.0) ** 2
-        np.add.at(self._robot_push, a, weight[:, None] * unit)
+        self._robot_push[:, 0] = np.bincount(a, weights=weight * unit[:, 0], minlength=n)
+        self._robot_push[:, 1] = np.bincount(a, weights=weight * unit[:, 1], minlength=n)
         static = ~ctx.active[b] & (clearance <= sim.sensor_range[a])
         a, b, unit, clearance = a[static], b[static], unit[static], clearance[static]
         if len(a) == 0:

@@ -1,0 +1,280 @@
+"""Semantic validation of a scenario that has the right keys and types: shapes, ids, references and placement.
+
+Each check names the entry at fault by its path, so the message lands on the line the user has to change. When two
+entries clash (duplicate ids, overlapping robots), the later one in the file is reported and the earlier one named.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import fields, replace
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon, box
+
+from robpath.errors import ScenarioError
+from robpath.io.schema import did_you_mean
+from robpath.io.yamlnodes import LineMap, Source, child_path, describe, item_path
+from robpath.model import (
+    LObstacle, PolygonObstacle, RobotDefaults, RobotGroup, RobotSpec, Scenario, UObstacle, WallObstacle,
+)
+from robpath.model.shapes import obstacle_region
+
+MAX_GROUP_COUNT = 1_000_000    # robots in one group; beyond this, placement alone would exhaust memory
+# Grid placement refines its grid until the robots fit or the cells get smaller than a robot; for tiny (or zero)
+# radii in a crowded area that grid would exhaust memory, so it is refused beforehand above this many cells.
+MAX_GRID_CELLS = 4_000_000
+ROBOT_PARAMS = tuple(f.name for f in fields(RobotDefaults))
+
+
+def check_scenario(scenario: Scenario, src: Source | None = None,
+                   known_techniques: Iterable[str] | None = None) -> None:
+    """Raise ScenarioError for the first thing in ``scenario`` that the format refuses; return None if it is valid.
+
+    src : where the scenario was read from, for lines in messages; None for a scenario made in memory (an editor's),
+    whose messages then name only the path.
+    """
+    if src is None:
+        src = Source("", LineMap())
+    # only a technique the file names is checked: the default one is the program's business, not the file's
+    if known_techniques is not None and ("technique" in src.lines.keys or not src.filename):
+        _check_technique(scenario.technique, tuple(known_techniques), src)
+    regions = _check_obstacles(scenario, src)
+    tree = shapely.STRtree(regions)
+    _check_targets(scenario, src, tree)
+    _check_robots(scenario, src, tree)
+
+
+def _check_technique(technique: str, known: Sequence[str], src: Source) -> None:
+    if technique not in known:
+        raise src.error("technique", f"expected a known technique ({' | '.join(known)}), got {technique!r}"
+                                     f"{did_you_mean(technique, known)}")
+
+
+def _id_path(entry_path: str, src: Source) -> str:
+    """Where an entry's id is written; for a defaulted id, the entry itself."""
+    return entry_path if entry_path in src.defaulted_ids else child_path(entry_path, "id")
+
+
+def _duplicate_message(kind: str, ident: str, first_path: str, later_path: str, src: Source) -> str:
+    chosen = " (chosen by default, as the entry has no 'id')" if later_path in src.defaulted_ids else ""
+    return f"expected a unique {kind} id, got {ident!r}{chosen} again, first used by {first_path}"
+
+
+_VALIDITY_POINT = re.compile(r"^(?P<what>[^\[]+)\[(?P<x>\S+) (?P<y>\S+)\]$")
+
+
+def _polygon_problem(points) -> str | None:
+    polygon = Polygon(points)
+    if polygon.is_valid and polygon.area > 0:
+        return None
+    reason = shapely.is_valid_reason(polygon)
+    found = _VALIDITY_POINT.match(reason)
+    if found:
+        return f"{found['what'].lower()} near ({float(found['x']):g}, {float(found['y']):g})"
+    return reason.lower() if reason != "Valid Geometry" else "no area"
+
+
+def _check_obstacles(scenario: Scenario, src: Source) -> list:
+    seen: dict[str, str] = {}
+    regions = []
+    for index, obstacle in enumerate(scenario.obstacles):
+        path = item_path("obstacles", index)
+        if isinstance(obstacle, PolygonObstacle):
+            problem = _polygon_problem(obstacle.points)
+            if problem:
+                raise src.error(child_path(path, "points"), f"expected a simple polygon (edges that do not "
+                                                             f"cross, non-zero area), got {problem}")
+        if isinstance(obstacle, (UObstacle, LObstacle)):
+            limit = min(obstacle.size) / 2
+            if obstacle.thickness >= limit:
+                raise src.error(child_path(path, "thickness"),
+                                f"expected a thickness smaller than half the size ({limit:g}) of the "
+                                f"{obstacle.type}, got {obstacle.thickness:g}")
+        region = obstacle_region(obstacle)
+        if isinstance(obstacle, WallObstacle) and region.area == 0:
+            raise src.error(child_path(path, "points"), "expected a wall of non-zero length, got points that "
+                                                         "all coincide")
+        regions.append(region)
+        if obstacle.id in seen:
+            raise src.error(_id_path(path, src),
+                            _duplicate_message("obstacle", obstacle.id, seen[obstacle.id], path, src))
+        seen[obstacle.id] = path
+    return regions
+
+
+def _obstacle_name(scenario: Scenario, index: int) -> str:
+    return f"obstacle {scenario.obstacles[index].id!r} (obstacles[{index}])"
+
+
+def _check_targets(scenario: Scenario, src: Source, tree: shapely.STRtree) -> None:
+    width, height = scenario.world.width, scenario.world.height
+    seen: dict[str, str] = {}
+    for index, target in enumerate(scenario.targets):
+        path = item_path("targets", index)
+        if target.id in seen:
+            raise src.error(_id_path(path, src), _duplicate_message("target", target.id, seen[target.id], path, src))
+        seen[target.id] = path
+        x, y = target.position
+        if not (0 <= x <= width and 0 <= y <= height):
+            raise src.error(child_path(path, "position"),
+                            f"expected a position inside the world (x in [0, {width:g}], y in [0, {height:g}]), "
+                            f"got {describe([x, y])}")
+        hits = tree.query(shapely.Point(x, y), predicate="intersects")
+        if len(hits):
+            raise src.error(child_path(path, "position"),
+                            f"expected a target outside every obstacle, got a position inside "
+                            f"{_obstacle_name(scenario, int(min(hits)))}")
+
+
+def _check_robots(scenario: Scenario, src: Source, tree: shapely.STRtree) -> None:
+    target_ids = [t.id for t in scenario.targets]
+    defaults = scenario.robot_defaults
+    explicit: dict[str, str] = {}
+    for index, entry in enumerate(scenario.robots):
+        path = item_path("robots", index)
+        if entry.target is not None and entry.target not in target_ids:
+            known = f"one of {', '.join(map(repr, target_ids))}" if target_ids else "none: the file has no targets"
+            raise src.error(child_path(path, "target"), f"expected a target id ({known}), got {entry.target!r}"
+                                                         f"{did_you_mean(entry.target, target_ids)}")
+        if isinstance(entry, RobotGroup):
+            if entry.count > MAX_GROUP_COUNT:
+                raise src.error(child_path(path, "count"),
+                                f"expected at most {MAX_GROUP_COUNT} robots in one group, got {entry.count}")
+            continue
+        if entry.id in explicit:
+            raise src.error(child_path(path, "id"),
+                            _duplicate_message("robot", entry.id, explicit[entry.id], path, src))
+        explicit[entry.id] = path
+        radius = defaults.radius if entry.radius is None else entry.radius
+        _check_inside_world(entry, radius, scenario, path, src)
+    specs = [(i, e) for i, e in enumerate(scenario.robots) if isinstance(e, RobotSpec)]
+    if specs:
+        _check_clear_of_obstacles(scenario, specs, tree, src)
+    robots, owners = _expanded(scenario, src)
+    _check_generated_ids(scenario, robots, owners, src)
+    _check_robot_overlaps(scenario, robots, owners, src)
+
+
+def _check_inside_world(robot: RobotSpec, radius: float, scenario: Scenario, path: str, src: Source) -> None:
+    width, height = scenario.world.width, scenario.world.height
+    x, y = robot.position
+    if not (radius <= x <= width - radius and radius <= y <= height - radius):
+        raise src.error(child_path(path, "position"),
+                        f"expected a position inside the world for a robot of radius {radius:g} "
+                        f"(x in [{radius:g}, {width - radius:g}], y in [{radius:g}, {height - radius:g}]), "
+                        f"got {describe([x, y])}")
+
+
+def _check_clear_of_obstacles(scenario: Scenario, specs: list[tuple[int, RobotSpec]], tree: shapely.STRtree,
+                              src: Source) -> None:
+    """specs : (entry index, robot) of every explicit robot."""
+    defaults = scenario.robot_defaults
+    xy = np.array([r.position for _, r in specs], dtype=float)
+    radii = np.array([defaults.radius if r.radius is None else r.radius for _, r in specs], dtype=float)
+    robot_index, obstacle_index = tree.query(shapely.points(xy), predicate="dwithin", distance=radii)
+    if len(robot_index) == 0:
+        return
+    first = int(np.lexsort((obstacle_index, robot_index))[0])
+    index, robot = specs[int(robot_index[first])]
+    obstacle = _obstacle_name(scenario, int(obstacle_index[first]))
+    raise src.error(child_path(item_path("robots", index), "position"),
+                    f"expected a robot clear of every obstacle, got robot {robot.id!r} (radius "
+                    f"{radii[robot_index[first]]:g}) overlapping {obstacle}")
+
+
+def _expanded(scenario: Scenario, src: Source) -> tuple[tuple[RobotSpec, ...], np.ndarray]:
+    """Every robot with its parameters filled in, and the index of the file entry that made each one."""
+    if not any(isinstance(e, RobotGroup) for e in scenario.robots):
+        robots = tuple(_with_defaults(e, scenario.robot_defaults) for e in scenario.robots)
+        return robots, np.arange(len(robots))
+    # placement needs SciPy, whose import costs more than the rest of loading: only when there is a group
+    from robpath.model.placement import SPACING_SLACK, expand_robots
+    for index, entry in enumerate(scenario.robots):
+        if isinstance(entry, RobotGroup) and entry.kind == "grid":
+            _check_grid_room(scenario, index, entry, SPACING_SLACK, src)
+    try:
+        robots = expand_robots(scenario)
+    except ScenarioError as err:
+        raise src.error(err.path or "robots", err.message, at_key=True) from None
+    counts = [e.count if isinstance(e, RobotGroup) else 1 for e in scenario.robots]
+    return robots, np.repeat(np.arange(len(scenario.robots)), counts)
+
+
+def _check_grid_room(scenario: Scenario, index: int, group: RobotGroup, slack: float, src: Source) -> None:
+    """Refuse a grid group whose placement would need more than MAX_GRID_CELLS cells to find out it cannot fit.
+
+    slack : placement's minimum cell spacing in robot diameters
+    """
+    radius = scenario.robot_defaults.radius if group.radius is None else group.radius
+    x0, y0, x1, y1 = group.area
+    spacing = max(2 * radius * slack, 1e-6)          # the same floor as placement's
+    if (x1 - x0) / spacing * (y1 - y0) / spacing <= MAX_GRID_CELLS:
+        return                      # even the finest grid placement may try is affordable
+    width, height = scenario.world.width, scenario.world.height
+    room = box(x0, y0, x1, y1).intersection(box(radius, radius, width - radius, height - radius))
+    if scenario.obstacles and not room.is_empty:
+        blocked = shapely.union_all([obstacle_region(o) for o in scenario.obstacles])
+        room = room.difference(blocked.buffer(radius) if radius > 0 else blocked)
+    free = room.area / ((x1 - x0) * (y1 - y0))
+    if free == 0 or group.count / free > MAX_GRID_CELLS:
+        raise src.error(item_path("robots", index),
+                        f"expected room for {group.count} robots of radius {radius:g} in area {list(group.area)}, "
+                        f"found {room.area:.3g} m² of free room in it; enlarge the area or lower the count",
+                        at_key=True)
+
+
+def _with_defaults(robot: RobotSpec, defaults: RobotDefaults) -> RobotSpec:
+    return replace(robot, **{name: getattr(defaults, name) for name in ROBOT_PARAMS if getattr(robot, name) is None})
+
+
+def _entry_name(owner: int, scenario: Scenario) -> str:
+    return f"the group robots[{owner}]" if isinstance(scenario.robots[owner], RobotGroup) else f"robots[{owner}]"
+
+
+def _check_generated_ids(scenario: Scenario, robots: Sequence[RobotSpec], owners: np.ndarray, src: Source) -> None:
+    seen: dict[str, int] = {}
+    for robot, owner in zip(robots, owners.tolist()):
+        if robot.id in seen and seen[robot.id] != owner:
+            first = seen[robot.id]
+            entry = scenario.robots[owner]
+            if isinstance(entry, RobotGroup):
+                where = child_path(item_path("robots", owner), "id_prefix") if entry.id_prefix is not None \
+                    else item_path("robots", owner)
+                raise src.error(where, f"expected unique robot ids, got {robot.id!r} generated by this group "
+                                       f"and also used by {_entry_name(first, scenario)}; set another id_prefix")
+            raise src.error(child_path(item_path("robots", owner), "id"),
+                            f"expected a unique robot id, got {robot.id!r}, also generated by "
+                            f"{_entry_name(first, scenario)}")
+        seen.setdefault(robot.id, owner)
+
+
+def _check_robot_overlaps(scenario: Scenario, robots: Sequence[RobotSpec], owners: np.ndarray,
+                          src: Source) -> None:
+    if len(robots) < 2:
+        return
+    xy = np.array([r.position for r in robots], dtype=float)
+    radii = np.array([r.radius for r in robots], dtype=float)
+    # candidates within the largest possible reach; then the exact test, where touching counts as overlapping
+    # (placement keeps discs strictly apart, and so does this check)
+    first, second = shapely.STRtree(shapely.points(xy)).query(shapely.points(xy), predicate="dwithin",
+                                                              distance=radii + radii.max())
+    keep = first < second
+    first, second = first[keep], second[keep]
+    gap = np.hypot(*(xy[first] - xy[second]).T)
+    clash = gap <= radii[first] + radii[second]
+    if not clash.any():
+        return
+    first, second, gap = first[clash], second[clash], gap[clash]
+    worst = int(np.lexsort((first, second))[0])          # the clash whose later robot comes first in the file
+    a, b = int(first[worst]), int(second[worst])
+    owner = int(owners[b])
+    entry = scenario.robots[owner]
+    where = item_path("robots", owner) if isinstance(entry, RobotGroup) else \
+        child_path(item_path("robots", owner), "position")
+    other = repr(robots[a].id) if owners[a] == owner else \
+        f"{robots[a].id!r} ({_entry_name(int(owners[a]), scenario)})"
+    raise src.error(where, f"expected robots apart, got robot {robots[b].id!r} overlapping robot {other}: centres "
+                           f"{gap[worst]:.3g} m apart, radii {radii[a]:g} + {radii[b]:g}")

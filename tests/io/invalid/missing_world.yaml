@@ -1,0 +1,3 @@
+# defect: no world
+version: 1
+name: nowhere

@@ -1,0 +1,9 @@
+# defect: a path motion without speed
+version: 1
+world: {width: 20, height: 20}
+obstacles:
+  - type: circle
+    center: [5, 5]
+    radius: 1
+    motion:
+      path: [[5, 5], [9, 5]]

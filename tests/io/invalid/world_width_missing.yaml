@@ -1,0 +1,4 @@
+# defect: world without width
+version: 1
+world:
+  height: 20

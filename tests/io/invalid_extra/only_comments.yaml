@@ -1,0 +1,3 @@
+# defect: only comments
+# nothing here
+# at all

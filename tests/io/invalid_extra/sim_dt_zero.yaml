@@ -1,0 +1,5 @@
+# defect: zero time step
+version: 1
+world: {width: 20, height: 20}
+sim:
+  dt: 0

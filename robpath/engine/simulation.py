@@ -406,9 +406,10 @@ class Simulation:
         # robot pairs within reach of either the field, the conflict predicate or one step
         r_max = float(np.max(self.radius, initial=0.0))
         step_reach = 2 * float(np.max(self.max_speed, initial=0.0)) * self.dt
-        reach = 2 * r_max + max(f.robot_rho0, step_reach, self.technique.extra_robot_reach(self)) + 1e-9
+        reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
+        self.robot_tree = cKDTree(self.pos)       # this step's KD-tree; techniques may query it too
         if n > 1:
-            pairs = cKDTree(self.pos).query_pairs(reach, output_type="ndarray").T
+            pairs = self.robot_tree.query_pairs(reach, output_type="ndarray").T
         else:
             pairs = np.empty((2, 0), np.intp)
         i, j = pairs

@@ -29,7 +29,7 @@ class StepContext:
     clearance : (N,) the smallest sensed clearance to obstacles and robots [m]
     stuck_steps : (N,) steps since the robot last made net progress; active : (N,) bool robots that navigate
     held : (N,) bool robots the Petri net holds still this step (not parked ones)
-    robot_pairs : (2, P) robot pairs i < j within the engine's robot reach (see Technique.extra_robot_reach);
+    robot_pairs : (2, P) robot pairs i < j within the engine's robot reach (ρ0,r + 2r);
     robot_clearance : (P,) rim to rim [m]; robot_unit : (P, 2) unit vector from robot j to robot i
     """
 
@@ -72,10 +72,6 @@ class Technique:
 
     def steer_force(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
         return ctx.force
-
-    def extra_robot_reach(self, sim: "Simulation") -> float:
-        """Rim-to-rim distance [m] up to which the technique wants robot pairs in ``StepContext``."""
-        return 0.0
 
     def obstacles_changed(self, sim: "Simulation") -> None:
         """Obstacles were moved, added or removed (a drag in the editor, a moving obstacle's new position)."""

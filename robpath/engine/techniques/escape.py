@@ -23,6 +23,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from robpath.engine.geometry import TINY
 from robpath.engine.techniques import register
@@ -112,7 +113,9 @@ class ModifiedEscape(Technique):
         act = ctx.active
         self.mode[~act & sim.arrived] = MODE_DESCENDING
         self._sense_neighbours(sim, ctx)
-        self._detect_stuck(sim, ctx)
+        stuck = self._stuck(sim, ctx)
+        self._standing_robots_as_walls(sim, ctx, stuck | (act & (self.mode == MODE_WALL_FOLLOWING)))
+        self._escape(sim, ctx, stuck)
         self._update_following(sim, ctx)
         self._update_walk(sim, ctx)
 
@@ -125,7 +128,8 @@ class ModifiedEscape(Technique):
             out[walk] = self._walk_vector(sim, ctx, walk)
         return out
 
-    def _detect_stuck(self, sim: "Simulation", ctx: StepContext) -> None:
+    def _stuck(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
+        """(N,) bool: descending robots the detector finds stuck this step (it also updates its counters)."""
         act = ctx.active
         progressed = ctx.stuck_steps == 0
         self.idle = np.where(progressed, 0, self.idle + act)
@@ -137,8 +141,10 @@ class ModifiedEscape(Technique):
         self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
-        stuck = descending & ((self.idle >= STUCK_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
-                              | (self.misaligned >= MISALIGNED_WINDOW))
+        return descending & ((self.idle >= STUCK_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
+                             | (self.misaligned >= MISALIGNED_WINDOW))
+
+    def _escape(self, sim: "Simulation", ctx: StepContext, stuck: np.ndarray) -> None:
         # wall following needs a wall; a robot stuck in the open (robots around it) walks at random instead
         walled = stuck & (self._wall_clearance < np.inf)
         if walled.any():
@@ -263,11 +269,6 @@ class ModifiedEscape(Technique):
         away = heading + 2.0 * push[:, None] * ctx.nearest_normal[idx] + ROBOT_GAIN * self._robot_push[idx]
         return sim.max_speed[idx, None] * _unit(away)
 
-    def extra_robot_reach(self, sim: "Simulation") -> float:
-        """Rim distance [m] of the robot pairs this technique reads: standing robots count as walls, followed
-        at up to 2·CLEARANCE_SHARE·ρ0."""
-        return 2 * CLEARANCE_SHARE * sim.scenario.field.rho0
-
     def _sense_neighbours(self, sim: "Simulation", ctx: StepContext) -> None:
         """The boundary to follow and the push away from robots, for this step.
 
@@ -289,16 +290,30 @@ class ModifiedEscape(Technique):
             return
         f = sim.scenario.field
         a = np.concatenate([i, j])
-        b = np.concatenate([j, i])
         unit = np.concatenate([ctx.robot_unit, -ctx.robot_unit])
         clearance = np.concatenate([ctx.robot_clearance, ctx.robot_clearance])
         weight = np.clip(1.0 - clearance / f.robot_rho0, 0.0, 1.0) ** 2
         self._robot_push[:, 0] = np.bincount(a, weights=weight * unit[:, 0], minlength=n)
         self._robot_push[:, 1] = np.bincount(a, weights=weight * unit[:, 1], minlength=n)
-        static = ~ctx.active[b] & (clearance <= sim.sensor_range[a])
-        a, b, unit, clearance = a[static], b[static], unit[static], clearance[static]
+
+    def _standing_robots_as_walls(self, sim: "Simulation", ctx: StepContext, who: np.ndarray) -> None:
+        """For the robots in ``who`` (stuck or following), a standing robot nearer than the nearest obstacle is
+        the wall. Only these few robots look that far, through the engine's KD-tree of this step."""
+        rows_of = np.flatnonzero(who)
+        if len(rows_of) == 0 or sim.n_robots < 2:
+            return
+        r_max = float(np.max(sim.radius))
+        reach = 2 * r_max + 2 * CLEARANCE_SHARE * sim.scenario.field.rho0
+        found = cKDTree(sim.pos[rows_of]).sparse_distance_matrix(sim.robot_tree, reach, output_type="ndarray")
+        a, b = rows_of[found["i"]], found["j"].astype(np.intp)
+        keep = (a != b) & ~ctx.active[b]
+        a, b, dist = a[keep], b[keep], found["v"][keep]
+        clearance = dist - sim.radius[a] - sim.radius[b]
+        seen = clearance <= sim.sensor_range[a]
+        a, b, clearance, dist = a[seen], b[seen], clearance[seen], dist[seen]
         if len(a) == 0:
             return
+        unit = (sim.pos[a] - sim.pos[b]) / np.maximum(dist, 1e-12)[:, None]
         order = np.lexsort((clearance, a))
         first = np.ones(len(order), bool)
         first[1:] = a[order][1:] != a[order][:-1]

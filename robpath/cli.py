@@ -216,13 +216,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")
-    from robpath.hardware.emulator import add_emulate_arguments
-    add_emulate_arguments(p)
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--noise", type=float, default=0.0, metavar="S",
+                   help="σ of the reported x, y [m] (heading: S rad per metre); default 0")
+    p.add_argument("--latency", type=float, default=0.0, metavar="MS", help="one-way delay [ms]; default 0")
+    p.add_argument("--loss", type=float, default=0.0, metavar="P",
+                   help="probability a datagram is lost, each direction; default 0")
+    p.add_argument("--port", type=int, default=None, metavar="P",
+                   help="RobPath's UDP port (default: the scenario's hardware.bind)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of noise and loss; default 0")
+    p.add_argument("--host", default=None, help="RobPath's host (default: the scenario's hardware.bind)")
+    p.add_argument("--duration", type=float, default=None, metavar="SECONDS", help="stop after this long")
+    p.add_argument("--status", default=None, metavar="FILE", help="keep FILE updated with the robots' truth")
     p.set_defaults(func=_cmd_emulate)
 
     p = sub.add_parser("real", help="drive real robots (or the emulator) over the scenario's hardware link")
-    from robpath.hardware.realmode import add_real_arguments
-    add_real_arguments(p)
+    p.add_argument("scenario", metavar="SCENARIO")
+    p.add_argument("--steps", type=int, default=None, help="tick budget (default: the scenario's sim.max_steps)")
+    p.add_argument("--port", type=int, default=None, metavar="P", help="override the hardware.bind port")
+    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.set_defaults(func=_cmd_real)
 
     p = sub.add_parser("techniques", help="list the navigation techniques")

@@ -28,7 +28,7 @@ from scipy.spatial import cKDTree
 from robpath.engine.geometry import ObstacleIndex, build_geometry
 from robpath.errors import HardwareError
 from robpath.hardware import wire
-from robpath.hardware.config import HardwareConfig
+from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats
 from robpath.hardware.udp import open_udp_socket, receive
 from robpath.model.entities import RobotSpec
@@ -320,22 +320,6 @@ def emulate(scenario: Scenario, *, port: int | None = None, host: str | None = N
             on_ready(emulator)
         emulator.run(duration=duration, status_path=status, should_stop=should_stop)
     return emulator
-
-
-def add_emulate_arguments(parser) -> None:
-    """The options of ``robpath emulate SCENARIO`` on an argparse parser."""
-    parser.add_argument("scenario", metavar="SCENARIO")
-    parser.add_argument("--noise", type=float, default=0.0, metavar="S",
-                        help="σ of the reported x, y [m] (heading: S rad per metre); default 0")
-    parser.add_argument("--latency", type=float, default=0.0, metavar="MS", help="one-way delay [ms]; default 0")
-    parser.add_argument("--loss", type=float, default=0.0, metavar="P",
-                        help="probability a datagram is lost, each direction; default 0")
-    parser.add_argument("--port", type=int, default=None, metavar="P",
-                        help="RobPath's UDP port (default: the scenario's hardware.bind)")
-    parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of noise and loss; default 0")
-    parser.add_argument("--host", default=None, help="RobPath's host (default: the scenario's hardware.bind)")
-    parser.add_argument("--duration", type=float, default=None, metavar="SECONDS", help="stop after this long")
-    parser.add_argument("--status", default=None, metavar="FILE", help="keep FILE updated with the robots' truth")
 
 
 def cmd_emulate(args) -> int:

@@ -19,7 +19,7 @@ import numpy as np
 
 from robpath.engine.simulation import Event, Simulation
 from robpath.errors import HardwareError
-from robpath.hardware.config import HardwareConfig
+from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats, RobotLink
 from robpath.model.scenario import Scenario
 
@@ -210,15 +210,6 @@ def run_real(scenario: Scenario, max_steps: int | None = None, *, link: RobotLin
     return RealResult(sim, run.ticks, clock() - start, link.stats, sim.all_arrived, run.state_names())
 
 
-def add_real_arguments(parser) -> None:
-    """The options of ``robpath real SCENARIO`` on an argparse parser."""
-    parser.add_argument("scenario", metavar="SCENARIO")
-    parser.add_argument("--steps", type=int, default=None, help="tick budget (default: the scenario's sim.max_steps)")
-    parser.add_argument("--port", type=int, default=None, metavar="P", help="override the hardware.bind port")
-    parser.add_argument("--json", action="store_true", help="print the metrics as JSON")
-    parser.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
-
-
 def cmd_real(args) -> int:
     """``robpath real SCENARIO``: drive the scenario's real robots headless; prints the run's metrics.
 
@@ -252,5 +243,4 @@ def cmd_real(args) -> int:
     return 0
 
 
-__all__ = ["LinkState", "STATE_NAMES", "RealRun", "RealResult", "run_real", "make_link", "cmd_real",
-           "add_real_arguments"]
+__all__ = ["LinkState", "STATE_NAMES", "RealRun", "RealResult", "run_real", "make_link", "cmd_real"]

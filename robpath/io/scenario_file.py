@@ -18,7 +18,9 @@ from robpath.io.schema import (
     VELOCITY_MOTION_KEYS, WORLD_KEYS, Choice, Key, Kind, Text, Version, is_number, read_keys, refuse_unknown,
     write_keys,
 )
+from robpath.errors import ScenarioError
 from robpath.io.yamlnodes import Source, child_path, describe, item_path
+from robpath.model.hardware import HardwareConfig
 from robpath.model import (
     GROUP_KINDS, OBSTACLE_TYPES, ConflictParams, FieldParams, PathMotion, RobotDefaults, RobotGroup, RobotSpec,
     Scenario, SimParams, Target, VelocityMotion, World,
@@ -184,10 +186,24 @@ TOP_LEVEL_KEYS = (
     Key("robots", RobotList()),
     Key("targets", TargetList()),
 )
-# Written when set but not yet read: moving a row into TOP_LEVEL_KEYS (with a kind that checks it) makes it loadable.
-WRITE_ONLY_KEYS = (
-    Key("hardware", Kind()),
-)
+class HardwareKind(Kind):
+    """The real-robot section: kept as plain data in the Scenario, checked by ``HardwareConfig.from_mapping``."""
+
+    what = "the hardware section as a mapping (link, bind, robots, ...)"
+
+    def read(self, value, path, src):
+        if value is None:
+            return None
+        if not isinstance(value, dict):
+            raise self.refuse(value, path, src)
+        try:
+            HardwareConfig.from_mapping(value, path)
+        except ScenarioError as err:
+            raise src.error(err.path or path, err.message) from None
+        return value
+
+
+TOP_LEVEL_KEYS = TOP_LEVEL_KEYS + (Key("hardware", HardwareKind()),)   # default rule: omitted when None
 
 
 def scenario_from_data(data: Any, src: Source) -> Scenario:
@@ -204,9 +220,7 @@ def scenario_from_data(data: Any, src: Source) -> Scenario:
 
 def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
     """The scenario as plain data (dicts, lists, str, float, int, bool, None) in the file's key order."""
-    out = write_keys(scenario, TOP_LEVEL_KEYS)
-    out.update(write_keys(scenario, WRITE_ONLY_KEYS))
-    return out
+    return write_keys(scenario, TOP_LEVEL_KEYS)
 
 
 class _ScenarioDumper(yaml.SafeDumper):

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from robpath.errors import ScenarioError
 from robpath.model.entities import RobotGroup, RobotSpec
@@ -13,7 +12,9 @@ from robpath.model.scenario import Scenario
 from robpath.model.shapes import clear_discs, obstacle_region
 
 RANDOM_BATCH = 4096          # candidates drawn per round of dart throwing
-RANDOM_MAX_ROUNDS = 200      # rounds without enough room before "cannot fit" is declared
+RANDOM_MAX_ROUNDS = 200      # rounds of dart throwing at most
+RANDOM_IDLE_ROUNDS = 3       # rounds in a row that place nothing: the area is full, "cannot fit"
+GRID_MAX_CELLS = 64          # cells per robot at most while refining a grid around obstacles
 SPACING_SLACK = 1.05         # grid cells are at least this many diameters apart
 
 
@@ -26,15 +27,15 @@ def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
     """
     regions = [obstacle_region(o) for o in scenario.obstacles]
     placed: list[RobotSpec] = []
-    taken_xy: list[np.ndarray] = []
-    taken_r: list[float] = []
+    # explicit robots are where the file says, so every group keeps clear of all of them, wherever they are listed
+    explicit = [_with_defaults(e, scenario) for e in scenario.robots if isinstance(e, RobotSpec)]
+    taken_xy: list[np.ndarray] = [np.asarray(r.position, dtype=float) for r in explicit]
+    taken_r: list[float] = [r.radius for r in explicit]
+    explicit_iter = iter(explicit)
     group_number = 0
     for index, entry in enumerate(scenario.robots):
         if isinstance(entry, RobotSpec):
-            robot = _with_defaults(entry, scenario)
-            placed.append(robot)
-            taken_xy.append(np.asarray(robot.position, dtype=float))
-            taken_r.append(robot.radius)
+            placed.append(next(explicit_iter))
             continue
         group_number += 1
         prefix = entry.id_prefix if entry.id_prefix is not None else f"g{group_number}-"
@@ -95,16 +96,20 @@ def _inside_world(xy: np.ndarray, radius: float, scenario: Scenario) -> np.ndarr
 
 
 def _clear_of_robots(xy: np.ndarray, radius: float, existing: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    from scipy.spatial import cKDTree     # only groups need it; plain files validate without SciPy
+
     ex_xy, ex_r = existing
     if len(ex_xy) == 0 or len(xy) == 0:
         return np.ones(len(xy), dtype=bool)
-    dist, idx = cKDTree(ex_xy).query(xy, k=1)
-    reach = radius + ex_r.max()
-    near = cKDTree(ex_xy).query_ball_point(xy, reach) if ex_r.min() != ex_r.max() else None
-    if near is None:
-        return dist > radius + ex_r[0]
-    return np.array([all(np.hypot(*(p - ex_xy[j])) > radius + ex_r[j] for j in js) for p, js in zip(xy, near)],
-                    dtype=bool)
+    tree = cKDTree(ex_xy)
+    if ex_r.min() == ex_r.max():
+        return tree.query(xy, k=1)[0] > radius + ex_r[0]
+    # mixed radii: every placed robot within reach of the largest must be clear by its own radius
+    found = cKDTree(xy).sparse_distance_matrix(tree, radius + ex_r.max(), output_type="ndarray")
+    hit = found["v"] <= radius + ex_r[found["j"]]
+    ok = np.ones(len(xy), dtype=bool)
+    ok[found["i"][hit]] = False
+    return ok
 
 
 def _usable(xy, radius, regions, scenario, existing) -> np.ndarray:
@@ -120,10 +125,11 @@ def _grid_positions(group: RobotGroup, radius, regions, scenario, existing) -> n
     w, h = x1 - x0, y1 - y0
     min_spacing = max(2 * radius * SPACING_SLACK, 1e-6)
     cols = max(1, math.ceil(math.sqrt(group.count * w / h)))
+    best = np.empty((0, 2))
     while True:
         spacing = w / cols
-        if spacing < min_spacing:
-            return np.empty((0, 2))
+        if spacing < min_spacing or cols * max(1, math.floor(h / spacing)) > GRID_MAX_CELLS * group.count:
+            return best
         rows = max(1, math.floor(h / spacing + 1e-9))
         cx = x0 + (np.arange(cols) + 0.5) * spacing
         cy = y0 + (np.arange(rows) + 0.5) * (h / rows)
@@ -132,17 +138,21 @@ def _grid_positions(group: RobotGroup, radius, regions, scenario, existing) -> n
             xy = xy[_usable(xy, radius, regions, scenario, existing)]
             if len(xy) >= group.count:
                 return xy[: group.count]
+            best = xy if len(xy) > len(best) else best
         cols += max(1, cols // 8)
 
 
 def _random_positions(group: RobotGroup, radius, regions, scenario, existing, rng) -> np.ndarray:
     """Dart throwing in rounds: draw a batch, drop darts that overlap anything placed or an earlier dart."""
+    from scipy.spatial import cKDTree
+
     x0, y0, x1, y1 = group.area
     accepted = np.empty((0, 2))
     batch = max(RANDOM_BATCH, 2 * group.count)
+    idle = 0
     for _ in range(RANDOM_MAX_ROUNDS):
         need = group.count - len(accepted)
-        if need <= 0:
+        if need <= 0 or idle >= RANDOM_IDLE_ROUNDS:
             break
         darts = np.column_stack([rng.uniform(x0, x1, batch), rng.uniform(y0, y1, batch)])
         ok = _usable(darts, radius, regions, scenario, existing)
@@ -154,5 +164,6 @@ def _random_positions(group: RobotGroup, radius, regions, scenario, existing, rn
             keep = np.ones(len(darts), dtype=bool)
             keep[pairs.max(axis=1)] = False
             darts = darts[keep]
+        idle = idle + 1 if len(darts) == 0 else 0
         accepted = np.vstack([accepted, darts[:need]])
     return accepted

@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from robpath.errors import ScenarioError
-from robpath.hardware.config import DEFAULT_PORT, HardwareConfig
+from robpath.model.hardware import DEFAULT_PORT, HardwareConfig
 
 SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "real_five_robots.yaml"
 
@@ -78,16 +78,9 @@ def test_shipped_scenario_section_is_valid():
 
 
 def test_shipped_scenario_loads_and_expands():
-    io = pytest.importorskip("robpath.io")
-    if not hasattr(io, "load_scenario"):
-        pytest.skip("robpath.io.load_scenario is not available yet")
+    from robpath.io import load_scenario
     from robpath.model.placement import expand_robots
 
-    try:
-        scenario = io.load_scenario(SCENARIO)
-    except ScenarioError as err:
-        if "unknown key 'hardware'" in str(err):
-            pytest.skip("the scenario loader does not take the hardware: key yet")
-        raise
+    scenario = load_scenario(SCENARIO)
     HardwareConfig.from_mapping(scenario.hardware)
     assert [r.id for r in expand_robots(scenario)] == ["r1", "r2", "r3", "r4", "r5"]

@@ -13,7 +13,7 @@ import pytest
 from helpers import REPO, five_robots
 from robpath.engine.simulation import Simulation
 from robpath.errors import HardwareError, ScenarioError
-from robpath.hardware.config import HardwareConfig
+from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats, Pose, RobotLink
 from robpath.hardware.realmode import LinkState, RealRun, run_real
 

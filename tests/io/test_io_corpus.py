@@ -34,7 +34,7 @@ EXPECTED: dict[str, tuple[int, str]] = {
     "group_generated_id_clash": (6, 'robots[1].id'),
     "group_grid_cannot_fit": (7, 'robots[0]'),
     "group_random_cannot_fit": (6, 'robots[1]'),
-    "hardware_not_yet": (4, 'hardware'),
+    "hardware_unknown_link": (5, 'hardware.link'),
     "merge_key": (5, 'world'),
     "missing_version": (2, 'version'),
     "missing_world": (2, 'world'),

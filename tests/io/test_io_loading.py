@@ -128,8 +128,11 @@ def test_group_and_robot_keys_are_told_apart():
         refused(MINIMAL + "robots:\n  - {group: grid, count: 2, area: [0, 0, 5, 5], position: [1, 1]}\n"))
 
 
-def test_hardware_is_not_a_key_yet():
-    assert "unknown key 'hardware'" in str(refused(MINIMAL + "hardware: {}\n"))
+def test_hardware_section_is_checked_and_kept_as_plain_data():
+    assert "hardware.bind" in str(refused(MINIMAL + "hardware: {bind: 'no port here:x'}\n"))
+    assert "did you mean 'watchdog'" in str(refused(MINIMAL + "hardware: {watchdg: 0.5}\n"))
+    scenario = parse_scenario(MINIMAL + "hardware: {link: udp, watchdog: 0.5}\n")
+    assert scenario.hardware == {"link": "udp", "watchdog": 0.5}
 
 
 # --- types and values ---------------------------------------------------------------------------------------------

@@ -20,7 +20,6 @@ EXPECTED: dict[str, tuple[int, str]] = {
     "conflicts_margin_negative": (5, 'conflicts.margin'),
     "control_character": (3, 'invalid YAML'),
     "field_infinite": (5, 'field.rho0'),
-    "group_after_robot_overlap": (6, 'robots[1].position'),
     "group_area_three_numbers": (5, 'robots[0].area'),
     "group_count_float": (6, 'robots[0].count'),
     "group_missing_area": (5, 'robots[0]'),

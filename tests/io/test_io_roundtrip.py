@@ -193,8 +193,9 @@ def test_margin_null_is_written_as_null():
 
 
 def test_hardware_is_written_only_when_set():
-    scenario = parse_scenario(EXAMPLE).with_(hardware={"link": "ros", "robots": ["r1"]})
-    assert scenario_to_dict(scenario)["hardware"] == {"link": "ros", "robots": ["r1"]}
+    scenario = parse_scenario(EXAMPLE).with_(hardware={"link": "rosbridge", "robots": {"r1": "/tb3_0"}})
+    assert scenario_to_dict(scenario)["hardware"] == {"link": "rosbridge", "robots": {"r1": "/tb3_0"}}
+    assert parse_scenario(dump_scenario(scenario)) == scenario
     assert "hardware" not in scenario_to_dict(scenario.with_(hardware=None))
 
 

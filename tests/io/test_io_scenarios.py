@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import pytest
-import yaml
 
 from robpath.io import dump_scenario, load_scenario, parse_scenario
 from robpath.model.placement import expand_robots
@@ -19,15 +17,8 @@ def test_there_are_bundled_scenarios():
     assert {"default.yaml", "corridor.yaml", "swarm.yaml"} <= {p.name for p in FILES}
 
 
-def _skip_until_hardware_is_read(path: Path) -> None:
-    """The format does not read the ``hardware`` section yet (it is an unknown key); such files wait for it."""
-    if "hardware" in (yaml.safe_load(path.read_text(encoding="utf-8")) or {}):
-        pytest.skip(f"{path.name} has a 'hardware' section, which the scenario format does not read yet")
-
-
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
 def test_bundled_scenario_is_valid(path: Path):
-    _skip_until_hardware_is_read(path)
     scenario = load_scenario(path)
     assert scenario.name and scenario.robots and scenario.targets
     assert parse_scenario(dump_scenario(scenario)) == scenario
@@ -35,11 +26,8 @@ def test_bundled_scenario_is_valid(path: Path):
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
 def test_bundled_scenario_names_a_registered_technique(path: Path):
-    if importlib.util.find_spec("robpath.engine") is None:
-        pytest.skip("no engine yet")
     from robpath.engine.techniques import technique_names
     known = technique_names()
-    _skip_until_hardware_is_read(path)
     load_scenario(path, known_techniques=known)
 
 

@@ -23,7 +23,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from robpath.engine.geometry import TINY
 from robpath.engine.techniques import register
@@ -299,6 +298,8 @@ class ModifiedEscape(Technique):
     def _standing_robots_as_walls(self, sim: "Simulation", ctx: StepContext, who: np.ndarray) -> None:
         """For the robots in ``who`` (stuck or following), a standing robot nearer than the nearest obstacle is
         the wall. Only these few robots look that far, through the engine's KD-tree of this step."""
+        from scipy.spatial import cKDTree     # the engine has imported it already; keeps import light
+
         rows_of = np.flatnonzero(who)
         if len(rows_of) == 0 or sim.n_robots < 2:
             return

@@ -72,7 +72,8 @@ def test_translating_the_world_changes_nothing(scenario, dx, dy):
     assert np.abs(b.heading - a.heading).max() <= 1e-9
     assert np.abs(b.speed - a.speed).max() <= 1e-9
     assert np.array_equal(b.arrived, a.arrived)
-    assert abs(b.metrics.min_obstacle_clearance - a.metrics.min_obstacle_clearance) <= 1e-9
+    # inf on both sides when no obstacle ever came within reach
+    assert b.metrics.min_obstacle_clearance == pytest.approx(a.metrics.min_obstacle_clearance, abs=1e-9)
 
 
 @RUN

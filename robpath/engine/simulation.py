@@ -28,6 +28,7 @@ from robpath.model.shapes import bounding_box
 SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots slow where the field flattens
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move away
+NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
 STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
 
@@ -99,6 +100,9 @@ class Simulation:
         self.step_count = 0
         self.time = 0.0
         self.rng = np.random.default_rng(self.seed)
+        self._pairs_at = None          # robot-pair list: positions it was built at, its reach, its pairs
+        self._pairs_reach = -1.0
+        self._tree_step = None
         self.metrics = Metrics(n)
         self._anchor = self.pos.copy()
         self._anchor_step = np.zeros(n, np.int64)
@@ -391,6 +395,35 @@ class Simulation:
         """v ≤ ½·(c_min − floor)/Δt; a robot in contact is not capped here (it may only move away from it)."""
         return np.where(clearance > CONTACT_FLOOR, SAFETY_FRACTION * (clearance - CONTACT_FLOOR) / self.dt, np.inf)
 
+    @property
+    def robot_tree(self) -> cKDTree:
+        """A KD-tree of the robots' current positions, built at most once per step (techniques query it)."""
+        if self._tree_step != (self.step_count, id(self.pos)):
+            self._tree = cKDTree(self.pos)
+            self._tree_step = (self.step_count, id(self.pos))
+        return self._tree
+
+    def _robot_pairs(self, reach: float):
+        """Robot pairs i < j with centres within ``reach`` [m]: (i, j, p_i − p_j (P, 2), distance (P,)).
+
+        A Verlet list: candidates within reach + NEIGHBOUR_SKIN are found with a KD-tree, then reused while no
+        robot has moved more than half the skin since, which keeps every pair within reach in the list.
+        """
+        n = self.n_robots
+        if n < 2:
+            empty = np.empty(0, np.intp)
+            return empty, empty, np.empty((0, 2)), np.empty(0)
+        moved = np.hypot(*(self.pos - self._pairs_at).T).max() if self._pairs_at is not None else np.inf
+        if moved > NEIGHBOUR_SKIN / 2 or reach != self._pairs_reach:
+            self._pairs = self.robot_tree.query_pairs(reach + NEIGHBOUR_SKIN, output_type="ndarray").T
+            self._pairs_at = self.pos.copy()
+            self._pairs_reach = reach
+        i, j = self._pairs
+        d_ij = self.pos[i] - self.pos[j]
+        dist_ij = np.hypot(d_ij[:, 0], d_ij[:, 1])
+        near = dist_ij <= reach
+        return i[near], j[near], d_ij[near], dist_ij[near]
+
     def _sense(self) -> "_Sensed":
         n = self.n_robots
         f = self.scenario.field
@@ -407,14 +440,8 @@ class Simulation:
         r_max = float(np.max(self.radius, initial=0.0))
         step_reach = 2 * float(np.max(self.max_speed, initial=0.0)) * self.dt
         reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
-        self.robot_tree = cKDTree(self.pos)       # this step's KD-tree; techniques may query it too
-        if n > 1:
-            pairs = self.robot_tree.query_pairs(reach, output_type="ndarray").T
-        else:
-            pairs = np.empty((2, 0), np.intp)
-        i, j = pairs
-        d_ij = self.pos[i] - self.pos[j]
-        dist_ij = np.hypot(d_ij[:, 0], d_ij[:, 1])
+        i, j, d_ij, dist_ij = self._robot_pairs(reach)
+        pairs = np.stack([i, j])
         rr_clear = dist_ij - self.radius[i] - self.radius[j]
 
         outside = ((self.pos[:, 0] < 0) | (self.pos[:, 1] < 0) | (self.pos[:, 0] > self.scenario.world.width)

@@ -143,7 +143,7 @@ def _cmd_real(args) -> int:
 def _cmd_bench(args) -> int:
     import json
 
-    from robpath.engine.bench import bench_engine
+    from robpath.engine.bench import bench_engine, bench_orca, require_pyrvo
 
     try:
         sizes = [int(x) for x in args.robots.split(",") if x.strip()]
@@ -151,15 +151,40 @@ def _cmd_bench(args) -> int:
         raise RobpathError(f"--robots: expected numbers separated by commas, got '{args.robots}'") from None
     if not sizes or min(sizes) < 1:
         raise RobpathError(f"--robots: expected positive numbers, got '{args.robots}'")
+    if args.orca:
+        require_pyrvo()         # fail before the RobPath runs, not after them
     results = [bench_engine(n, args.steps, technique=args.technique, conflicts=not args.no_conflicts)
                for n in sizes]
+    orca = []
+    if args.orca:
+        for r in results:
+            o = bench_orca(r["robots"], args.steps)
+            # RobPath's engine step over ORCA's: above 1 means RobPath is slower
+            o["ratio_vs_do_step"] = round(r["ms_per_step_median"] / max(o["ms_per_step_median"], 1e-9), 3)
+            o["ratio_vs_do_step_and_python"] = round(
+                r["ms_per_step_median"] / max(o["ms_per_step_median"] + o["python_ms_per_step_median"], 1e-9), 3)
+            orca.append(o)
     if args.json:
-        print(json.dumps({"engine": results}, indent=2))
+        out = {"engine": results}
+        if args.orca:
+            out["orca"] = orca
+        print(json.dumps(out, indent=2))
     else:
         print(f"{'robots':>8}  {'ms/step':>9}  {'x real time':>11}  {'build s':>8}  {'bytes/robot':>11}")
         for r in results:
             print(f"{r['robots']:>8}  {r['ms_per_step_median']:>9.3f}  {r['real_time_factor']:>11.1f}  "
                   f"{r['build_s']:>8.3f}  {r['state_bytes_per_robot']:>11.0f}")
+        if args.orca:
+            p = orca[0]["params"]
+            print(f"\nORCA (pyrvo {orca[0]['pyrvo']}): neighbour distance {p['neighbor_dist']} m, "
+                  f"max neighbours {p['max_neighbors']}, time horizon {p['time_horizon']} s, "
+                  f"obstacle horizon {p['time_horizon_obst']} s; ratio = RobPath ms / ORCA ms")
+            print(f"{'robots':>8}  {'robpath ms':>10}  {'doStep ms':>9}  {'python ms':>9}  "
+                  f"{'ratio/doStep':>12}  {'ratio/doStep+py':>15}")
+            for r, o in zip(results, orca):
+                print(f"{r['robots']:>8}  {r['ms_per_step_median']:>10.3f}  {o['ms_per_step_median']:>9.3f}  "
+                      f"{o['python_ms_per_step_median']:>9.3f}  {o['ratio_vs_do_step']:>12.2f}  "
+                      f"{o['ratio_vs_do_step_and_python']:>15.2f}")
     return EXIT_OK
 
 
@@ -213,6 +238,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--technique", default="modified-escape")
     p.add_argument("--no-conflicts", action="store_true", help="turn the Petri net off")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--orca", action="store_true",
+                   help="also run ORCA (RVO2, the optional pyrvo package) on the same worlds and print the ratios")
     p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")

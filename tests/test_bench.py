@@ -1,0 +1,73 @@
+"""The benchmark harness: bench_engine, ``robpath bench`` and the optional ORCA comparison. No timing assertions."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from robpath.engine.bench import bench_engine
+
+REPO = Path(__file__).resolve().parents[1]
+ENGINE_KEYS = {"robots", "technique", "conflicts", "steps", "ms_per_step_median", "ms_per_step_mean", "build_s",
+               "state_bytes_per_robot", "real_time_factor"}
+ORCA_TIMES = ("ms_per_step_median", "ms_per_step_mean", "python_ms_per_step_median", "python_read_ms_median",
+              "python_set_ms_median", "total_ms_per_step_median")
+
+
+def test_bench_engine_returns_finite_positive_numbers():
+    result = bench_engine(200, 2)
+    assert set(result) == ENGINE_KEYS
+    assert result["robots"] == 200 and result["steps"] == 2
+    for key in ("ms_per_step_median", "ms_per_step_mean", "build_s", "state_bytes_per_robot", "real_time_factor"):
+        assert math.isfinite(result[key]) and result[key] > 0, key
+
+
+def test_cli_bench_json():
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--robots", "200", "--steps", "2", "--json"],
+                         capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert list(out) == ["engine"]
+    assert [r["robots"] for r in out["engine"]] == [200]
+
+
+def test_cli_bench_orca_without_pyrvo_names_the_extra():
+    probe = ("import sys; sys.modules['pyrvo'] = None\n"
+             "from robpath.cli import main\n"
+             "sys.exit(main(['bench', '--robots', '200', '--steps', '1', '--orca']))\n")
+    run = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert run.returncode == 2
+    assert "pip install robpath[orca]" in run.stderr
+
+
+def test_bench_orca_builds_the_same_world():
+    pytest.importorskip("pyrvo")
+    from robpath.engine.bench import bench_orca
+    from robpath.engine.benchworld import bench_scenario
+    from robpath.engine.simulation import Simulation
+
+    robots = Simulation(bench_scenario(200)).n_robots
+    result = bench_orca(200, 2)
+    assert result["agents"] == robots == 200
+    assert result["obstacles"] == 20 and result["obstacle_vertices"] >= 3 * 20
+    assert result["dt"] == 0.05
+    assert result["params"]["radius"] == 0.25 and result["params"]["max_speed"] == 1.0
+    for key in ORCA_TIMES:
+        assert math.isfinite(result[key]) and result[key] > 0, key
+    assert result["median_moved_m"] > 0
+
+
+def test_cli_bench_orca_json():
+    pytest.importorskip("pyrvo")
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--robots", "200", "--steps", "2", "--orca",
+                          "--json"], capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert [o["agents"] for o in out["orca"]] == [r["robots"] for r in out["engine"]] == [200]
+    for o in out["orca"]:
+        assert o["ratio_vs_do_step"] > 0 and o["ratio_vs_do_step_and_python"] > 0

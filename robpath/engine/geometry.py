@@ -21,6 +21,7 @@ from robpath.model.shapes import obstacle_rings
 DTYPE = np.float64
 TINY = 1e-12              # below this a length is zero: no direction, no interaction
 MIN_CELL = 0.5            # [m] smallest grid cell; smaller cells only multiply the (cell, segment) lists
+CANDIDATE_SKIN = 0.5      # [m] margin of the cached candidate lists, found again once a point moved half of it
 
 
 @dataclass
@@ -178,19 +179,43 @@ class ObstaclePairs:
 
 
 class ObstacleIndex:
-    """Spatial index over an ObstacleGeometry for queries within a fixed reach; rebuild it when obstacles move."""
+    """Spatial index over an ObstacleGeometry for queries within a fixed reach; rebuild it when obstacles move.
+
+    The (point, segment) and (point, polygon) candidates of a query are kept, with a skin, and reused while no
+    point has moved more than half the skin (a Verlet list): robots move a few centimetres a step.
+    """
 
     def __init__(self, geometry: ObstacleGeometry, reach: float):
         """reach : the largest centre-to-boundary distance any query needs [m]."""
         self.geometry = geometry
         self.reach = float(reach)
         g = geometry
-        seg_boxes = np.hstack([np.minimum(g.a, g.b) - (g.cap + self.reach)[:, None],
-                               np.maximum(g.a, g.b) + (g.cap + self.reach)[:, None]])
+        grow = (g.cap + self.reach + CANDIDATE_SKIN)[:, None]
+        seg_boxes = np.hstack([np.minimum(g.a, g.b) - grow, np.maximum(g.a, g.b) + grow])
         self.segment_grid = BoxGrid(seg_boxes, self.reach)
         self.solid_ids = np.flatnonzero(g.solid)
-        solid_boxes = g.bounds()[self.solid_ids] if len(self.solid_ids) else np.empty((0, 4))
-        self.solid_grid = BoxGrid(solid_boxes, max(self.reach, 1.0))
+        self.solid_boxes = g.bounds()[self.solid_ids] if len(self.solid_ids) else np.empty((0, 4))
+        self.solid_grid = BoxGrid(self.solid_boxes, max(self.reach, 1.0))
+        self._cached_at: np.ndarray | None = None
+
+    def _candidates(self, pos: np.ndarray):
+        """(robot, segment) candidates within reach + skin, and (robot, polygon) with the robot near its box."""
+        at = self._cached_at
+        if at is not None and len(at) == len(pos) and (
+                len(pos) == 0 or np.hypot(*(pos - at).T).max() <= CANDIDATE_SKIN / 2):
+            return self._cached
+        g = self.geometry
+        robot, seg = self.segment_grid.query(pos)
+        foot = segment_nearest(pos[robot], g.a[seg], g.b[seg])
+        near = np.hypot(*(pos[robot] - foot).T) - g.cap[seg] <= self.reach + CANDIDATE_SKIN
+        robot, seg = robot[near], seg[near]
+        s_robot, box = self.solid_grid.query(pos)
+        lo, hi = self.solid_boxes[box, :2] - CANDIDATE_SKIN, self.solid_boxes[box, 2:] + CANDIDATE_SKIN
+        q = pos[s_robot]
+        in_box = np.all((q >= lo) & (q <= hi), axis=1)
+        self._cached = (robot, seg, s_robot[in_box], self.solid_ids[box[in_box]])
+        self._cached_at = pos.copy()
+        return self._cached
 
     def pairs(self, pos: np.ndarray, reach: np.ndarray | float | None = None) -> ObstaclePairs:
         """The nearest boundary point of every obstacle within ``reach`` of each robot centre.
@@ -201,7 +226,7 @@ class ObstacleIndex:
         g = self.geometry
         n = len(pos)
         reach = np.broadcast_to(self.reach if reach is None else reach, (n,))
-        robot, seg = self.segment_grid.query(pos)
+        robot, seg, _, _ = self._candidates(pos)
         robot, owner, foot = _nearest_per_pair(pos, robot, seg, g)
         diff = pos[robot] - foot
         centre_dist = np.hypot(diff[:, 0], diff[:, 1])
@@ -239,8 +264,7 @@ class ObstacleIndex:
         g = self.geometry
         if len(self.solid_ids) == 0:
             return np.empty(0, np.intp), np.empty(0, np.intp)
-        robot, box = self.solid_grid.query(pos)
-        obstacle = self.solid_ids[box]
+        _, _, robot, obstacle = self._candidates(pos)
         pair_of, seg = _expand(g.starts[obstacle], g.starts[obstacle + 1] - g.starts[obstacle])
         q = pos[robot[pair_of]]
         a, b = g.a[seg], g.b[seg]

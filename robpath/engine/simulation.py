@@ -310,7 +310,9 @@ class Simulation:
     def advance(self, speed: np.ndarray, omega: np.ndarray) -> list[Event]:
         """Integrate the commands over Δt (turn first, then move), then arrivals and metrics."""
         self.heading[:] = wrap_angle(self.heading + omega * self.dt)
-        self.vel = speed[:, None] * np.column_stack([np.cos(self.heading), np.sin(self.heading)])
+        self.vel = np.empty((self.n_robots, 2), DTYPE)
+        np.multiply(speed, np.cos(self.heading), out=self.vel[:, 0])
+        np.multiply(speed, np.sin(self.heading), out=self.vel[:, 1])
         step = self.vel * self.dt
         self.pos += step             # in place: a view may hold this array
         self.speed = speed
@@ -428,10 +430,12 @@ class Simulation:
         n = self.n_robots
         f = self.scenario.field
         has = self.target_index >= 0
-        to_goal = np.zeros((n, 2), DTYPE)
-        to_goal[has] = self.target_pos[self.target_index[has]] - self.pos[has]
+        if len(self.target_pos):
+            to_goal = self.target_pos[np.maximum(self.target_index, 0)] - self.pos
+            to_goal[~has] = 0.0
+        else:
+            to_goal = np.zeros((n, 2), DTYPE)
         rho_g = np.hypot(to_goal[:, 0], to_goal[:, 1])
-        rho_g[~has] = 0.0
         goal_unit = np.divide(to_goal, rho_g[:, None], out=np.zeros_like(to_goal), where=rho_g[:, None] > TINY)
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)

@@ -27,6 +27,8 @@ STATE_PALETTE = ("#8a8f98", "#2ca02c", "#ff7f0e", "#d62728", "#17becf", "#9467bd
 STATE_NAMES = ("Task1 wait / parked", "Task2 moving", "Task3 conflict", "Task4 negotiating",
                "Task5 checking", "Task6 waiting")
 MODE_PALETTE = ("#1f77b4", "#ff7f0e", "#d62728")                                         # indexed by mode
+CONNECTION_PALETTE = ("#b8bcc4", "#2ca02c", "#d62728")         # indexed by realmode.LinkState
+CONNECTION_NAMES = ("never seen", "connected", "lost")
 ARRIVED_COLOUR = "#8a8f98"
 MANUAL_COLOUR = "#e377c2"
 OVERLAY_ALPHA = 170
@@ -35,13 +37,17 @@ assert len(STATE_PALETTE) == len(Place) and len(MODE_PALETTE) == len(MODE_NAMES)
 
 
 def live_palette(colouring: str, target_palette) -> tuple[list[str], list[str]]:
-    """(colours, legend names) of a colouring: "state" (Petri-net place), "mode" (escape mode) or "target".
+    """(colours, legend names) of a colouring: "state" (Petri-net place), "mode" (escape mode), "target" or
+    "connection" (real robots: never seen, connected, lost).
 
     The last two entries are always "arrived" and "driven by hand" (see ``colour_indices``); the state colouring
-    shows arrived robots as Task1 (parked), so its legend leaves "arrived" out.
+    shows arrived robots as Task1 (parked), so its legend leaves "arrived" out; the connection colouring shows
+    the connection whatever else is true, so its legend leaves both out.
     """
     if colouring == "state":
         colours, names = list(STATE_PALETTE), list(STATE_NAMES)
+    elif colouring == "connection":
+        colours, names = list(CONNECTION_PALETTE), list(CONNECTION_NAMES)
     elif colouring == "mode":
         colours, names = list(MODE_PALETTE), list(MODE_NAMES)
     else:
@@ -49,8 +55,13 @@ def live_palette(colouring: str, target_palette) -> tuple[list[str], list[str]]:
     return colours + [ARRIVED_COLOUR, MANUAL_COLOUR], names + ["arrived", "driven by hand"]
 
 
-def colour_indices(sim, colouring: str, n_colours: int, target_colours=None) -> np.ndarray:
-    """(N,) intp palette index of every robot for ``live_palette(colouring)`` with ``n_colours`` entries."""
+def colour_indices(sim, colouring: str, n_colours: int, target_colours=None, connection=None) -> np.ndarray:
+    """(N,) intp palette index of every robot for ``live_palette(colouring)`` with ``n_colours`` entries;
+    ``connection`` is the (N,) LinkState of real robots (None: never seen)."""
+    if colouring == "connection":
+        if connection is None or len(connection) != sim.n_robots:
+            return np.zeros(sim.n_robots, np.intp)
+        return np.asarray(connection, np.intp)
     if colouring == "state":
         index = sim.place.astype(np.intp)
     elif colouring == "mode":
@@ -203,7 +214,8 @@ class Legend(QLabel):
         self.move(10, 10)
 
     def show_palette(self, title: str, colours, names):
-        rows = "".join(f"<tr><td><span style='color:{c}; font-size:14px'>&#9679;</span></td><td>{n}</td></tr>"
+        rows = "".join(f"<tr><td valign='middle'><span style='color:{c}; font-size:14px'>&#9679;</span></td>"
+                       f"<td valign='middle'>&nbsp;{n}</td></tr>"
                        for c, n in zip(colours, names))
         self.setText(f"<b>{title}</b><table cellspacing='0' cellpadding='0'>{rows}</table>")
         self.adjustSize()

@@ -13,9 +13,6 @@ from robpath.gui.dialogs import FileDialogs, MessageBox, ParametersDialog
 from robpath.gui.live_tools import Tool
 from robpath.gui.shortcuts import SHORTCUTS
 
-REAL_ROBOTS_UNAVAILABLE = ("Real robots mode is not available yet: the window cannot drive real robots in this "
-                           "version. Use 'robpath run' with a hardware section, or stay in Simulation mode.")
-
 
 def technique_action_name(name: str) -> str:
     return f"technique_{name.replace('-', '_')}Action"
@@ -35,6 +32,9 @@ class LiveActions:
         self._make_techniques_menu()
         self._make_manual_menu()
         self._extend_view_menu()
+        from robpath.gui.real_mode import RealMode
+
+        self.real_mode = RealMode(window, self)
         self.simulation.stateChanged.connect(self._show_running)
         self.tools.toolChanged.connect(self._show_tool)
         self.tools.robotPicked.connect(self._on_robot_picked)
@@ -83,18 +83,34 @@ class LiveActions:
         self._action("simulationModeAction", "Si&mulation", self._simulation_mode, checkable=True, group=modes,
                      tip="The engine integrates the robots' motion").setChecked(True)
         self._action("realRobotsModeAction", "&Real Robots", self._real_robots_mode, checkable=True, group=modes,
-                     tip="Drive real robots (not available yet)")
+                     tip="Drive the robots of the scenario's hardware section (or the emulator)")
         menu.addActions(modes.actions())
         menu.addSeparator()
         menu.addAction(self._action("recordAction", "&Record...", self._toggle_record, checkable=True,
                                     tip="Record the run as a GIF or MP4"))
 
     def _simulation_mode(self):
-        self.window.show_status("Simulation mode")
+        if self.real_mode.active:
+            self.real_mode.leave()
+        else:
+            self.window.show_status("Simulation mode")
 
     def _real_robots_mode(self):
+        self.real_mode.enter()
+
+    def show_simulation_mode(self):
+        """Check Simulation in the Run menu (after Real robots failed or ended), without triggering it."""
         self.by_name["simulationModeAction"].setChecked(True)
-        MessageBox.show_info(self.window, REAL_ROBOTS_UNAVAILABLE)
+
+    def show_connection_colouring(self, on: bool, otherwise: str = "state"):
+        """Real robots mode colours by connection (and offers it); leaving it goes back to ``otherwise``."""
+        action = self.by_name["colourByConnectionAction"]
+        action.setEnabled(on)
+        kind = "connection" if on else otherwise
+        for colour_action, name in self._colouring_of.items():
+            if name == kind:
+                colour_action.setChecked(True)
+        self.simulation.set_colouring(kind)
 
     def _show_running(self, running: bool):
         self.by_name["startAction"].setEnabled(not running)
@@ -231,11 +247,14 @@ class LiveActions:
         self._colouring_of: dict[QAction, str] = {}
         for name, text, kind in (("colourByStateAction", "Colour by Petri-net &State", "state"),
                                  ("colourByModeAction", "Colour by Escape &Mode", "mode"),
-                                 ("colourByTargetAction", "Colour by &Target", "target")):
+                                 ("colourByTargetAction", "Colour by &Target", "target"),
+                                 ("colourByConnectionAction", "Colour by &Connection", "connection")):
             action = self._action(name, text, checkable=True, group=colouring)
             self._colouring_of[action] = kind
             menu.addAction(action)
         self.by_name["colourByStateAction"].setChecked(True)
+        self.by_name["colourByConnectionAction"].setEnabled(False)     # real robots only
+        self.by_name["colourByConnectionAction"].setStatusTip("Never seen, connected or lost (Real robots mode)")
         colouring.triggered.connect(self._on_colouring)
         menu.addSeparator()
         trails = self._action("showTrailsAction", "Show T&rails", s.set_trails, checkable=True)

@@ -138,6 +138,7 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event):
         if self.maybe_save():
+            self.live_actions.real_mode.leave(message=False)     # stop commands, then the link is closed
             self.simulation.pause()
             self.live_actions.stop_recording()
             event.accept()

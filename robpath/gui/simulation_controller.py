@@ -12,7 +12,7 @@ import time
 from collections import deque
 
 import numpy as np
-from PySide6.QtCore import QEvent, QObject, QTimer, Signal
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import QGraphicsView
 
 from robpath.errors import RobpathError
@@ -25,8 +25,8 @@ TICK_MS = 15                  # [ms] timer interval at normal speed (~60 frames 
 MAX_STEPS_PER_TICK = 512
 MAX_TICK_MS = 960             # slowest: one step almost every second
 RATE_WINDOW_S = 1.0           # [s] the fps and speed readouts average over this much wall time
-COLOURINGS = ("state", "mode", "target")
-LEGEND_TITLES = {"state": "Petri-net state", "mode": "Escape mode", "target": "Target"}
+COLOURINGS = ("state", "mode", "target", "connection")
+LEGEND_TITLES = {"state": "Petri-net state", "mode": "Escape mode", "target": "Target", "connection": "Connection"}
 
 
 class SimulatedStepper:
@@ -36,6 +36,9 @@ class SimulatedStepper:
 
     def advance(self, sim):
         return sim.step()
+
+    def stop(self):
+        """Nothing to stop: the simulated robots stand still when the engine does."""
 
 
 class SimulationController(QObject):
@@ -131,8 +134,19 @@ class SimulationController(QObject):
         self.statusChanged.emit()
 
     def set_stepper(self, stepper):
-        """Use another way of advancing the engine (``stepper.advance(sim) -> events``), e.g. real robots."""
+        """Use another way of advancing the engine (``stepper.advance(sim) -> events``; ``stepper.stop()`` on
+        every pause), e.g. real robots. A stepper with a ``period`` [s] sets the tick: one step every period."""
+        self.pause()
         self.stepper = stepper
+        period = getattr(stepper, "period", None)
+        if period is not None:
+            self.steps_per_tick = 1
+            self.timer.setTimerType(Qt.TimerType.PreciseTimer)
+            self.timer.setInterval(max(1, round(period * 1000)))
+        else:
+            self.timer.setTimerType(Qt.TimerType.CoarseTimer)
+            self.timer.setInterval(TICK_MS)
+        self.statusChanged.emit()
 
     # --- Run menu ---------------------------------------------------------------------------------------------
     def start(self):
@@ -153,6 +167,8 @@ class SimulationController(QObject):
         self.statusChanged.emit()
 
     def pause(self):
+        """Stop the clock; the stepper stops the robots too (real robots are sent stop commands)."""
+        self.stepper.stop()
         if self.timer.isActive():
             self.timer.stop()
             self.view.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
@@ -222,6 +238,10 @@ class SimulationController(QObject):
         self._set_live(self.sim is not None)
         self._frame()
         self.statusMessage.emit("Started again from the initial state")
+
+    def redraw(self):
+        """One frame of the current state (colours included), without stepping."""
+        self._frame()
 
     def refresh_screen(self):
         """Clear the trails and redraw."""
@@ -362,6 +382,8 @@ class SimulationController(QObject):
                 shown = shown[:-2] + shown[-1:]
             if self.colouring == "target":
                 shown = shown[:1 + len(self.document.scenario.targets)] + shown[-2:]
+            if self.colouring == "connection":
+                shown = shown[:-2]
             self.legend.show_palette(LEGEND_TITLES[self.colouring], *zip(*shown))
 
     def _colours(self) -> np.ndarray:
@@ -369,7 +391,8 @@ class SimulationController(QObject):
         if self.colouring == "target":
             target_colours = np.where(self.sim.target_index >= 0,
                                       1 + self.sim.target_index % (len(DEFAULT_PALETTE) - 1), 0)
-        return colour_indices(self.sim, self.colouring, self._palette_size, target_colours)
+        return colour_indices(self.sim, self.colouring, self._palette_size, target_colours,
+                              getattr(self.stepper, "state", None))
 
     def _frame(self):
         """Feed the robots item the engine's arrays (by reference) and repaint once."""

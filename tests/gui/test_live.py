@@ -89,13 +89,6 @@ def test_faster_runs_more_steps_per_frame(window, ui, qtbot):
     assert ctl.steps_per_tick == 1 and ctl.timer.interval() > 15
 
 
-def test_real_robots_mode_says_it_is_not_available(window, ui, dialog_log):
-    ui.trigger("realRobotsModeAction")
-    assert len(dialog_log.infos) == 1 and "not available yet" in dialog_log.infos[0]
-    assert window.findChild(QAction, "simulationModeAction").isChecked()
-    assert not window.findChild(QAction, "realRobotsModeAction").isChecked()
-
-
 def test_menus_have_their_actions(window):
     for menu_name, names in (("runMenu", ["startAction", "pauseAction", "stepAction", "simulationModeAction",
                                           "realRobotsModeAction", "recordAction"]),

@@ -131,11 +131,12 @@ def _check_targets(scenario: Scenario, src: Source, tree: shapely.STRtree) -> No
 
 def _check_robots(scenario: Scenario, src: Source, tree: shapely.STRtree) -> None:
     target_ids = [t.id for t in scenario.targets]
+    known_targets = set(target_ids)
     defaults = scenario.robot_defaults
     explicit: dict[str, str] = {}
     for index, entry in enumerate(scenario.robots):
         path = item_path("robots", index)
-        if entry.target is not None and entry.target not in target_ids:
+        if entry.target is not None and entry.target not in known_targets:
             known = f"one of {', '.join(map(repr, target_ids))}" if target_ids else "none: the file has no targets"
             raise src.error(child_path(path, "target"), f"expected a target id ({known}), got {entry.target!r}"
                                                          f"{did_you_mean(entry.target, target_ids)}")

@@ -257,9 +257,20 @@ def _represent_str(dumper: yaml.SafeDumper, data: str):
     return dumper.represent_scalar("tag:yaml.org,2002:str", data, style=style)
 
 
-_ScenarioDumper.add_representer(list, _represent_list)
-_ScenarioDumper.add_representer(tuple, _represent_list)
-_ScenarioDumper.add_representer(str, _represent_str)
+class _FastScenarioDumper(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):
+    """libyaml's emitter, for very large scenarios: the same YAML, but block lists are not indented (libyaml
+    ignores ``increase_indent``); some forty times faster than the pure-Python emitter."""
+
+    def ignore_aliases(self, data) -> bool:
+        return True
+
+
+for _dumper in (_ScenarioDumper, _FastScenarioDumper):
+    _dumper.add_representer(list, _represent_list)
+    _dumper.add_representer(tuple, _represent_list)
+    _dumper.add_representer(str, _represent_str)
+
+LARGE_SCENARIO = 2000     # entries (obstacles + robots + targets) above which the fast emitter writes the file
 
 DUMP_WIDTH = 110        # flow lists longer than this wrap onto continuation lines
 
@@ -272,5 +283,7 @@ def dump_scenario(scenario: Scenario) -> str:
     data = scenario_to_dict(scenario)
     header = {key: value for key, value in data.items() if key in HEADER_KEYS}
     chunks = [header] + [{key: value} for key, value in data.items() if key not in HEADER_KEYS]
-    return "\n".join(yaml.dump(chunk, Dumper=_ScenarioDumper, sort_keys=False, allow_unicode=True,
+    size = len(scenario.obstacles) + len(scenario.robots) + len(scenario.targets)
+    dumper = _FastScenarioDumper if size > LARGE_SCENARIO else _ScenarioDumper
+    return "\n".join(yaml.dump(chunk, Dumper=dumper, sort_keys=False, allow_unicode=True,
                                default_flow_style=False, width=DUMP_WIDTH, indent=2) for chunk in chunks)

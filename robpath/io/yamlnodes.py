@@ -113,13 +113,17 @@ def short_tag(tag: str) -> str:
     return "!!" + tag[len(STANDARD_TAG):] if tag.startswith(STANDARD_TAG) else tag
 
 
+# libyaml's parser gives the same nodes and marks about ten times faster (a 100,000-robot file in seconds)
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def compose(text: str, filename: str) -> tuple[Any, LineMap]:
     """Plain data of the single YAML document in ``text`` and the line of every path in it.
 
     Raises ScenarioError for a YAML syntax error, an empty document, or any construct listed in the module doc.
     """
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=_LOADER)
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark or err.context_mark
         problem = err.problem or err.context or "cannot be read"

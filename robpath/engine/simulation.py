@@ -317,13 +317,7 @@ class Simulation:
         self.pos += step             # in place: a view may hold this array
         self.speed = speed
         self.turn_rate = omega
-        self.metrics.path_length += np.hypot(step[:, 0], step[:, 1])
-        self.step_count += 1
-        self.time = self.step_count * self.dt
-        self._update_progress()
-        self._arrive()
-        self.events.extend(self._events)
-        return self._events
+        return self._finish_step(step)
 
     def observe(self, pos: np.ndarray, heading: np.ndarray, lost: np.ndarray | None = None) -> list[Event]:
         """Real-robot mode: take measured poses instead of integrating, then arrivals and metrics.
@@ -340,9 +334,13 @@ class Simulation:
         moved = pos - self.pos
         self.vel = moved / self.dt
         self.speed = np.hypot(self.vel[:, 0], self.vel[:, 1])
-        self.metrics.path_length += np.hypot(moved[:, 0], moved[:, 1])
         self.pos[:] = pos
         self.heading[:] = wrap_angle(np.asarray(heading, DTYPE))
+        return self._finish_step(moved)
+
+    def _finish_step(self, moved: np.ndarray) -> list[Event]:
+        """The end of every step, simulated or measured: moved (N, 2) [m] this step."""
+        self.metrics.path_length += np.hypot(moved[:, 0], moved[:, 1])
         self.step_count += 1
         self.time = self.step_count * self.dt
         self._update_progress()

@@ -30,7 +30,7 @@ from robpath.errors import HardwareError
 from robpath.hardware import wire
 from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats
-from robpath.hardware.udp import open_udp_socket, receive
+from robpath.hardware.udp import drain, open_udp_socket
 from robpath.model.entities import RobotSpec
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
@@ -174,17 +174,7 @@ class Emulator:
         now = self.clock()
         for sock in readable:
             k = self._fileno[sock.fileno()]
-            for _ in range(256):
-                got = receive(sock)
-                if got is None:
-                    break
-                if got == "error":
-                    continue
-                self.stats.received += 1
-                if got == wire.OVERSIZED:
-                    self.stats.dropped_oversized += 1
-                    continue
-                self._accept(k, got[0], now)
+            drain(sock, self.stats, lambda data, _sender, k=k: self._accept(k, data, now), limit=256)
 
     def _accept(self, k: int, data: bytes, now: float) -> None:
         message = wire.decode(data, "cmd")

@@ -52,6 +52,22 @@ def receive(sock: socket.socket) -> tuple[bytes, Address] | str | None:
         return "error"
 
 
+def drain(sock: socket.socket, stats, handle: Callable[[bytes, Address], None], limit: int = DRAIN_LIMIT) -> None:
+    """Read up to ``limit`` waiting datagrams, counting them in ``stats`` (a LinkStats), and hand each one that is
+    not oversized to ``handle(data, sender)``; network errors reported on the socket are skipped."""
+    for _ in range(limit):
+        got = receive(sock)
+        if got is None:
+            return
+        if got == "error":
+            continue
+        stats.received += 1
+        if got == wire.OVERSIZED:
+            stats.dropped_oversized += 1
+            continue
+        handle(*got)
+
+
 class UdpLink:
     """RobPath's side of the UDP protocol for the robots ``robot_ids``.
 
@@ -99,17 +115,7 @@ class UdpLink:
                 select.select([sock], [], [], timeout)
             except InterruptedError:
                 pass
-        for _ in range(DRAIN_LIMIT):
-            got = receive(sock)
-            if got is None:
-                break
-            if got == "error":
-                continue
-            self.stats.received += 1
-            if got == wire.OVERSIZED:
-                self.stats.dropped_oversized += 1
-                continue
-            self._handle(*got)
+        drain(sock, self.stats, self._handle)
 
     def poses(self) -> dict[str, Pose]:
         self.poll(0.0)

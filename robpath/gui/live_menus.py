@@ -5,13 +5,13 @@ Every action has an object name (``findChild``) and, where it has one, its key f
 
 from __future__ import annotations
 
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtGui import QAction, QActionGroup
 from PySide6.QtWidgets import QMenu
 
 from robpath.errors import RobpathError
 from robpath.gui.dialogs import FileDialogs, MessageBox, ParametersDialog
 from robpath.gui.live_tools import Tool
-from robpath.gui.shortcuts import SHORTCUTS
+from robpath.gui.menus import make_action
 
 
 def technique_action_name(name: str) -> str:
@@ -47,17 +47,7 @@ class LiveActions:
         return self.by_name[name]
 
     def _action(self, name, text, slot=None, checkable=False, tip="", group=None) -> QAction:
-        action = QAction(text, self.window)
-        action.setObjectName(name)
-        if name in SHORTCUTS:
-            action.setShortcut(QKeySequence(SHORTCUTS[name]))
-        if tip:
-            action.setStatusTip(tip)
-        action.setCheckable(checkable)
-        if group is not None:
-            group.addAction(action)
-        if slot is not None:
-            (action.toggled if checkable and group is None else action.triggered).connect(slot)
+        action = make_action(self.window, name, text, slot, checkable, tip, group)
         self.by_name[name] = action
         return action
 

@@ -21,6 +21,24 @@ OBSTACLE_ACTIONS = (          # (object name, text, mode)
 )
 
 
+def make_action(parent, name: str, text: str, slot=None, checkable: bool = False, tip: str = "",
+                group=None) -> QAction:
+    """An action with its object name and its key from the one shortcut table. A checkable action reports
+    ``toggled``, except in an exclusive group, where only the user's choice (``triggered``) calls the slot."""
+    action = QAction(text, parent)
+    action.setObjectName(name)
+    if name in SHORTCUTS:
+        action.setShortcut(QKeySequence(SHORTCUTS[name]))
+    if tip:
+        action.setStatusTip(tip)
+    action.setCheckable(checkable)
+    if group is not None:
+        group.addAction(action)
+    if slot is not None:
+        (action.toggled if checkable and group is None else action.triggered).connect(slot)
+    return action
+
+
 class EditorActions:
     """Creates the editor's QActions on ``window`` and the File/Edit/View/Obstacle/Robots/Target menus.
 
@@ -43,15 +61,7 @@ class EditorActions:
         return self.by_name[name]
 
     def _action(self, name: str, text: str, slot=None, checkable=False, tip: str = "") -> QAction:
-        action = QAction(text, self.window)
-        action.setObjectName(name)
-        if name in SHORTCUTS:
-            action.setShortcut(QKeySequence(SHORTCUTS[name]))
-        if tip:
-            action.setStatusTip(tip)
-        action.setCheckable(checkable)
-        if slot is not None:
-            (action.toggled if checkable else action.triggered).connect(slot)
+        action = make_action(self.window, name, text, slot, checkable, tip)
         self.by_name[name] = action
         return action
 

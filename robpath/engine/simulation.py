@@ -373,10 +373,13 @@ class Simulation:
         self._anchor_step[moved] = self.step_count
 
     def _arrive(self) -> None:
+        if len(self.target_pos) == 0:
+            return
         has = self.target_index >= 0
-        rho = np.full(self.n_robots, np.inf)
-        rho[has] = np.hypot(*(self.target_pos[self.target_index[has]] - self.pos[has]).T)
-        new = ~self.arrived & ~self.manual & has & (rho <= self.target_radius[np.maximum(self.target_index, 0)])
+        k = np.maximum(self.target_index, 0)          # no boolean-mask gathers: this runs every step
+        d = self.target_pos[k] - self.pos
+        within = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= self.target_radius[k] ** 2
+        new = ~self.arrived & ~self.manual & has & within
         if new.any():
             self.arrived |= new
             self.arrival_step[new] = self.step_count

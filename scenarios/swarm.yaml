@@ -4,6 +4,7 @@ name: Swarm of 200
 description: |
   Two hundred robots placed at random (from sim.seed) on the left half; each heads for the
   nearest of three targets on the right, weaving between pillars and past an L-shaped wall.
+  Arrived robots park on the rim of their target, so each target has a 9 m radius: room for its share.
 
 world:
   width: 120.0
@@ -33,13 +34,13 @@ obstacles:
   - {type: circle, center: [70, 60], radius: 2}
   - {type: circle, center: [82, 30], radius: 2}
   - {type: circle, center: [82, 50], radius: 2}
-  - {type: l, center: [100, 40], size: [10, 14], thickness: 1, angle: 0}
+  - {type: l, center: [92, 40], size: [6, 10], thickness: 1, angle: 0}
   - {type: rect, center: [60, 75], size: [4, 4], angle: 45, motion: {velocity: [0.3, 0]}}
 
 robots:
   - {group: random, count: 200, area: [2, 2, 50, 78], id_prefix: s}
 
 targets:
-  - {id: t-high, position: [112, 68], radius: 2.0}
-  - {id: t-mid, position: [112, 40], radius: 2.0}
-  - {id: t-low, position: [112, 12], radius: 2.0}
+  - {id: t-high, position: [110, 62], radius: 9.0}
+  - {id: t-mid, position: [110, 40], radius: 9.0}
+  - {id: t-low, position: [110, 15], radius: 9.0}

@@ -24,11 +24,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from robpath.engine.benchworld import crowd_scenario  # noqa: E402
 from robpath.engine.simulation import Simulation  # noqa: E402
 from robpath.io import load_scenario  # noqa: E402
-from robpath.model import ConflictParams, Scenario, SimParams, Target, World  # noqa: E402
-from robpath.model.entities import RobotGroup  # noqa: E402
-from robpath.model.obstacles import CircleObstacle, RectObstacle  # noqa: E402
 
 NAMES = ["conflict_head_on", "conflict_crossing", "conflict_three_way", "conflict_corridor", "conflict_ring"]
 WARMUP = 10  # steps of part 2 not timed
@@ -57,21 +55,8 @@ def run_scenario(name: str, enabled: bool) -> dict:
             "steps": sim.step_count, "wall": wall}
 
 
-def thousand_robots(n: int, seed: int = 3) -> Scenario:
-    """The S5 world of ``tests/engine/test_conflict_scenarios.py``: n random robots, nearest of nine targets."""
-    obstacles = (CircleObstacle(id="c1", center=(20.0, 20.0), radius=3.0),
-                 CircleObstacle(id="c2", center=(60.0, 60.0), radius=3.0),
-                 RectObstacle(id="r1", center=(60.0, 20.0), size=(8.0, 2.0)),
-                 RectObstacle(id="r2", center=(20.0, 60.0), size=(2.0, 8.0), angle=30.0))
-    spots = [(x, y) for x in (10.0, 40.0, 70.0) for y in (10.0, 40.0, 70.0)]
-    targets = tuple(Target(f"t{k}", p, radius=2.0) for k, p in enumerate(spots))
-    return Scenario(world=World(80.0, 80.0), name="S5", sim=SimParams(seed=seed),
-                    conflicts=ConflictParams(enabled=True), obstacles=obstacles, targets=targets,
-                    robots=(RobotGroup("random", n, (1.0, 1.0, 79.0, 79.0)),))
-
-
 def net_cost(n: int, steps: int) -> dict:
-    sim = Simulation(thousand_robots(n))
+    sim = Simulation(crowd_scenario(n))
     net = sim.conflicts
     update = net.update
     spent: list[float] = []

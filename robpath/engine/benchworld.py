@@ -6,7 +6,10 @@ import math
 
 import numpy as np
 
-from robpath.model import ConflictParams, PolygonObstacle, RobotSpec, Scenario, SimParams, Target, World
+from robpath.model import (
+    CircleObstacle, ConflictParams, PolygonObstacle, RectObstacle, RobotGroup, RobotSpec, Scenario, SimParams, Target,
+    World,
+)
 from robpath.model.shapes import clear_discs, obstacle_region
 
 SPACING = 2.0          # [m] between neighbouring robots at the start
@@ -46,3 +49,17 @@ def bench_scenario(n_robots: int, seed: int = 0, technique: str = "modified-esca
     return Scenario(name=f"benchmark, {n_robots} robots", world=World(side, side, True), technique=technique,
                     sim=SimParams(dt=0.05, max_steps=1000, seed=seed), conflicts=ConflictParams(enabled=conflicts),
                     obstacles=tuple(obstacles), robots=robots, targets=targets)
+
+
+def crowd_scenario(n_robots: int = 1000, seed: int = 3) -> Scenario:
+    """The Petri net's S5 world: n robots placed at random in 80 × 80 m with four obstacles; each takes the
+    nearest of nine targets, so the streams converge and cross."""
+    obstacles = (CircleObstacle(id="c1", center=(20.0, 20.0), radius=3.0),
+                 CircleObstacle(id="c2", center=(60.0, 60.0), radius=3.0),
+                 RectObstacle(id="r1", center=(60.0, 20.0), size=(8.0, 2.0)),
+                 RectObstacle(id="r2", center=(20.0, 60.0), size=(2.0, 8.0), angle=30.0))
+    spots = [(x, y) for x in (10.0, 40.0, 70.0) for y in (10.0, 40.0, 70.0)]
+    targets = tuple(Target(f"t{k}", p, radius=2.0) for k, p in enumerate(spots))
+    return Scenario(world=World(80.0, 80.0), name=f"S5, {n_robots} robots", sim=SimParams(seed=seed),
+                    conflicts=ConflictParams(enabled=True), obstacles=obstacles, targets=targets,
+                    robots=(RobotGroup("random", n_robots, (1.0, 1.0, 79.0, 79.0)),))

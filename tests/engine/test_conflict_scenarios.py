@@ -15,11 +15,10 @@ import numpy as np
 import pytest
 
 from robpath.engine.conflicts import Place
+from robpath.engine.benchworld import crowd_scenario
 from robpath.engine.simulation import Simulation
 from robpath.io import load_scenario
-from robpath.model import ConflictParams, Scenario, SimParams, Target, World
-from robpath.model.entities import RobotGroup
-from robpath.model.obstacles import CircleObstacle, RectObstacle
+from robpath.model import Scenario
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 NAMES = ["conflict_head_on", "conflict_crossing", "conflict_three_way", "conflict_corridor", "conflict_ring"]
@@ -156,24 +155,12 @@ def test_net_off_is_still_collision_free(name, record_property):
 
 
 # --------------------------------------------------------------------------- S5: a thousand robots
-def thousand_robots(seed: int = 3) -> Scenario:
-    """1,000 robots placed at random in an 80 × 80 m world with four obstacles; each takes the nearest of nine
-    targets, so the streams converge and cross."""
-    obstacles = (CircleObstacle(id="c1", center=(20.0, 20.0), radius=3.0),
-                 CircleObstacle(id="c2", center=(60.0, 60.0), radius=3.0),
-                 RectObstacle(id="r1", center=(60.0, 20.0), size=(8.0, 2.0)),
-                 RectObstacle(id="r2", center=(20.0, 60.0), size=(2.0, 8.0), angle=30.0))
-    spots = [(x, y) for x in (10.0, 40.0, 70.0) for y in (10.0, 40.0, 70.0)]
-    targets = tuple(Target(f"t{k}", p, radius=2.0) for k, p in enumerate(spots))
-    return Scenario(world=World(80.0, 80.0), name="S5 thousand robots", sim=SimParams(seed=seed),
-                    conflicts=ConflictParams(enabled=True), obstacles=obstacles, targets=targets,
-                    robots=(RobotGroup("random", 1000, (1.0, 1.0, 79.0, 79.0)),))
 
 
 @pytest.mark.slow
 def test_thousand_random_robots_keep_the_invariants_every_step():
     """S5: invariants 1–7 after each of 150 steps of 1,000 robots; the net is busy, nobody collides."""
-    r = run(thousand_robots(), max_steps=150)
+    r = run(crowd_scenario(1000), max_steps=150)
     sim = r.sim
     assert sim.n_robots == 1000 and np.all(sim.target_index >= 0)
     assert sim.step_count == 150

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gc
 import time
 import tracemalloc
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
 import numpy as np
@@ -20,6 +21,7 @@ def bench_engine(n_robots: int, steps: int, technique: str = "modified-escape", 
     """Build the world, then time ``steps`` engine steps. Returns milliseconds per step (median and mean), the
     build time [s] and the engine state's memory per robot [bytes] (what the Simulation keeps after building)."""
     scenario = bench_scenario(n_robots, seed=seed, technique=technique, conflicts=conflicts)
+    import_module("robpath.engine.conflicts")     # loaded before measuring: module code is not engine state
     gc.collect()
     tracemalloc.start()
     before = tracemalloc.get_traced_memory()[0]

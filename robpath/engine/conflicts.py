@@ -199,7 +199,7 @@ def _closest_approach_xy(dpx, dpy, dvx, dvy, horizon: float):
     moving = dv2 > REL_SPEED_EPS
     t_star = -dot / np.where(moving, dv2, 1.0)
     np.clip(t_star, 0.0, horizon, out=t_star)
-    t_star[~moving] = 0.0
+    t_star *= moving                       # 0 without relative motion (−dot/1 is finite, so no NaN here)
     cx = dpx + t_star * dvx
     cy = dpy + t_star * dvy
     return np.sqrt(cx * cx + cy * cy), t_star, dot
@@ -230,10 +230,11 @@ def pair_geometry(pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, i: np.nd
     # most of the cost of an update.
     x, y = pos[:, 0], pos[:, 1]
     u, w = vel[:, 0], vel[:, 1]
-    dpx = x[j] - x[i]
-    dpy = y[j] - y[i]
-    d_min, t_star, dot = _closest_approach_xy(dpx, dpy, u[j] - u[i], w[j] - w[i], settings.horizon)
-    ri, rj = radius[i], radius[j]
+    dpx = x.take(j) - x.take(i)
+    dpy = y.take(j) - y.take(i)
+    d_min, t_star, dot = _closest_approach_xy(dpx, dpy, u.take(j) - u.take(i), w.take(j) - w.take(i),
+                                              settings.horizon)
+    ri, rj = radius.take(i), radius.take(j)
     r_sum = ri + rj
     r_max = np.maximum(ri, rj)
     margin = r_max if settings.margin is None else settings.margin
@@ -411,11 +412,11 @@ class ConflictNet:
         a = np.minimum(pairs[0], pairs[1])
         b = np.maximum(pairs[0], pairs[1])
         keep = a != b
-        a, b = a[keep], b[keep]
+        a, b = a.compress(keep), b.compress(keep)      # compress: several times faster than a[mask] here
         geo = pair_geometry(pos, vel, radius, a, b, s)
         conflicting = geo.conflict()
-        ca, cb = a[conflicting], b[conflicting]
-        cd, ct = geo.d_min[conflicting], geo.t_star[conflicting]
+        ca, cb = a.compress(conflicting), b.compress(conflicting)
+        cd, ct = geo.d_min.compress(conflicting), geo.t_star.compress(conflicting)
 
         def free_conflict(free: np.ndarray) -> np.ndarray:
             """(N,) bool: ∃j conflict(i, j) ∧ free(j), for the given free mask."""

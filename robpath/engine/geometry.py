@@ -23,6 +23,24 @@ TINY = 1e-12              # below this a length is zero: no direction, no intera
 MIN_CELL = 0.5            # [m] smallest grid cell; smaller cells only multiply the (cell, segment) lists
 CANDIDATE_SKIN = 0.5      # [m] margin of the cached candidate lists, found again once a point moved half of it
 
+# NumPy idioms of the hot paths, measured on the benchmark machine at 10,000 robots: rows are gathered with
+# ``a.take(index, axis=0)`` and filtered with ``a.compress(mask, axis=0)`` (5-20 times faster than ``a[index]`` and
+# ``a[mask]`` on (P, 2) arrays), and lengths are ``length(x, y)`` rather than np.hypot.
+
+
+def length(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """√(x² + y²) elementwise. np.hypot also guards against overflow, which metre-scale values never reach, and
+    is about ten times slower."""
+    return np.sqrt(x * x + y * y)
+
+
+def max_moved(pos: np.ndarray, since: np.ndarray) -> float:
+    """The largest distance any point moved from ``since`` to ``pos`` (both (N, 2)) [m]; 0 for no points."""
+    if len(pos) == 0:
+        return 0.0
+    d = pos - since
+    return float(np.sqrt((d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]).max()))
+
 
 @dataclass
 class ObstacleGeometry:
@@ -199,21 +217,23 @@ class ObstacleIndex:
         self._cached_at: np.ndarray | None = None
 
     def _candidates(self, pos: np.ndarray):
-        """(robot, segment) candidates within reach + skin, and (robot, polygon) with the robot near its box."""
+        """(robot, segment) candidates within reach + skin, and (robot, polygon) with the robot near its box:
+        (_SegmentCandidates, _PolygonCandidates)."""
         at = self._cached_at
-        if at is not None and len(at) == len(pos) and (
-                len(pos) == 0 or np.hypot(*(pos - at).T).max() <= CANDIDATE_SKIN / 2):
+        if at is not None and len(at) == len(pos) and max_moved(pos, at) <= CANDIDATE_SKIN / 2:
             return self._cached
         g = self.geometry
         robot, seg = self.segment_grid.query(pos)
-        foot = segment_nearest(pos[robot], g.a[seg], g.b[seg])
-        near = np.hypot(*(pos[robot] - foot).T) - g.cap[seg] <= self.reach + CANDIDATE_SKIN
-        robot, seg = robot[near], seg[near]
+        q = pos.take(robot, axis=0)
+        foot = segment_nearest(q, g.a.take(seg, axis=0), g.b.take(seg, axis=0))
+        near = length(*(q - foot).T) - g.cap.take(seg) <= self.reach + CANDIDATE_SKIN
+        robot, seg = robot.compress(near), seg.compress(near)
         s_robot, box = self.solid_grid.query(pos)
         lo, hi = self.solid_boxes[box, :2] - CANDIDATE_SKIN, self.solid_boxes[box, 2:] + CANDIDATE_SKIN
-        q = pos[s_robot]
+        q = pos.take(s_robot, axis=0)
         in_box = np.all((q >= lo) & (q <= hi), axis=1)
-        self._cached = (robot, seg, s_robot[in_box], self.solid_ids[box[in_box]])
+        self._cached = (_SegmentCandidates.of(robot, seg, g),
+                        _PolygonCandidates.of(s_robot.compress(in_box), self.solid_ids.take(box.compress(in_box)), g))
         self._cached_at = pos.copy()
         return self._cached
 
@@ -226,12 +246,11 @@ class ObstacleIndex:
         g = self.geometry
         n = len(pos)
         reach = np.broadcast_to(self.reach if reach is None else reach, (n,))
-        robot, seg, _, _ = self._candidates(pos)
-        robot, owner, foot = _nearest_per_pair(pos, robot, seg, g)
-        diff = pos[robot] - foot
-        centre_dist = np.hypot(diff[:, 0], diff[:, 1])
+        robot, owner, foot = _nearest_per_pair(pos, self._candidates(pos)[0])
+        diff = pos.take(robot, axis=0) - foot
+        centre_dist = length(diff[:, 0], diff[:, 1])
         unit = np.divide(diff, centre_dist[:, None], out=np.zeros_like(diff), where=centre_dist[:, None] > TINY)
-        cap = g.cap[g.starts[owner]]
+        cap = g.cap.take(g.starts.take(owner))
         nearest = foot + cap[:, None] * unit
         dist = centre_dist - cap                        # negative inside a circle
         normal = unit                                   # a circle's outward direction holds inside it too
@@ -244,36 +263,35 @@ class ObstacleIndex:
             keep = ~np.isin(robot * n_obs + owner, in_robot * n_obs + in_obstacle)
             robot, owner, dist, nearest, normal = robot[keep], owner[keep], dist[keep], nearest[keep], normal[keep]
             seg_of, segs = _expand(g.starts[in_obstacle], g.starts[in_obstacle + 1] - g.starts[in_obstacle])
-            d_robot, d_owner, d_foot = _nearest_per_pair(pos, in_robot[seg_of], segs, g)
+            d_robot, d_owner, d_foot = _nearest_per_pair(pos, _SegmentCandidates.of(in_robot[seg_of], segs, g))
             to_boundary = d_foot - pos[d_robot]
-            length = np.hypot(to_boundary[:, 0], to_boundary[:, 1])
-            d_normal = np.divide(to_boundary, length[:, None], out=np.zeros_like(to_boundary),
-                                 where=length[:, None] > TINY)
+            depth = length(to_boundary[:, 0], to_boundary[:, 1])
+            d_normal = np.divide(to_boundary, depth[:, None], out=np.zeros_like(to_boundary),
+                                 where=depth[:, None] > TINY)
             robot, owner = np.concatenate([robot, d_robot]), np.concatenate([owner, d_owner])
-            dist, nearest = np.concatenate([dist, -length]), np.concatenate([nearest, d_foot])
+            dist, nearest = np.concatenate([dist, -depth]), np.concatenate([nearest, d_foot])
             normal = np.concatenate([normal, d_normal])
             order = np.lexsort((owner, robot))          # keep pairs sorted by robot, then obstacle
             robot, owner, dist, nearest, normal = robot[order], owner[order], dist[order], nearest[order], normal[order]
         inside = np.zeros(n, bool)
-        inside[robot[dist < 0]] = True
-        keep = (dist <= reach[robot]) | (dist < 0)
-        return ObstaclePairs(robot[keep], owner[keep], dist[keep], nearest[keep], normal[keep], inside)
+        inside[robot.compress(dist < 0)] = True
+        keep = (dist <= reach.take(robot)) | (dist < 0)
+        return ObstaclePairs(robot.compress(keep), owner.compress(keep), dist.compress(keep),
+                             nearest.compress(keep, axis=0), normal.compress(keep, axis=0), inside)
 
     def _solid_containing(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(robot, obstacle) for every polygon obstacle that contains the robot centre (even-odd rule)."""
-        g = self.geometry
         if len(self.solid_ids) == 0:
             return np.empty(0, np.intp), np.empty(0, np.intp)
-        _, _, robot, obstacle = self._candidates(pos)
-        pair_of, seg = _expand(g.starts[obstacle], g.starts[obstacle + 1] - g.starts[obstacle])
-        q = pos[robot[pair_of]]
-        a, b = g.a[seg], g.b[seg]
-        straddles = (a[:, 1] > q[:, 1]) != (b[:, 1] > q[:, 1])
-        dy = np.where(straddles, b[:, 1] - a[:, 1], 1.0)
-        x_cross = a[:, 0] + (q[:, 1] - a[:, 1]) * (b[:, 0] - a[:, 0]) / dy
-        crossings = np.bincount(pair_of, weights=straddles & (q[:, 0] < x_cross), minlength=len(robot))
+        c = self._candidates(pos)[1]
+        q = pos.take(c.edge_robot, axis=0)
+        qx, qy = q[:, 0], q[:, 1]
+        straddles = (c.ay > qy) != (c.by > qy)
+        dy = np.where(straddles, c.by - c.ay, 1.0)
+        x_cross = c.ax + (qy - c.ay) * (c.bx - c.ax) / dy
+        crossings = np.bincount(c.pair_of, weights=straddles & (qx < x_cross), minlength=len(c.robot))
         odd = crossings.astype(np.intp) % 2 == 1
-        return robot[odd], obstacle[odd]
+        return c.robot.compress(odd), c.obstacle.compress(odd)
 
 
 def _expand(first: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -283,25 +301,65 @@ def _expand(first: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return range_of, element
 
 
-def _nearest_per_pair(pos, robot, seg, g: ObstacleGeometry):
+@dataclass
+class _SegmentCandidates:
+    """(robot, segment) candidates with what does not depend on the robots' positions gathered once: the
+    segments' ends and radii, their obstacles, and the (robot, obstacle) groups (start and size of each)."""
+
+    robot: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    cap: np.ndarray
+    owner: np.ndarray
+    starts: np.ndarray
+    counts: np.ndarray
+    group: np.ndarray
+
+    @classmethod
+    def of(cls, robot: np.ndarray, seg: np.ndarray, g: ObstacleGeometry) -> "_SegmentCandidates":
+        owner = g.owner.take(seg)
+        key = robot * g.n_obstacles + owner
+        starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]]) if len(seg) else np.empty(0, np.intp)
+        counts = np.diff(np.r_[starts, len(key)])
+        return cls(robot, g.a.take(seg, axis=0), g.b.take(seg, axis=0), g.cap.take(seg), owner, starts, counts,
+                   np.repeat(np.arange(len(starts)), counts))
+
+
+@dataclass
+class _PolygonCandidates:
+    """(robot, polygon) candidates of the inside test, with every edge of each pair gathered once."""
+
+    robot: np.ndarray
+    obstacle: np.ndarray
+    pair_of: np.ndarray          # (E,) the pair of each edge row
+    edge_robot: np.ndarray       # (E,) its robot
+    ax: np.ndarray
+    ay: np.ndarray
+    bx: np.ndarray
+    by: np.ndarray
+
+    @classmethod
+    def of(cls, robot: np.ndarray, obstacle: np.ndarray, g: ObstacleGeometry) -> "_PolygonCandidates":
+        pair_of, seg = _expand(g.starts.take(obstacle), g.starts.take(obstacle + 1) - g.starts.take(obstacle))
+        return cls(robot, obstacle, pair_of, robot.take(pair_of), g.a[:, 0].take(seg), g.a[:, 1].take(seg),
+                   g.b[:, 0].take(seg), g.b[:, 1].take(seg))
+
+
+def _nearest_per_pair(pos, c: _SegmentCandidates):
     """Reduce (robot, segment) candidates to (robot, obstacle) with the foot on the obstacle's nearest segment.
 
     The candidates must come grouped by robot and, within a robot, by obstacle (as BoxGrid.query and _expand
     give them: segments of one obstacle are contiguous). Returns robot (P,), obstacle (P,), foot (P, 2): the
     nearest point of the segment axis (capsule radius not yet applied).
     """
-    q = pos[robot]
-    foot = segment_nearest(q, g.a[seg], g.b[seg])
+    q = pos.take(c.robot, axis=0)
+    foot = segment_nearest(q, c.a, c.b)
+    if len(c.robot) == 0:
+        return c.robot, c.owner, foot
     diff = q - foot
-    dist = np.hypot(diff[:, 0], diff[:, 1]) - g.cap[seg]
-    owner = g.owner[seg]
-    if len(seg) == 0:
-        return robot, owner, foot
-    key = robot * g.n_obstacles + owner
-    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    group_min = np.minimum.reduceat(dist, starts)
-    counts = np.diff(np.r_[starts, len(key)])
-    is_min = np.flatnonzero(dist == np.repeat(group_min, counts))
-    group = np.repeat(np.arange(len(starts)), counts)[is_min]
+    dist = length(diff[:, 0], diff[:, 1]) - c.cap
+    group_min = np.minimum.reduceat(dist, c.starts)
+    is_min = np.flatnonzero(dist == np.repeat(group_min, c.counts))
+    group = c.group.take(is_min)
     pick = is_min[np.r_[True, group[1:] != group[:-1]]]
-    return robot[pick], owner[pick], foot[pick]
+    return c.robot.take(pick), c.owner.take(pick), foot.take(pick, axis=0)

@@ -15,10 +15,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
-from robpath.engine.geometry import DTYPE, TINY, ObstacleIndex, ObstaclePairs, build_geometry
+from robpath.engine.geometry import DTYPE, TINY, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
-from robpath.engine.steering import steer, wrap_angle
+from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, make_technique
 from robpath.model.obstacles import translated
 from robpath.model.placement import expand_robots
@@ -56,8 +56,7 @@ class Simulation:
         self.technique_name = technique or scenario.technique
         self.seed = scenario.sim.seed if seed is None else seed
         self.dt = float(scenario.sim.dt)
-        robots = expand_robots(scenario)
-        self.robots = robots
+        robots = expand_robots(scenario)        # per-robot objects: read into arrays here, not kept
         self.ids = [r.id for r in robots]
         self.n_robots = len(robots)
         n = self.n_robots
@@ -269,13 +268,11 @@ class Simulation:
         self._held = hold & ~self.arrived
         ctx = self._context(sensed, active, self._held)
         steer_by = self.technique.steer_force(self, ctx)
-        speed_cap = np.minimum.reduce([
-            self.max_speed,
-            SPEED_GAIN * np.hypot(steer_by[:, 0], steer_by[:, 1]),
-            sensed.rho_g / self.dt,
-            self._clearance_cap(sensed.clearance),
-        ])
-        heading, speed, omega = steer(self.heading, steer_by, self.max_turn_rate, self.dt, speed_cap)
+        speed_cap = np.minimum(self.max_speed, SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
+        speed_cap = np.minimum(speed_cap, sensed.rho_g / self.dt)
+        speed_cap = np.minimum(speed_cap, self._clearance_cap(sensed.clearance))
+        cos_h, sin_h = self.heading_unit
+        speed, omega = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap)
         speed = np.where(active, speed, 0.0)
         omega = np.where(active, omega, 0.0)
         if self.manual.any():
@@ -309,10 +306,11 @@ class Simulation:
 
     def advance(self, speed: np.ndarray, omega: np.ndarray) -> list[Event]:
         """Integrate the commands over Δt (turn first, then move), then arrivals and metrics."""
-        self.heading[:] = wrap_angle(self.heading + omega * self.dt)
+        self.heading[:] = wrap_turned(self.heading + omega * self.dt)
+        cos_h, sin_h = self.heading_unit
         self.vel = np.empty((self.n_robots, 2), DTYPE)
-        np.multiply(speed, np.cos(self.heading), out=self.vel[:, 0])
-        np.multiply(speed, np.sin(self.heading), out=self.vel[:, 1])
+        np.multiply(speed, cos_h, out=self.vel[:, 0])
+        np.multiply(speed, sin_h, out=self.vel[:, 1])
         step = self.vel * self.dt
         self.pos += step             # in place: a view may hold this array
         self.speed = speed
@@ -333,20 +331,30 @@ class Simulation:
             heading = np.where(self.enabled, heading, self.heading)
         moved = pos - self.pos
         self.vel = moved / self.dt
-        self.speed = np.hypot(self.vel[:, 0], self.vel[:, 1])
+        self.speed = length(self.vel[:, 0], self.vel[:, 1])
         self.pos[:] = pos
         self.heading[:] = wrap_angle(np.asarray(heading, DTYPE))
         return self._finish_step(moved)
 
     def _finish_step(self, moved: np.ndarray) -> list[Event]:
         """The end of every step, simulated or measured: moved (N, 2) [m] this step."""
-        self.metrics.path_length += np.hypot(moved[:, 0], moved[:, 1])
+        self.metrics.path_length += length(moved[:, 0], moved[:, 1])
         self.step_count += 1
         self.time = self.step_count * self.dt
         self._update_progress()
         self._arrive()
         self.events.extend(self._events)
         return self._events
+
+    @property
+    def heading_unit(self) -> tuple[np.ndarray, np.ndarray]:
+        """(cos θ, sin θ) of the current headings, each (N,). Kept until the headings change: steering, the
+        integration and the escape layer share it, and cos and sin are the dearest calls of a step."""
+        cached = getattr(self, "_heading_unit", None)
+        if cached is None or not np.array_equal(cached[0], self.heading):
+            cached = (self.heading.copy(), np.cos(self.heading), np.sin(self.heading))
+            self._heading_unit = cached
+        return cached[1], cached[2]
 
     @property
     def last_force(self) -> np.ndarray | None:
@@ -367,18 +375,20 @@ class Simulation:
     # --------------------------------------------------------------- helpers
     def _update_progress(self) -> None:
         """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts."""
-        moved = np.hypot(*(self.pos - self._anchor).T) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
+        d = self.pos - self._anchor
+        moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
         moved |= getattr(self, "_held", False)
-        self._anchor[moved] = self.pos[moved]
-        self._anchor_step[moved] = self.step_count
+        rows = np.flatnonzero(moved)        # row indices: boolean masks on (N, 2) arrays are far slower
+        self._anchor[rows] = self.pos.take(rows, axis=0)
+        self._anchor_step[rows] = self.step_count
 
     def _arrive(self) -> None:
         if len(self.target_pos) == 0:
             return
         has = self.target_index >= 0
         k = np.maximum(self.target_index, 0)          # no boolean-mask gathers: this runs every step
-        d = self.target_pos[k] - self.pos
-        within = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= self.target_radius[k] ** 2
+        d = self.target_pos.take(k, axis=0) - self.pos
+        within = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= self.target_radius.take(k) ** 2
         new = ~self.arrived & ~self.manual & has & within
         if new.any():
             self.arrived |= new
@@ -402,7 +412,8 @@ class Simulation:
     def robot_tree(self) -> cKDTree:
         """A KD-tree of the robots' current positions, built at most once per step (techniques query it)."""
         if self._tree_step != (self.step_count, id(self.pos)):
-            self._tree = cKDTree(self.pos)
+            # unbalanced, uncompacted: about twice as fast to build, and queries on spread robots cost the same
+            self._tree = cKDTree(self.pos, balanced_tree=False, compact_nodes=False)
             self._tree_step = (self.step_count, id(self.pos))
         return self._tree
 
@@ -416,38 +427,60 @@ class Simulation:
         if n < 2:
             empty = np.empty(0, np.intp)
             return empty, empty, np.empty((0, 2)), np.empty(0)
-        moved = np.hypot(*(self.pos - self._pairs_at).T).max() if self._pairs_at is not None else np.inf
+        moved = max_moved(self.pos, self._pairs_at) if self._pairs_at is not None else np.inf
         if moved > NEIGHBOUR_SKIN / 2 or reach != self._pairs_reach:
-            self._pairs = self.robot_tree.query_pairs(reach + NEIGHBOUR_SKIN, output_type="ndarray").T
+            self._pairs_tree = self.robot_tree
+            self._pairs = self._pairs_tree.query_pairs(reach + NEIGHBOUR_SKIN, output_type="ndarray").T
             self._pairs_at = self.pos.copy()
             self._pairs_reach = reach
         i, j = self._pairs
-        d_ij = self.pos[i] - self.pos[j]
-        dist_ij = np.hypot(d_ij[:, 0], d_ij[:, 1])
+        d_ij = self.pos.take(i, axis=0) - self.pos.take(j, axis=0)
+        dist_ij = length(d_ij[:, 0], d_ij[:, 1])
         near = dist_ij <= reach
-        return i[near], j[near], d_ij[near], dist_ij[near]
+        return i.compress(near), j.compress(near), d_ij.compress(near, axis=0), dist_ij.compress(near)
+
+    def robots_within(self, rows: np.ndarray, reach: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every pair (a, b) of robot a ∈ rows and robot b ≠ a with centres within ``reach`` [m]: (a, b, distance).
+
+        Asks the KD-tree of the robot-pair list (built at most NEIGHBOUR_SKIN / 2 of motion ago) with that much
+        more reach, then measures at the current positions: no tree is built for the question.
+        """
+        if self.n_robots < 2 or len(rows) == 0:
+            empty = np.empty(0, np.intp)
+            return empty, empty, np.empty(0)
+        if self._pairs_at is None:
+            self._robot_pairs(self._pairs_reach if self._pairs_reach >= 0 else reach)
+        slack = max_moved(self.pos, self._pairs_at)
+        found = cKDTree(self.pos.take(rows, axis=0)).sparse_distance_matrix(
+            self._pairs_tree, reach + slack, output_type="ndarray")
+        a, b = rows.take(found["i"]), found["j"].astype(np.intp)
+        d = self.pos.take(a, axis=0) - self.pos.take(b, axis=0)
+        dist = length(d[:, 0], d[:, 1])
+        keep = (dist <= reach) & (a != b)
+        return a.compress(keep), b.compress(keep), dist.compress(keep)
 
     def _sense(self) -> "_Sensed":
         n = self.n_robots
         f = self.scenario.field
         has = self.target_index >= 0
+        no_target = np.flatnonzero(~has)
         if len(self.target_pos):
-            to_goal = self.target_pos[np.maximum(self.target_index, 0)] - self.pos
-            to_goal[~has] = 0.0
+            to_goal = self.target_pos.take(np.maximum(self.target_index, 0), axis=0) - self.pos
+            to_goal[no_target] = 0.0
         else:
             to_goal = np.zeros((n, 2), DTYPE)
-        rho_g = np.hypot(to_goal[:, 0], to_goal[:, 1])
+        rho_g = length(to_goal[:, 0], to_goal[:, 1])
         goal_unit = np.divide(to_goal, rho_g[:, None], out=np.zeros_like(to_goal), where=rho_g[:, None] > TINY)
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
-        obs_clear = obs.distance - self.radius[obs.robot]
+        obs_clear = obs.distance - self.radius.take(obs.robot)
         # robot pairs within reach of either the field, the conflict predicate or one step
         r_max = float(np.max(self.radius, initial=0.0))
         step_reach = 2 * float(np.max(self.max_speed, initial=0.0)) * self.dt
         reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
         i, j, d_ij, dist_ij = self._robot_pairs(reach)
         pairs = np.stack([i, j])
-        rr_clear = dist_ij - self.radius[i] - self.radius[j]
+        rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
 
         outside = ((self.pos[:, 0] < 0) | (self.pos[:, 1] < 0) | (self.pos[:, 0] > self.scenario.world.width)
                    | (self.pos[:, 1] > self.scenario.world.height)) if self.scenario.world.walls \
@@ -459,8 +492,8 @@ class Simulation:
 
         # clearance for the safety cap: everything within one step's reach or sensed
         clearance = np.full(n, np.inf)
-        sensed_obs = obs_clear <= self.safety_range[obs.robot]
-        np.minimum.at(clearance, obs.robot[sensed_obs], obs_clear[sensed_obs])
+        sensed_obs = obs_clear <= self.safety_range.take(obs.robot)
+        np.minimum.at(clearance, obs.robot.compress(sensed_obs), obs_clear.compress(sensed_obs))
         np.minimum.at(clearance, i, rr_clear)
         np.minimum.at(clearance, j, rr_clear)
 
@@ -469,23 +502,25 @@ class Simulation:
         n_exp = f.n if modified else None
         force = fields.attractive_force(to_goal, f.delta, f.m)
         attractive = force.copy()
-        use = (obs_clear <= np.minimum(f.rho0, self.sensor_range[obs.robot]))
-        r_idx = obs.robot[use]
-        rep = fields.repulsive_force(obs_clear[use], obs.normal[use], f.rho0, self.geometry.alpha[obs.obstacle[use]],
-                                     rho_g=rho_g[r_idx], goal_unit=goal_unit[r_idx], n=n_exp,
-                                     length_scale=f.length_scale)
+        use = np.flatnonzero(obs_clear <= np.minimum(f.rho0, self.sensor_range.take(obs.robot)))
+        r_idx = obs.robot.take(use)
+        rep = fields.repulsive_force(obs_clear.take(use), obs.normal.take(use, axis=0), f.rho0,
+                                     self.geometry.alpha.take(obs.obstacle.take(use)), rho_g=rho_g.take(r_idx),
+                                     goal_unit=goal_unit.take(r_idx, axis=0), n=n_exp, length_scale=f.length_scale)
         force += _scatter_sum(r_idx, rep, n)
         if len(i):
             unit_ij = np.divide(d_ij, dist_ij[:, None], out=np.zeros_like(d_ij), where=dist_ij[:, None] > TINY)
-            for a, b, sign in ((i, j, 1.0), (j, i, -1.0)):
-                seen = rr_clear <= np.minimum(f.robot_rho0, self.sensor_range[a])
-                rep = fields.repulsive_force(rr_clear[seen], sign * unit_ij[seen], f.robot_rho0, f.robot_alpha,
-                                             rho_g=rho_g[a[seen]], goal_unit=goal_unit[a[seen]], n=n_exp,
+            for a, sign in ((i, 1.0), (j, -1.0)):
+                seen = np.flatnonzero(rr_clear <= np.minimum(f.robot_rho0, self.sensor_range.take(a)))
+                a_seen = a.take(seen)
+                rep = fields.repulsive_force(rr_clear.take(seen), sign * unit_ij.take(seen, axis=0), f.robot_rho0,
+                                             f.robot_alpha, rho_g=rho_g.take(a_seen),
+                                             goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
                                              length_scale=f.length_scale)
-                force += _scatter_sum(a[seen], rep, n)
+                force += _scatter_sum(a_seen, rep, n)
         else:
             unit_ij = np.empty((0, 2))
-        force[~has] = 0.0
+        force[no_target] = 0.0
         return _Sensed(force, attractive, to_goal, rho_g, obs, obs_clear, clearance, pairs, rr_clear, unit_ij)
 
     def _context(self, sensed: "_Sensed", active: np.ndarray, held: np.ndarray) -> StepContext:

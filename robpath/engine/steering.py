@@ -16,24 +16,40 @@ def wrap_angle(theta: np.ndarray) -> np.ndarray:
     return np.where(wrapped == -np.pi, np.pi, wrapped)
 
 
-def desired_turn(heading: np.ndarray, force: np.ndarray) -> np.ndarray:
-    """Δθ* = atan2(F_lr, F_fr) ∈ (−π, π]; 0 where the force is zero. heading (N,) [rad], force (N, 2) → (N,)."""
-    cos_h, sin_h = np.cos(heading), np.sin(heading)
+def wrap_turned(theta: np.ndarray) -> np.ndarray:
+    """``wrap_angle`` for angles within (−3π, 3π], such as a wrapped heading plus one step's turn: two compares,
+    several times cheaper than np.mod on large arrays. Other angles go through ``wrap_angle``."""
+    out = np.where(theta > np.pi, theta - 2 * np.pi, theta)
+    out = np.where(out <= -np.pi, out + 2 * np.pi, out)
+    if len(out) and not (-np.pi < out.min() and out.max() <= np.pi):
+        return wrap_angle(theta)
+    return out
+
+
+def desired_turn(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """Δθ* = atan2(F_lr, F_fr) ∈ (−π, π]; 0 where the force is zero.
+
+    cos_h, sin_h (N,): the heading as a unit vector; force (N, 2) → (N,)."""
     f_front = force[:, 0] * cos_h + force[:, 1] * sin_h
-    f_left = -force[:, 0] * sin_h + force[:, 1] * cos_h
+    f_left = force[:, 1] * cos_h - force[:, 0] * sin_h
     return np.arctan2(f_left, f_front)
 
 
-def steer(heading: np.ndarray, force: np.ndarray, max_turn_rate: np.ndarray, dt: float, speed_cap: np.ndarray
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def steer(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray, max_turn_rate: np.ndarray, dt: float,
+          speed_cap: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """One steering step: turn first (as in (A2)), then the speed.
 
-    heading (N,) [rad]; force (N, 2); max_turn_rate (N,) [rad/s]; speed_cap (N,) [m/s], already the minimum of
-    v_max, k_v|F|, ρ_g/Δt and the clearance cap. Returns (new heading (N,), speed (N,) [m/s], turn rate (N,) [rad/s]).
+    cos_h, sin_h (N,): the heading as a unit vector; force (N, 2); max_turn_rate (N,) [rad/s]; speed_cap (N,)
+    [m/s], already the minimum of v_max, k_v|F|, ρ_g/Δt and the clearance cap. Returns (speed (N,) [m/s],
+    turn rate (N,) [rad/s]).
     """
-    want = desired_turn(heading, force)
+    want = desired_turn(cos_h, sin_h, force)
     limit = max_turn_rate * dt
-    turn = np.clip(want, -limit, limit)
-    residual = want - turn
-    speed = speed_cap * np.maximum(0.0, np.cos(residual))
-    return wrap_angle(heading + turn), speed, turn / dt
+    turn = np.minimum(np.maximum(want, -limit), limit)
+    # the heading error left after the turn is zero unless the turn was limited, and cos 0 = 1 exactly:
+    # the cosine is needed for the limited robots only
+    speed = speed_cap.copy()
+    limited = np.flatnonzero(want != turn)
+    if len(limited):
+        speed[limited] *= np.maximum(0.0, np.cos(want.take(limited) - turn.take(limited)))
+    return speed, turn / dt

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robpath.engine.geometry import TINY
+from robpath.engine.geometry import TINY, length
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
     MODE_DESCENDING, MODE_RANDOM_WALK, MODE_WALL_FOLLOWING, StepContext, Technique,
@@ -135,8 +135,8 @@ class ModifiedEscape(Technique):
         gained = ctx.rho_g < self.best_distance - GAIN_MARGIN
         self.best_distance = np.where(gained, ctx.rho_g, self.best_distance)
         self.no_gain = np.where(gained, 0, self.no_gain + act)
-        facing = np.column_stack([np.cos(sim.heading), np.sin(sim.heading)])
-        against = np.einsum("ij,ij->i", facing, ctx.force) <= 0
+        cos_h, sin_h = sim.heading_unit
+        against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
         self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
@@ -199,10 +199,10 @@ class ModifiedEscape(Technique):
         self.followed[seen] = self._wall_obstacle[seen]
         on_obstacle = seen & (self._wall_obstacle >= 0)
         self.followed_bounds[on_obstacle] = self._bounds[self._wall_obstacle[on_obstacle]]
-        away = np.hypot(*(sim.pos - self.hit_point).T)
+        away = length(*(sim.pos - self.hit_point).T)
         self.left_hit |= follow & (away > RETURN_AWAY)
         closer = ctx.rho_g < self.hit_distance - LEAVE_MARGIN
-        goal_free = np.einsum("ij,ij->i", ctx.to_goal, self._wall_normal) > 0
+        goal_free = ctx.to_goal[:, 0] * self._wall_normal[:, 0] + ctx.to_goal[:, 1] * self._wall_normal[:, 1] > 0
         leave = seen & closer & goal_free
         self._descend(leave | lost)
 
@@ -297,18 +297,15 @@ class ModifiedEscape(Technique):
 
     def _standing_robots_as_walls(self, sim: "Simulation", ctx: StepContext, who: np.ndarray) -> None:
         """For the robots in ``who`` (stuck or following), a standing robot nearer than the nearest obstacle is
-        the wall. Only these few robots look that far, through the engine's KD-tree of this step."""
-        from scipy.spatial import cKDTree     # the engine has imported it already; keeps import light
-
+        the wall. Only these few robots look that far, through the engine's neighbour tree."""
         rows_of = np.flatnonzero(who)
         if len(rows_of) == 0 or sim.n_robots < 2:
             return
         r_max = float(np.max(sim.radius))
         reach = 2 * r_max + 2 * CLEARANCE_SHARE * sim.scenario.field.rho0
-        found = cKDTree(sim.pos[rows_of]).sparse_distance_matrix(sim.robot_tree, reach, output_type="ndarray")
-        a, b = rows_of[found["i"]], found["j"].astype(np.intp)
-        keep = (a != b) & ~ctx.active[b]
-        a, b, dist = a[keep], b[keep], found["v"][keep]
+        a, b, dist = sim.robots_within(rows_of, reach)
+        keep = ~ctx.active[b]
+        a, b, dist = a[keep], b[keep], dist[keep]
         clearance = dist - sim.radius[a] - sim.radius[b]
         seen = clearance <= sim.sensor_range[a]
         a, b, clearance, dist = a[seen], b[seen], clearance[seen], dist[seen]
@@ -377,5 +374,5 @@ def _rot90(v: np.ndarray) -> np.ndarray:
 
 def _unit(v: np.ndarray) -> np.ndarray:
     """(P, 2) unit vectors; zero rows stay zero."""
-    length = np.hypot(v[:, 0], v[:, 1])
-    return np.divide(v, length[:, None], out=np.zeros_like(v), where=length[:, None] > TINY)
+    size = length(v[:, 0], v[:, 1])
+    return np.divide(v, size[:, None], out=np.zeros_like(v), where=size[:, None] > TINY)

@@ -246,7 +246,8 @@ class ObstacleIndex:
         g = self.geometry
         n = len(pos)
         reach = np.broadcast_to(self.reach if reach is None else reach, (n,))
-        robot, owner, foot = _nearest_per_pair(pos, self._candidates(pos)[0])
+        segments, polygons = self._candidates(pos)
+        robot, owner, foot = _nearest_per_pair(pos, segments)
         diff = pos.take(robot, axis=0) - foot
         centre_dist = length(diff[:, 0], diff[:, 1])
         unit = np.divide(diff, centre_dist[:, None], out=np.zeros_like(diff), where=centre_dist[:, None] > TINY)
@@ -255,7 +256,7 @@ class ObstacleIndex:
         dist = centre_dist - cap                        # negative inside a circle
         normal = unit                                   # a circle's outward direction holds inside it too
 
-        in_robot, in_obstacle = self._solid_containing(pos)
+        in_robot, in_obstacle = self._solid_containing(pos, polygons)
         if len(in_robot):
             # inside a polygon: the candidates may miss its nearest edge (they are only the edges near the
             # robot's cell), so take the exit from all of its edges; such pairs are rare
@@ -279,11 +280,10 @@ class ObstacleIndex:
         return ObstaclePairs(robot.compress(keep), owner.compress(keep), dist.compress(keep),
                              nearest.compress(keep, axis=0), normal.compress(keep, axis=0), inside)
 
-    def _solid_containing(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _solid_containing(self, pos: np.ndarray, c: "_PolygonCandidates") -> tuple[np.ndarray, np.ndarray]:
         """(robot, obstacle) for every polygon obstacle that contains the robot centre (even-odd rule)."""
         if len(self.solid_ids) == 0:
             return np.empty(0, np.intp), np.empty(0, np.intp)
-        c = self._candidates(pos)[1]
         q = pos.take(c.edge_robot, axis=0)
         qx, qy = q[:, 0], q[:, 1]
         straddles = (c.ay > qy) != (c.by > qy)

@@ -510,14 +510,16 @@ class Simulation:
         force += _scatter_sum(r_idx, rep, n)
         if len(i):
             unit_ij = np.divide(d_ij, dist_ij[:, None], out=np.zeros_like(d_ij), where=dist_ij[:, None] > TINY)
-            for a, sign in ((i, 1.0), (j, -1.0)):
-                seen = np.flatnonzero(rr_clear <= np.minimum(f.robot_rho0, self.sensor_range.take(a)))
-                a_seen = a.take(seen)
-                rep = fields.repulsive_force(rr_clear.take(seen), sign * unit_ij.take(seen, axis=0), f.robot_rho0,
-                                             f.robot_alpha, rho_g=rho_g.take(a_seen),
-                                             goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
-                                             length_scale=f.length_scale)
-                force += _scatter_sum(a_seen, rep, n)
+            # both ends of every pair at once: robot i is pushed along +unit_ij, robot j along −unit_ij
+            a = np.concatenate([i, j])
+            a_clear = np.concatenate([rr_clear, rr_clear])
+            seen = np.flatnonzero(a_clear <= np.minimum(f.robot_rho0, self.sensor_range.take(a)))
+            a_seen = a.take(seen)
+            away = np.concatenate([unit_ij, -unit_ij]).take(seen, axis=0)
+            rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
+                                         rho_g=rho_g.take(a_seen), goal_unit=goal_unit.take(a_seen, axis=0),
+                                         n=n_exp, length_scale=f.length_scale)
+            force += _scatter_sum(a_seen, rep, n)
         else:
             unit_ij = np.empty((0, 2))
         force[no_target] = 0.0

@@ -4,9 +4,10 @@
 
 A 1280×800 main window on the generated benchmark worlds (``robpath.engine.benchworld``), trails on, one engine
 step per frame. Each frame is timed in two parts: the engine (``Simulation.step`` plus stamping the trails) and the
-paint (feeding the robots item and a synchronous repaint of the canvas). The paint-only rate (robots moving, no
-stepping) is what the window could draw with a faster engine; the benchmark worlds give every robot its own
-target, so the last column shows the paint without the N target items.
+paint (feeding the robots item and a synchronous repaint of the canvas: Qt, background, trails, targets, robots,
+legend). Of the paint, "robots ms" is the robots item alone (its ``paint`` into an image of the canvas's size) and
+"targets ms" what hiding the targets saves (the benchmark worlds give every robot its own target). The paint-only
+rate (robots moving, no stepping) is what the window could draw with a faster engine.
 """
 
 from __future__ import annotations
@@ -57,8 +58,11 @@ def measure(n_robots: int, frames: int, technique: str, trails: bool) -> dict:
         ctl._frame()
         viewport.repaint()
         paint_only.append(time.perf_counter() - a)
-    for item in window.scene.target_items():      # how much of the paint is the targets (one item each)
-        item.setVisible(False)
+    robots = robots_paint_times(window, frames)
+    targets = [window.scene.target_items(), getattr(window.scene, "targets_item", None)]
+    for item in targets[0] + targets[1:]:       # how much of the paint is the targets
+        if item is not None:
+            item.setVisible(False)
     no_targets = []
     for k in range(frames):
         ctl.sim.pos = ctl.sim.pos + 0.01 * (1 if k % 2 else -1)
@@ -70,10 +74,29 @@ def measure(n_robots: int, frames: int, technique: str, trails: bool) -> dict:
     window.close()
     window.deleteLater()
     app.processEvents()
-    e, p, q, t = (statistics.median(x) for x in (engine, paint, paint_only, no_targets))
+    e, p, q, t, r = (statistics.median(x) for x in (engine, paint, paint_only, no_targets, robots))
     return {"robots": n_robots, "frames": frames, "build_s": build, "engine_ms": 1e3 * e, "paint_ms": 1e3 * p,
-            "fps": 1.0 / (e + p), "paint_only_fps": 1.0 / q,
-            "paint_no_targets_ms": 1e3 * t}
+            "fps": 1.0 / (e + p), "paint_only_fps": 1.0 / q, "robots_ms": 1e3 * r, "targets_ms": 1e3 * (q - t)}
+
+
+def robots_paint_times(window, frames: int) -> list[float]:
+    """Seconds per call of the robots item's own paint, into an image of the viewport's size and transform."""
+    from PySide6.QtGui import QImage, QPainter
+    from PySide6.QtWidgets import QStyleOptionGraphicsItem
+
+    viewport = window.view.viewport()
+    image = QImage(viewport.size(), QImage.Format.Format_ARGB32_Premultiplied)
+    item, option = window.scene.robots_item, QStyleOptionGraphicsItem()
+    times = []
+    painter = QPainter(image)
+    painter.setRenderHints(window.view.renderHints())
+    painter.setTransform(window.view.viewportTransform())
+    for _ in range(frames):
+        a = time.perf_counter()
+        item.paint(painter, option)
+        times.append(time.perf_counter() - a)
+    painter.end()
+    return times
 
 
 def main(argv=None) -> int:
@@ -83,12 +106,13 @@ def main(argv=None) -> int:
     parser.add_argument("--technique", default="modified-escape")
     parser.add_argument("--no-trails", action="store_true")
     args = parser.parse_args(argv)
-    print(f"{'robots':>7}  {'fps':>7}  {'engine ms':>10}  {'paint ms':>9}  {'paint-only fps':>14}  "
-          f"{'paint w/o targets ms':>20}  {'build s':>7}")
+    print(f"{'robots':>7}  {'fps':>7}  {'engine ms':>10}  {'paint ms':>9}  {'robots ms':>10}  {'targets ms':>10}  "
+          f"{'paint-only fps':>14}  {'build s':>7}")
     for n in (int(x) for x in args.robots.split(",")):
         r = measure(n, args.frames, args.technique, not args.no_trails)
         print(f"{r['robots']:>7}  {r['fps']:>7.1f}  {r['engine_ms']:>10.2f}  {r['paint_ms']:>9.2f}  "
-              f"{r['paint_only_fps']:>14.1f}  {r['paint_no_targets_ms']:>20.2f}  {r['build_s']:>7.2f}", flush=True)
+              f"{r['robots_ms']:>10.2f}  {r['targets_ms']:>10.2f}  {r['paint_only_fps']:>14.1f}  "
+              f"{r['build_s']:>7.2f}", flush=True)
     return 0
 
 

@@ -17,6 +17,7 @@ from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, Q
 from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
 from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_path
 from robpath.gui.robots_item import DEFAULT_PALETTE, RobotsItem
+from robpath.gui.targets_item import TargetsItem
 from robpath.model.obstacles import (
     CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
 )
@@ -64,7 +65,8 @@ def grid_step_for(pixels_per_metre: float) -> float:
 
 
 class EditorScene(QGraphicsScene):
-    """Obstacles and targets as items, all robots as one RobotsItem, and the editor modes.
+    """Obstacles and targets as items, all robots as one RobotsItem, and the editor modes. The targets are drawn
+    by one TargetsItem; their TargetItems only paint while selected.
 
     Signals (coordinates in metres): ``obstacleDrawn(obstacle)``, ``robotRequested(x, y)``,
     ``areaRequested(x0, y0, x1, y1)``, ``targetRequested(x, y)``, ``moveFinished(keys, dx, dy)`` once per drag,
@@ -92,6 +94,8 @@ class EditorScene(QGraphicsScene):
         self.palette = [QColor(c) for c in DEFAULT_PALETTE]
         self.robots_item = RobotsItem(DEFAULT_PALETTE)
         self.addItem(self.robots_item)
+        self.targets_item = TargetsItem()       # added before the TargetItems: the selected ones stack above it
+        self.addItem(self.targets_item)
         self.robot_entry = np.empty(0, dtype=np.intp)    # expanded robot index -> index in scenario.robots
         self._obstacle_items: list[ObstacleItem] = []
         self._target_items: list[TargetItem] = []
@@ -133,8 +137,10 @@ class EditorScene(QGraphicsScene):
             self._obstacle_items = [ObstacleItem((OBSTACLE, i), o, self.pixel_size)
                                     for i, o in enumerate(scenario.obstacles)]
             labels = len(scenario.targets) <= TARGET_LABEL_LIMIT
-            self._target_items = [TargetItem((TARGET, i), t, self.palette[target_colour[t.id]], labels)
-                                  for i, t in enumerate(scenario.targets)]
+            colours = [self.palette[target_colour[t.id]] for t in scenario.targets]
+            self._target_items = [TargetItem((TARGET, i), t, colour, labels)
+                                  for i, (t, colour) in enumerate(zip(scenario.targets, colours))]
+            self.targets_item.set_targets(scenario.targets, colours, labels)
             for item in self._obstacle_items + self._target_items:
                 self.addItem(item)
             n = len(robots)
@@ -153,6 +159,7 @@ class EditorScene(QGraphicsScene):
     def set_pixel_size(self, metres_per_pixel: float, grid_step: float):
         self.pixel_size = metres_per_pixel
         self.grid_step = grid_step
+        self.targets_item.set_pixel_size(metres_per_pixel)
         for item in self._obstacle_items:
             item.set_pixel_size(metres_per_pixel)
 

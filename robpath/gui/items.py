@@ -14,6 +14,8 @@ OBSTACLE_EDGE = QColor("#2b2f36")
 MOVING_FILL = QColor("#8a6d3b")
 SELECTED_EDGE = QColor("#ffb000")
 POINT_PIXEL_RADIUS = 7.0     # [px] a point obstacle has no size, so it is shown at a fixed screen size
+TARGET_FILL_ALPHA = 60
+TARGET_PEN_PIXELS = 2.0
 
 
 def cosmetic_pen(colour, width: float = 1.0, style=Qt.PenStyle.SolidLine) -> QPen:
@@ -49,6 +51,22 @@ def obstacle_path(obstacle, pixel_size: float = 0.1) -> QPainterPath:
     else:
         path = polygon_path(obstacle_region(obstacle))
     return path
+
+
+def target_path(x: float, y: float, r: float) -> QPainterPath:
+    """A target's disc of radius ``r`` at (x, y) with a cross over its centre."""
+    path = QPainterPath()
+    path.addEllipse(QPointF(x, y), r, r)
+    arm = 0.6 * r
+    path.moveTo(x - arm, y)
+    path.lineTo(x + arm, y)
+    path.moveTo(x, y - arm)
+    path.lineTo(x, y + arm)
+    return path
+
+
+def target_label_colour(colour: QColor) -> QColor:
+    return QColor(colour).darker(140)
 
 
 class _EntryItem(QGraphicsPathItem):
@@ -104,30 +122,47 @@ class ObstacleItem(_EntryItem):
 
 
 class TargetItem(_EntryItem):
-    """A target region; ``label`` False leaves out its id (text costs ~60 µs a frame per label)."""
+    """A target region; ``label`` False leaves out its id (text costs ~60 µs a frame per label).
+
+    It paints only while selected (highlighted, and moving with a drag); otherwise the scene's TargetsItem draws
+    it with all the others in one cached layer, and this item is just what picking, selecting and dragging hit.
+    """
 
     def __init__(self, key, target, colour: QColor, label: bool = True):
         super().__init__(key, target.position)
         self.target = target
         (x, y), r = target.position, target.radius
-        path = QPainterPath()
-        path.addEllipse(QPointF(x, y), r, r)
-        arm = 0.6 * r
-        path.moveTo(x - arm, y)
-        path.lineTo(x + arm, y)
-        path.moveTo(x, y - arm)
-        path.lineTo(x, y + arm)
-        self.setPath(path)
+        self.setPath(target_path(x, y, r))
         fill = QColor(colour)
-        fill.setAlpha(60)
+        fill.setAlpha(TARGET_FILL_ALPHA)
         self.setBrush(QBrush(fill))
-        self.setPen(cosmetic_pen(colour, 2.0))
+        self.setPen(cosmetic_pen(colour, TARGET_PEN_PIXELS))
         self.setZValue(2)
         self.setToolTip(f"target {target.id}")
+        # Qt skips items without contents when drawing (as cheaply as hidden ones) but still picks them.
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemHasNoContents, True)
+        self.label = None
         if not label:
             return
-        label = QGraphicsSimpleTextItem(target.id, self)
+        self.label = QGraphicsSimpleTextItem(target.id, self)
         # The view flips y; ignoring transformations keeps the text upright and at a readable size.
-        label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations, True)
-        label.setBrush(QBrush(QColor(colour).darker(140)))
-        label.setPos(x + 1.1 * r, y + 0.4 * r)
+        self.label.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations, True)
+        self.label.setBrush(QBrush(target_label_colour(colour)))
+        self.label.setPos(x + 1.1 * r, y + 0.4 * r)
+        self.label.setVisible(False)
+
+    @property
+    def painted(self) -> bool:
+        """Whether this item draws the target itself (it is selected), not the scene's TargetsItem."""
+        return not self.flags() & QGraphicsItem.GraphicsItemFlag.ItemHasNoContents
+
+    def itemChange(self, change, value):
+        if change == QGraphicsItem.GraphicsItemChange.ItemSelectedHasChanged:
+            own = bool(value)
+            self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemHasNoContents, not own)
+            if self.label is not None:
+                self.label.setVisible(own)
+            scene = self.scene()
+            if scene is not None and hasattr(scene, "targets_item"):
+                scene.targets_item.set_skipped(self.key[1], own)
+        return super().itemChange(change, value)

@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QRectF, Qt
-from PySide6.QtGui import QColor, QImage, QPainter
-from PySide6.QtWidgets import QGraphicsItem, QLabel
+from PySide6.QtCore import QPoint, QRectF, Qt
+from PySide6.QtGui import QColor, QImage, QPainter, QPixmap, QRegion
+from PySide6.QtWidgets import QGraphicsItem, QLabel, QWidget
 
 from robpath.engine.conflicts import Place
 from robpath.engine.techniques.base import MODE_NAMES
@@ -202,20 +202,42 @@ class OverlayItem(QGraphicsItem):
             painter.drawImage(self._rect, self._image)
 
 
+LEGEND_STYLE = ("QLabel { background: rgba(255, 255, 255, 170); border: 1px solid #b0b4ba; border-radius: 4px; "
+                "padding: 4px 6px; font-size: 11px; }")
+
+
 class Legend(QLabel):
-    """A small key to the robot colours, in the corner of the canvas."""
+    """A small key to the robot colours, in the corner of the canvas.
+
+    It shows a picture of the key: a QLabel lays its rich text out again on every paint, ~0.4 ms of every frame
+    of a run. ``text()`` is still the key's rich text.
+    """
 
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setObjectName("liveLegend")
         self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents, True)
-        self.setStyleSheet("QLabel { background: rgba(255, 255, 255, 170); border: 1px solid #b0b4ba; "
-                           "border-radius: 4px; padding: 4px 6px; font-size: 11px; }")
+        self.html = ""
         self.move(10, 10)
 
     def show_palette(self, title: str, colours, names):
         rows = "".join(f"<tr><td valign='middle'><span style='color:{c}; font-size:14px'>&#9679;</span></td>"
                        f"<td valign='middle'>&nbsp;{n}</td></tr>"
                        for c, n in zip(colours, names))
-        self.setText(f"<b>{title}</b><table cellspacing='0' cellpadding='0'>{rows}</table>")
+        self.html = f"<b>{title}</b><table cellspacing='0' cellpadding='0'>{rows}</table>"
+        source = QLabel()
+        source.setFont(self.font())
+        source.setStyleSheet(LEGEND_STYLE)
+        source.setText(self.html)
+        source.adjustSize()
+        dpr = self.devicePixelRatioF()
+        picture = QPixmap(source.size() * dpr)
+        picture.setDevicePixelRatio(dpr)
+        picture.fill(Qt.GlobalColor.transparent)
+        source.render(picture, QPoint(), QRegion(), QWidget.RenderFlag.DrawChildren)
+        self.setPixmap(picture)
         self.adjustSize()
+
+    def text(self) -> str:
+        """The key's rich text (the label itself shows a picture of it)."""
+        return self.html

@@ -1,7 +1,9 @@
 """All robots as one graphics item, painted from NumPy arrays with a few ``drawPixmapFragments`` calls.
 
 One Qt item per robot costs 10–100× the frame time at 10,000 robots; here each frame is one fragment array, drawn
-in runs per (colour, on-screen size, heading bin), with a pixmap drawn once per such triple.
+in runs per (colour, on-screen size): a sheet pixmap holds every heading of one colour and size, and each fragment's
+source rectangle picks the heading. Robots bigger than SHEET_MAX_RADIUS on screen (few fit) get one pixmap per
+heading instead, so that no sheet grows huge.
 """
 
 from __future__ import annotations
@@ -21,8 +23,27 @@ MIN_PIXEL_RADIUS = 4.0      # [px] a robot never shrinks below this on screen, o
 RADIUS_STEP = 0.5           # [px] on-screen radii are rounded to this, so zooming reuses a handful of pixmaps
 PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; each is at most a few kB
 HEADING_BINS = 48           # heading markers are pre-drawn every 7.5°
+SHEET_MAX_RADIUS = 24.0     # [px] up to this on-screen radius all headings share one sheet pixmap (≤ 2.5k px wide)
 SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond this only the first ones
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
+
+
+def fragment_rows(dx: np.ndarray, dy: np.ndarray, dpr: float) -> np.ndarray:
+    """(N, 10) QPainter.PixmapFragment rows centred at device pixels (dx, dy); the caller fills the source
+    rectangle (columns 2–5). Scale 1/dpr: pixmaps are drawn at the device's pixel density."""
+    fragments = np.zeros((len(dx), _FRAGMENT_FIELDS))
+    fragments[:, 0] = dx
+    fragments[:, 1] = dy
+    fragments[:, 6:8] = 1.0 / dpr
+    fragments[:, 9] = 1.0
+    return fragments
+
+
+def draw_fragments(painter: QPainter, fragments: np.ndarray, lo: int, hi: int, pixmap: QPixmap):
+    """Blit rows lo:hi of ``fragment_rows`` with one drawPixmapFragments call (painter in device pixels)."""
+    # Qt gets a pointer to the first PixmapFragment; the rows stay alive in the caller during the call.
+    first = shiboken6.wrapInstance(fragments.ctypes.data + lo * fragments.strides[0], QPainter.PixmapFragment)
+    painter.drawPixmapFragments(first, hi - lo, pixmap)
 
 
 class RobotsItem(QGraphicsItem):
@@ -134,41 +155,44 @@ class RobotsItem(QGraphicsItem):
             return
         dpr = painter.device().devicePixelRatioF() if painter.device() else 1.0
         xy = self._display_positions()
-        # Positions and headings in device pixels: every fragment is then a plain translated blit of a pixmap
-        # drawn once per (colour, size, heading bin), the fast path of the raster engine; rotating and scaling
-        # each fragment costs ~20× more.
+        # Positions and headings in device pixels: every fragment is then a plain translated blit of a cell of a
+        # pixmap drawn once per (colour, size), the fast path of the raster engine; rotating and scaling each
+        # fragment costs ~20× more.
         dx = t.m11() * xy[:, 0] + t.m21() * xy[:, 1] + t.dx()
         dy = t.m12() * xy[:, 0] + t.m22() * xy[:, 1] + t.dy()
-        screen_heading = np.arctan2(t.m12() * np.cos(self.heading) + t.m22() * np.sin(self.heading),
-                                    t.m11() * np.cos(self.heading) + t.m21() * np.sin(self.heading))
+        if t.m12() == 0 and t.m21() == 0 and t.m11() > 0 and abs(t.m22()) == t.m11():
+            screen_heading = self.heading * math.copysign(1.0, t.m22())    # the canvas's y flip: no trigonometry
+        else:
+            cos, sin = np.cos(self.heading), np.sin(self.heading)
+            screen_heading = np.arctan2(t.m12() * cos + t.m22() * sin, t.m11() * cos + t.m21() * sin)
         bins = np.rint(screen_heading * (HEADING_BINS / (2 * math.pi))).astype(np.intp) % HEADING_BINS
         r_px = np.maximum(self.radius * scale, MIN_PIXEL_RADIUS)
         steps = np.rint(r_px / RADIUS_STEP).astype(np.intp)
         colours = np.clip(self.colour_index, 0, len(self.palette) - 1)
         n_steps = int(steps.max()) + 1
-        combined = (colours * n_steps + steps) * HEADING_BINS + bins
-        unique, inverse = np.unique(combined, return_inverse=True)
-        order = np.argsort(inverse, kind="stable")
-        bounds = np.searchsorted(inverse[order], np.arange(len(unique) + 1))
-        fragments = np.empty((n, _FRAGMENT_FIELDS))
-        fragments[:, 0] = dx[order]
-        fragments[:, 1] = dy[order]
-        fragments[:, 2:4] = 0.0
-        fragments[:, 6:8] = 1.0 / dpr
-        fragments[:, 8] = 0.0
-        fragments[:, 9] = 1.0
+        # One run per (colour, size); only big robots, drawn from single pixmaps, also split by heading.
+        on_sheet = steps * RADIUS_STEP <= SHEET_MAX_RADIUS
+        key = (colours * n_steps + steps) * HEADING_BINS + np.where(on_sheet, 0, bins)
+        order = np.argsort(key, kind="stable")
+        key = key[order]
+        bounds = np.append(np.flatnonzero(np.diff(key, prepend=-1)), n)
+        fragments = fragment_rows(dx[order], dy[order], dpr)
+        bins = bins[order]
         painter.save()
         painter.resetTransform()
-        row_bytes = fragments.strides[0]
-        for k, code in enumerate(unique):
-            lo, hi = int(bounds[k]), int(bounds[k + 1])
-            rest, heading_bin = divmod(int(code), HEADING_BINS)
+        for lo, hi in zip(bounds[:-1].tolist(), bounds[1:].tolist()):
+            rest, heading_bin = divmod(int(key[lo]), HEADING_BINS)
             colour, step = divmod(rest, n_steps)
-            pixmap = self._pixmap(colour, step * RADIUS_STEP, dpr, heading_bin)
-            fragments[lo:hi, 4:6] = float(pixmap.width())
-            # The fragment rows are handed to Qt as a pointer to the first PixmapFragment; they stay alive here.
-            first = shiboken6.wrapInstance(fragments.ctypes.data + lo * row_bytes, QPainter.PixmapFragment)
-            painter.drawPixmapFragments(first, hi - lo, pixmap)
+            radius_px = step * RADIUS_STEP
+            if radius_px <= SHEET_MAX_RADIUS:
+                pixmap = self._sheet(colour, radius_px, dpr)
+                side = pixmap.height()
+                fragments[lo:hi, 2] = bins[lo:hi] * side       # the heading's cell of the sheet
+            else:
+                pixmap = self._pixmap(colour, radius_px, dpr, heading_bin)
+                side = pixmap.width()
+            fragments[lo:hi, 4:6] = float(side)
+            draw_fragments(painter, fragments, lo, hi, pixmap)
         painter.restore()
         self._paint_selection(painter, xy, scale)
 
@@ -183,7 +207,13 @@ class RobotsItem(QGraphicsItem):
     def _pixmap(self, colour: int, radius_px: float, dpr: float, heading_bin: int = 0) -> QPixmap:
         """A disc of ``radius_px`` screen pixels with a heading marker at the screen angle
         ``heading_bin`` · 360° / HEADING_BINS (y pointing down, as on screen); drawn once and cached."""
-        key = (colour, radius_px, dpr, heading_bin)
+        return self._cached((colour, radius_px, dpr, heading_bin), [heading_bin], colour, radius_px, dpr)
+
+    def _sheet(self, colour: int, radius_px: float, dpr: float) -> QPixmap:
+        """Every heading bin of ``_pixmap`` side by side in one row of square cells (bin k at x = k · height)."""
+        return self._cached((colour, radius_px, dpr, "sheet"), range(HEADING_BINS), colour, radius_px, dpr)
+
+    def _cached(self, key, heading_bins, colour: int, radius_px: float, dpr: float) -> QPixmap:
         cached = self._pixmaps.get(key)
         if cached is not None:
             return cached
@@ -191,19 +221,22 @@ class RobotsItem(QGraphicsItem):
             self._pixmaps.clear()
         r = radius_px * dpr
         side = int(math.ceil(2 * r + 4))
-        pixmap = QPixmap(side, side)
+        pixmap = QPixmap(side * len(heading_bins), side)
         pixmap.fill(Qt.GlobalColor.transparent)
         fill = self.palette[colour]
         p = QPainter(pixmap)
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        c = side / 2.0
-        p.setPen(QPen(fill.darker(170), max(1.0, 0.12 * r)))
-        p.setBrush(fill)
-        p.drawEllipse(QPointF(c, c), r, r)
-        p.setPen(QPen(QColor("white") if fill.lightness() < 150 else QColor("black"), max(1.0, 0.22 * r),
-                      Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
-        angle = heading_bin * 2 * math.pi / HEADING_BINS      # screen angle: y grows downward
-        p.drawLine(QPointF(c, c), QPointF(c + 0.9 * r * math.cos(angle), c + 0.9 * r * math.sin(angle)))
+        disc_pen = QPen(fill.darker(170), max(1.0, 0.12 * r))
+        marker_pen = QPen(QColor("white") if fill.lightness() < 150 else QColor("black"), max(1.0, 0.22 * r),
+                          Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap)
+        for cell, heading_bin in enumerate(heading_bins):
+            cx, cy = cell * side + side / 2.0, side / 2.0
+            p.setPen(disc_pen)
+            p.setBrush(fill)
+            p.drawEllipse(QPointF(cx, cy), r, r)
+            p.setPen(marker_pen)
+            angle = heading_bin * 2 * math.pi / HEADING_BINS      # screen angle: y grows downward
+            p.drawLine(QPointF(cx, cy), QPointF(cx + 0.9 * r * math.cos(angle), cy + 0.9 * r * math.sin(angle)))
         p.end()
         self._pixmaps[key] = pixmap
         return pixmap

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from robpath import __version__
@@ -164,10 +165,13 @@ def _cmd_bench(args) -> int:
             o["ratio_vs_do_step_and_python"] = round(
                 r["ms_per_step_median"] / max(o["ms_per_step_median"] + o["python_ms_per_step_median"], 1e-9), 3)
             orca.append(o)
+    live = _bench_live_window(sizes, args) if args.gui else []
     if args.json:
         out = {"engine": results}
         if args.orca:
             out["orca"] = orca
+        if args.gui:
+            out["live_window"] = live
         print(json.dumps(out, indent=2))
     else:
         print(f"{'robots':>8}  {'ms/step':>9}  {'x real time':>11}  {'build s':>8}  {'bytes/robot':>11}")
@@ -185,7 +189,25 @@ def _cmd_bench(args) -> int:
                 print(f"{r['robots']:>8}  {r['ms_per_step_median']:>10.3f}  {o['ms_per_step_median']:>9.3f}  "
                       f"{o['python_ms_per_step_median']:>9.3f}  {o['ratio_vs_do_step']:>12.2f}  "
                       f"{o['ratio_vs_do_step_and_python']:>15.2f}")
+        if args.gui:
+            print(f"\nLive window (offscreen {LIVE_WINDOW_SIZE}, trails on, one step and one repaint a frame)")
+            print(f"{'robots':>8}  {'fps':>7}  {'engine ms':>9}  {'paint ms':>8}  {'paint-only fps':>14}")
+            for w in live:
+                print(f"{w['robots']:>8}  {w['fps']:>7.1f}  {w['engine_ms']:>9.2f}  {w['paint_ms']:>8.2f}  "
+                      f"{w['paint_only_fps']:>14.1f}")
     return EXIT_OK
+
+
+LIVE_WINDOW_SIZE = "1280×800"
+
+
+def _bench_live_window(sizes: list[int], args) -> list[dict]:
+    """The live window's frame rate at every size, on Qt's offscreen platform unless another one was chosen."""
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    from robpath.gui.bench import bench_live_window
+    keys = ("robots", "fps", "engine_ms", "paint_ms", "paint_only_fps")
+    return [{k: round(v, 3) if isinstance(v, float) else v for k, v in
+             bench_live_window(n, args.frames, technique=args.technique).items() if k in keys} for n in sizes]
 
 
 def _technique_names():
@@ -240,6 +262,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--orca", action="store_true",
                    help="also run ORCA (RVO2, the optional pyrvo package) on the same worlds and print the ratios")
+    p.add_argument("--gui", action="store_true",
+                   help="also measure the live window's frames per second (engine and painting), offscreen")
+    p.add_argument("--frames", type=int, default=30, help="timed frames per size with --gui")
     p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")

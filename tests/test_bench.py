@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -34,6 +35,19 @@ def test_cli_bench_json():
     out = json.loads(run.stdout)
     assert list(out) == ["engine"]
     assert [r["robots"] for r in out["engine"]] == [200]
+
+
+def test_cli_bench_gui_json_reports_the_live_window():
+    env = {k: v for k, v in os.environ.items() if k != "QT_QPA_PLATFORM"}     # the command picks offscreen itself
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--robots", "150", "--steps", "2", "--gui",
+                          "--frames", "2", "--json"], capture_output=True, text=True, cwd=REPO, timeout=300, env=env)
+    assert run.returncode == 0, run.stderr
+    out = json.loads(run.stdout)
+    assert list(out) == ["engine", "live_window"]
+    (live,) = out["live_window"]
+    assert set(live) == {"robots", "fps", "engine_ms", "paint_ms", "paint_only_fps"} and live["robots"] == 150
+    assert live["fps"] == pytest.approx(1e3 / (live["engine_ms"] + live["paint_ms"]), rel=0.01)
+    assert "propagateSizeHints" not in run.stderr
 
 
 def test_cli_bench_orca_without_pyrvo_names_the_extra():

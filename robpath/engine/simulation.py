@@ -248,7 +248,7 @@ class Simulation:
             self.index = ObstacleIndex(self.geometry, self.index.reach)
             self.technique.obstacles_changed(self)
         v, omega = self.plan()
-        return self.advance(v, omega)
+        return self.advance(v, omega, heading_unit=self._planned_heading_unit)
 
     def plan(self) -> tuple[np.ndarray, np.ndarray]:
         """Commands for the current poses: speed (N,) [m/s] and turn rate (N,) [rad/s]. Changes no pose.
@@ -272,9 +272,11 @@ class Simulation:
         speed_cap = np.minimum(speed_cap, sensed.rho_g / self.dt)
         speed_cap = np.minimum(speed_cap, self._clearance_cap(sensed.clearance))
         cos_h, sin_h = self.heading_unit
-        speed, omega = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap)
+        speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap)
         speed = np.where(active, speed, 0.0)
         omega = np.where(active, omega, 0.0)
+        new_cos = np.where(active, new_cos, cos_h)      # what does not steer does not turn
+        new_sin = np.where(active, new_sin, sin_h)
         if self.manual.any():
             m = self.manual & self.enabled
             limit = self.max_turn_rate[m]
@@ -282,8 +284,11 @@ class Simulation:
             want = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
             cap = self._clearance_cap(sensed.clearance[m])
             speed[m] = np.clip(want, -cap, cap)
+            turned = self.heading[m] + omega[m] * self.dt
+            new_cos[m], new_sin[m] = np.cos(turned), np.sin(turned)
         speed = self._stop_into_contacts(speed, omega, sensed)
         self._ctx = ctx
+        self._planned_heading_unit = (new_cos, new_sin)
         return speed, omega
 
     def _stop_into_contacts(self, speed: np.ndarray, omega: np.ndarray, sensed: "_Sensed") -> np.ndarray:
@@ -304,9 +309,16 @@ class Simulation:
         speed[robot[closing]] = 0.0
         return speed
 
-    def advance(self, speed: np.ndarray, omega: np.ndarray) -> list[Event]:
-        """Integrate the commands over Δt (turn first, then move), then arrivals and metrics."""
+    def advance(self, speed: np.ndarray, omega: np.ndarray,
+                heading_unit: tuple[np.ndarray, np.ndarray] | None = None) -> list[Event]:
+        """Integrate the commands over Δt (turn first, then move), then arrivals and metrics.
+
+        heading_unit : (cos, sin) of the headings after the turn, when the caller has them: ``plan`` does, for
+        its own commands, without trigonometry (cos and sin are the dearest calls of a step).
+        """
         self.heading[:] = wrap_turned(self.heading + omega * self.dt)
+        if heading_unit is not None:
+            self._heading_unit = (self.heading.copy(), *heading_unit)
         cos_h, sin_h = self.heading_unit
         self.vel = np.empty((self.n_robots, 2), DTYPE)
         np.multiply(speed, cos_h, out=self.vel[:, 0])

@@ -31,25 +31,42 @@ def desired_turn(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray) -> np.
 
     cos_h, sin_h (N,): the heading as a unit vector; force (N, 2) → (N,)."""
     f_front = force[:, 0] * cos_h + force[:, 1] * sin_h
+    f_front += 0.0        # −0 becomes +0 (and nothing else changes): a zero force gives atan2(±0, +0) = ±0, no turn
     f_left = force[:, 1] * cos_h - force[:, 0] * sin_h
     return np.arctan2(f_left, f_front)
 
 
 def steer(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray, max_turn_rate: np.ndarray, dt: float,
-          speed_cap: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+          speed_cap: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:
     """One steering step: turn first (as in (A2)), then the speed.
 
     cos_h, sin_h (N,): the heading as a unit vector; force (N, 2); max_turn_rate (N,) [rad/s]; speed_cap (N,)
     [m/s], already the minimum of v_max, k_v|F|, ρ_g/Δt and the clearance cap. Returns (speed (N,) [m/s],
-    turn rate (N,) [rad/s]).
+    turn rate (N,) [rad/s], (cos, sin) of the heading after the turn, each (N,)).
+
+    The new heading's unit vector needs no trigonometry for most robots: one whose turn is not limited now faces
+    along the force, F/|F|, and one without force has not turned. The others (a limited turn, or a force too
+    small for |F| in floating point) are rotated from where they faced by the turn.
     """
     want = desired_turn(cos_h, sin_h, force)
     limit = max_turn_rate * dt
     turn = np.minimum(np.maximum(want, -limit), limit)
+    fx, fy = force[:, 0], force[:, 1]
+    size = np.sqrt(fx * fx + fy * fy)
+    inverse = np.divide(1.0, size, out=np.zeros_like(size), where=size > 0)
+    new_cos = np.where(size > 0, fx * inverse, cos_h)
+    new_sin = np.where(size > 0, fy * inverse, sin_h)
     # the heading error left after the turn is zero unless the turn was limited, and cos 0 = 1 exactly:
     # the cosine is needed for the limited robots only
     speed = speed_cap.copy()
     limited = np.flatnonzero(want != turn)
     if len(limited):
         speed[limited] *= np.maximum(0.0, np.cos(want.take(limited) - turn.take(limited)))
-    return speed, turn / dt
+    rotated = np.flatnonzero((want != turn) | ((size == 0) & (turn != 0)))
+    if len(rotated):
+        c, s = cos_h.take(rotated), sin_h.take(rotated)
+        step = turn.take(rotated)
+        cos_t, sin_t = np.cos(step), np.sin(step)
+        new_cos[rotated] = c * cos_t - s * sin_t
+        new_sin[rotated] = s * cos_t + c * sin_t
+    return speed, turn / dt, (new_cos, new_sin)

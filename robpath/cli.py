@@ -165,11 +165,14 @@ def _cmd_bench(args) -> int:
             o["ratio_vs_do_step_and_python"] = round(
                 r["ms_per_step_median"] / max(o["ms_per_step_median"] + o["python_ms_per_step_median"], 1e-9), 3)
             orca.append(o)
+    loads = _bench_load(sizes) if args.load else []
     live = _bench_live_window(sizes, args) if args.gui else []
     if args.json:
         out = {"engine": results}
         if args.orca:
             out["orca"] = orca
+        if args.load:
+            out["load"] = loads
         if args.gui:
             out["live_window"] = live
         print(json.dumps(out, indent=2))
@@ -189,6 +192,11 @@ def _cmd_bench(args) -> int:
                 print(f"{r['robots']:>8}  {r['ms_per_step_median']:>10.3f}  {o['ms_per_step_median']:>9.3f}  "
                       f"{o['python_ms_per_step_median']:>9.3f}  {o['ratio_vs_do_step']:>12.2f}  "
                       f"{o['ratio_vs_do_step_and_python']:>15.2f}")
+        if args.load:
+            print("\nLoading the same worlds from a file (explicit robots and targets, written by the saver)")
+            print(f"{'robots':>8}  {'file MB':>8}  {'load s':>7}  {'build s':>7}")
+            for w in loads:
+                print(f"{w['robots']:>8}  {w['file_mb']:>8.1f}  {w['load_s']:>7.2f}  {w['build_s']:>7.2f}")
         if args.gui:
             print(f"\nLive window (offscreen {LIVE_WINDOW_SIZE}, trails on, one step and one repaint a frame)")
             print(f"{'robots':>8}  {'fps':>7}  {'engine ms':>9}  {'paint ms':>8}  {'paint-only fps':>14}")
@@ -199,6 +207,25 @@ def _cmd_bench(args) -> int:
 
 
 LIVE_WINDOW_SIZE = "1280×800"
+
+
+def _bench_load(sizes: list[int]) -> list[dict]:
+    """Seconds to load each benchmark world from a scenario file, and then to build its Simulation."""
+    import tempfile
+    import time
+
+    from robpath.engine.benchworld import bench_scenario
+    from robpath.engine.simulation import Simulation
+    from robpath.io.bench import time_load
+
+    out = []
+    for n in sizes:
+        with tempfile.TemporaryDirectory() as folder:
+            timing, scenario = time_load(bench_scenario(n), folder)
+        start = time.perf_counter()
+        Simulation(scenario)
+        out.append({"robots": n, **timing, "build_s": round(time.perf_counter() - start, 3)})
+    return out
 
 
 def _bench_live_window(sizes: list[int], args) -> list[dict]:
@@ -262,6 +289,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--orca", action="store_true",
                    help="also run ORCA (RVO2, the optional pyrvo package) on the same worlds and print the ratios")
+    p.add_argument("--load", action="store_true",
+                   help="also time loading each world from a scenario file with every robot and target written out")
     p.add_argument("--gui", action="store_true",
                    help="also measure the live window's frames per second (engine and painting), offscreen")
     p.add_argument("--frames", type=int, default=30, help="timed frames per size with --gui")

@@ -50,6 +50,15 @@ def test_cli_bench_gui_json_reports_the_live_window():
     assert "propagateSizeHints" not in run.stderr
 
 
+def test_cli_bench_load_json_times_the_round_trip():
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--robots", "120", "--steps", "1", "--load",
+                          "--json"], capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert run.returncode == 0, run.stderr
+    (load,) = json.loads(run.stdout)["load"]
+    assert set(load) == {"robots", "file_mb", "load_s", "build_s"} and load["robots"] == 120
+    assert load["file_mb"] > 0 and load["load_s"] > 0 and load["build_s"] > 0
+
+
 def test_cli_bench_orca_without_pyrvo_names_the_extra():
     probe = ("import sys; sys.modules['pyrvo'] = None\n"
              "from robpath.cli import main\n"

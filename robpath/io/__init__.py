@@ -2,6 +2,10 @@
 
 ``load_scenario`` and ``parse_scenario`` return a fully checked Scenario or raise ScenarioError; they never return
 a half-loaded one. ``dump_scenario`` writes the same format back so that parsing the text gives an equal Scenario.
+
+A file is read twice only when it is refused: first without line marks (``compose_fast``, several times faster on a
+big file), and on any problem again with them (``compose``), which gives the message its line. Both readings give
+the same Scenario for every file that they accept.
 """
 
 from __future__ import annotations
@@ -13,7 +17,7 @@ from robpath.errors import RobpathError, ScenarioError
 from robpath.io.atomic import atomic_write_text
 from robpath.io.checks import check_scenario
 from robpath.io.scenario_file import dump_scenario, scenario_from_data, scenario_to_dict
-from robpath.io.yamlnodes import Source, compose
+from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast, gc_paused
 from robpath.model import Scenario
 
 __all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario"]
@@ -25,7 +29,23 @@ def parse_scenario(text: str, filename: str = "<string>", known_techniques: Iter
     known_techniques : the registered technique names; when given, ``technique`` must be one of them.
     Raises ScenarioError naming the file, line and path of the first problem.
     """
-    data, lines = compose(text, filename)
+    known = None if known_techniques is None else tuple(known_techniques)    # read twice on a bad file
+    with gc_paused():
+        try:
+            return _parse(text, filename, known, fast=True)
+        except (NeedsFullRead, ScenarioError):
+            # the fast reading keeps no lines: read again the line-keeping way, which raises the exact message
+            return _parse(text, filename, known, fast=False)
+
+
+def _parse(text: str, filename: str, known_techniques: tuple[str, ...] | None, *, fast: bool) -> Scenario:
+    """fast: read without lines (raising NeedsFullRead or a ScenarioError without a line for any problem)."""
+    if fast:
+        data = compose_fast(text)
+        # no lines, but the top-level keys present: the checks ask whether the file names a technique
+        lines = LineMap(keys=dict.fromkeys(data, 0) if isinstance(data, dict) else {})
+    else:
+        data, lines = compose(text, filename)
     src = Source(filename, lines)
     scenario = scenario_from_data(data, src)
     check_scenario(scenario, src, known_techniques)

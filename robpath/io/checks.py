@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import fields, replace
+from typing import NamedTuple
 
 import numpy as np
 import shapely
@@ -18,7 +18,7 @@ from robpath.errors import ScenarioError
 from robpath.io.schema import did_you_mean
 from robpath.io.yamlnodes import LineMap, Source, child_path, describe, item_path
 from robpath.model import (
-    LObstacle, PolygonObstacle, RobotDefaults, RobotGroup, RobotSpec, Scenario, UObstacle, WallObstacle,
+    LObstacle, PolygonObstacle, RobotGroup, RobotSpec, Scenario, UObstacle, WallObstacle,
 )
 from robpath.model.shapes import obstacle_region
 
@@ -26,7 +26,6 @@ MAX_GROUP_COUNT = 1_000_000    # robots in one group; beyond this, placement alo
 # Grid placement refines its grid until the robots fit or the cells get smaller than a robot; for tiny (or zero)
 # radii in a crowded area that grid would exhaust memory, so it is refused beforehand above this many cells.
 MAX_GRID_CELLS = 4_000_000
-ROBOT_PARAMS = tuple(f.name for f in fields(RobotDefaults))
 
 
 def check_scenario(scenario: Scenario, src: Source | None = None,
@@ -110,72 +109,113 @@ def _obstacle_name(scenario: Scenario, index: int) -> str:
 
 
 def _check_targets(scenario: Scenario, src: Source, tree: shapely.STRtree) -> None:
+    targets = scenario.targets
+    if not targets:
+        return
     width, height = scenario.world.width, scenario.world.height
-    seen: dict[str, str] = {}
-    for index, target in enumerate(scenario.targets):
-        path = item_path("targets", index)
+    # Each check runs over all targets at once; the first target with a problem is reported, with its first
+    # problem in this order: a repeated id, a position outside the world, a position inside an obstacle.
+    problems: list[tuple[int, int]] = []          # (target index, problem)
+    seen: dict[str, int] = {}
+    for index, target in enumerate(targets):
         if target.id in seen:
-            raise src.error(_id_path(path, src), _duplicate_message("target", target.id, seen[target.id], path, src))
-        seen[target.id] = path
-        x, y = target.position
-        if not (0 <= x <= width and 0 <= y <= height):
-            raise src.error(child_path(path, "position"),
-                            f"expected a position inside the world (x in [0, {width:g}], y in [0, {height:g}]), "
-                            f"got {describe([x, y])}")
-        hits = tree.query(shapely.Point(x, y), predicate="intersects")
-        if len(hits):
-            raise src.error(child_path(path, "position"),
-                            f"expected a target outside every obstacle, got a position inside "
-                            f"{_obstacle_name(scenario, int(min(hits)))}")
+            problems.append((index, 0))
+            break
+        seen[target.id] = index
+    xy = np.array([t.position for t in targets], dtype=float).reshape(-1, 2)
+    x, y = xy[:, 0], xy[:, 1]
+    outside = np.flatnonzero(~((0 <= x) & (x <= width) & (0 <= y) & (y <= height)))
+    if len(outside):
+        problems.append((int(outside[0]), 1))
+    target_index, obstacle_index = tree.query(shapely.points(xy), predicate="intersects")
+    if len(target_index):
+        problems.append((int(target_index.min()), 2))
+    if not problems:
+        return
+    index, problem = min(problems)
+    path, target = item_path("targets", index), targets[index]
+    if problem == 0:
+        first = item_path("targets", seen[target.id])
+        raise src.error(_id_path(path, src), _duplicate_message("target", target.id, first, path, src))
+    if problem == 1:
+        raise src.error(child_path(path, "position"),
+                        f"expected a position inside the world (x in [0, {width:g}], y in [0, {height:g}]), "
+                        f"got {describe(list(target.position))}")
+    inside = int(obstacle_index[target_index == index].min())
+    raise src.error(child_path(path, "position"),
+                    f"expected a target outside every obstacle, got a position inside "
+                    f"{_obstacle_name(scenario, inside)}")
 
 
 def _check_robots(scenario: Scenario, src: Source, tree: shapely.STRtree) -> None:
+    robots = scenario.robots
     target_ids = [t.id for t in scenario.targets]
     known_targets = set(target_ids)
-    defaults = scenario.robot_defaults
-    explicit: dict[str, str] = {}
-    for index, entry in enumerate(scenario.robots):
-        path = item_path("robots", index)
+    # Each check runs over all entries at once (a file may hold 100,000 robots); the first entry with a problem is
+    # reported, with its first problem in this order: an unknown target, too many robots in a group, a repeated
+    # id, a position outside the world.
+    problems: list[tuple[int, int]] = []          # (entry index, problem)
+    for index, entry in enumerate(robots):
         if entry.target is not None and entry.target not in known_targets:
-            known = f"one of {', '.join(map(repr, target_ids))}" if target_ids else "none: the file has no targets"
-            raise src.error(child_path(path, "target"), f"expected a target id ({known}), got {entry.target!r}"
-                                                         f"{did_you_mean(entry.target, target_ids)}")
-        if isinstance(entry, RobotGroup):
-            if entry.count > MAX_GROUP_COUNT:
-                raise src.error(child_path(path, "count"),
-                                f"expected at most {MAX_GROUP_COUNT} robots in one group, got {entry.count}")
-            continue
-        if entry.id in explicit:
-            raise src.error(child_path(path, "id"),
-                            _duplicate_message("robot", entry.id, explicit[entry.id], path, src))
-        explicit[entry.id] = path
-        radius = defaults.radius if entry.radius is None else entry.radius
-        _check_inside_world(entry, radius, scenario, path, src)
-    specs = [(i, e) for i, e in enumerate(scenario.robots) if isinstance(e, RobotSpec)]
-    if specs:
-        _check_clear_of_obstacles(scenario, specs, tree, src)
-    robots, owners = _expanded(scenario, src)
-    _check_generated_ids(scenario, robots, owners, src)
-    _check_robot_overlaps(scenario, robots, owners, src)
-
-
-def _check_inside_world(robot: RobotSpec, radius: float, scenario: Scenario, path: str, src: Source) -> None:
+            problems.append((index, 0))
+            break
+    for index, entry in enumerate(robots):
+        if isinstance(entry, RobotGroup) and entry.count > MAX_GROUP_COUNT:
+            problems.append((index, 1))
+            break
+    specs = [(i, e) for i, e in enumerate(robots) if isinstance(e, RobotSpec)]
+    explicit: dict[str, int] = {}
+    for index, robot in specs:
+        if robot.id in explicit:
+            problems.append((index, 2))
+            break
+        explicit[robot.id] = index
+    default = scenario.robot_defaults.radius
+    placed = _Placed.of([r for _, r in specs], [default if r.radius is None else r.radius for _, r in specs],
+                        np.array([i for i, _ in specs], dtype=int))
+    (x, y), radii = placed.xy.T, placed.radii
     width, height = scenario.world.width, scenario.world.height
-    x, y = robot.position
-    if not (radius <= x <= width - radius and radius <= y <= height - radius):
-        raise src.error(child_path(path, "position"),
-                        f"expected a position inside the world for a robot of radius {radius:g} "
-                        f"(x in [{radius:g}, {width - radius:g}], y in [{radius:g}, {height - radius:g}]), "
-                        f"got {describe([x, y])}")
+    outside = np.flatnonzero(~((radii <= x) & (x <= width - radii) & (radii <= y) & (y <= height - radii)))
+    if len(outside):
+        problems.append((int(placed.owners[outside[0]]), 3))
+    if problems:
+        _refuse_robot(scenario, *min(problems), target_ids, explicit, src)
+    if specs:
+        _check_clear_of_obstacles(scenario, specs, placed, tree, src)
+    if len(specs) < len(robots):
+        placed = _expanded(scenario, src)
+        _check_generated_ids(scenario, placed, src)      # explicit ids alone were checked above
+    _check_robot_overlaps(scenario, placed, src)
 
 
-def _check_clear_of_obstacles(scenario: Scenario, specs: list[tuple[int, RobotSpec]], tree: shapely.STRtree,
-                              src: Source) -> None:
-    """specs : (entry index, robot) of every explicit robot."""
-    defaults = scenario.robot_defaults
-    xy = np.array([r.position for _, r in specs], dtype=float)
-    radii = np.array([defaults.radius if r.radius is None else r.radius for _, r in specs], dtype=float)
-    robot_index, obstacle_index = tree.query(shapely.points(xy), predicate="dwithin", distance=radii)
+def _refuse_robot(scenario: Scenario, index: int, problem: int, target_ids: list[str], explicit: dict[str, int],
+                  src: Source) -> None:
+    """Raise the error of ``_check_robots``'s ``problem`` at entry ``index``."""
+    path, entry = item_path("robots", index), scenario.robots[index]
+    if problem == 0:
+        known = f"one of {', '.join(map(repr, target_ids))}" if target_ids else "none: the file has no targets"
+        raise src.error(child_path(path, "target"), f"expected a target id ({known}), got {entry.target!r}"
+                                                     f"{did_you_mean(entry.target, target_ids)}")
+    if problem == 1:
+        raise src.error(child_path(path, "count"),
+                        f"expected at most {MAX_GROUP_COUNT} robots in one group, got {entry.count}")
+    if problem == 2:
+        first = item_path("robots", explicit[entry.id])
+        raise src.error(child_path(path, "id"), _duplicate_message("robot", entry.id, first, path, src))
+    radius = scenario.robot_defaults.radius if entry.radius is None else entry.radius
+    width, height = scenario.world.width, scenario.world.height
+    x, y = entry.position
+    raise src.error(child_path(path, "position"),
+                    f"expected a position inside the world for a robot of radius {radius:g} "
+                    f"(x in [{radius:g}, {width - radius:g}], y in [{radius:g}, {height - radius:g}]), "
+                    f"got {describe([x, y])}")
+
+
+def _check_clear_of_obstacles(scenario: Scenario, specs: list[tuple[int, RobotSpec]], placed: "_Placed",
+                              tree: shapely.STRtree, src: Source) -> None:
+    """specs : (entry index, robot) of every explicit robot; placed : their centres and radii."""
+    radii = placed.radii
+    robot_index, obstacle_index = tree.query(shapely.points(placed.xy), predicate="dwithin", distance=radii)
     if len(robot_index) == 0:
         return
     first = int(np.lexsort((obstacle_index, robot_index))[0])
@@ -186,11 +226,22 @@ def _check_clear_of_obstacles(scenario: Scenario, specs: list[tuple[int, RobotSp
                     f"{radii[robot_index[first]]:g}) overlapping {obstacle}")
 
 
-def _expanded(scenario: Scenario, src: Source) -> tuple[tuple[RobotSpec, ...], np.ndarray]:
-    """Every robot with its parameters filled in, and the index of the file entry that made each one."""
-    if not any(isinstance(e, RobotGroup) for e in scenario.robots):
-        robots = tuple(_with_defaults(e, scenario.robot_defaults) for e in scenario.robots)
-        return robots, np.arange(len(robots))
+class _Placed(NamedTuple):
+    """Robots' ids, centres and radii (defaults filled in), and the index of the file entry that made each."""
+
+    ids: list[str]
+    xy: np.ndarray
+    radii: np.ndarray
+    owners: np.ndarray
+
+    @classmethod
+    def of(cls, robots: Sequence[RobotSpec], radii: Sequence[float], owners: np.ndarray) -> "_Placed":
+        xy = np.array([r.position for r in robots], dtype=float).reshape(-1, 2)
+        return cls([r.id for r in robots], xy, np.array(radii, dtype=float), owners)
+
+
+def _expanded(scenario: Scenario, src: Source) -> _Placed:
+    """Every robot of a scenario with groups, placed."""
     # placement needs SciPy, whose import costs more than the rest of loading: only when there is a group
     from robpath.model.placement import SPACING_SLACK, expand_robots
     for index, entry in enumerate(scenario.robots):
@@ -201,7 +252,7 @@ def _expanded(scenario: Scenario, src: Source) -> tuple[tuple[RobotSpec, ...], n
     except ScenarioError as err:
         raise src.error(err.path or "robots", err.message, at_key=True) from None
     counts = [e.count if isinstance(e, RobotGroup) else 1 for e in scenario.robots]
-    return robots, np.repeat(np.arange(len(scenario.robots)), counts)
+    return _Placed.of(robots, [r.radius for r in robots], np.repeat(np.arange(len(scenario.robots)), counts))
 
 
 def _check_grid_room(scenario: Scenario, index: int, group: RobotGroup, slack: float, src: Source) -> None:
@@ -227,37 +278,31 @@ def _check_grid_room(scenario: Scenario, index: int, group: RobotGroup, slack: f
                         at_key=True)
 
 
-def _with_defaults(robot: RobotSpec, defaults: RobotDefaults) -> RobotSpec:
-    return replace(robot, **{name: getattr(defaults, name) for name in ROBOT_PARAMS if getattr(robot, name) is None})
-
-
 def _entry_name(owner: int, scenario: Scenario) -> str:
     return f"the group robots[{owner}]" if isinstance(scenario.robots[owner], RobotGroup) else f"robots[{owner}]"
 
 
-def _check_generated_ids(scenario: Scenario, robots: Sequence[RobotSpec], owners: np.ndarray, src: Source) -> None:
+def _check_generated_ids(scenario: Scenario, placed: _Placed, src: Source) -> None:
     seen: dict[str, int] = {}
-    for robot, owner in zip(robots, owners.tolist()):
-        if robot.id in seen and seen[robot.id] != owner:
-            first = seen[robot.id]
+    for ident, owner in zip(placed.ids, placed.owners.tolist()):
+        if ident in seen and seen[ident] != owner:
+            first = seen[ident]
             entry = scenario.robots[owner]
             if isinstance(entry, RobotGroup):
                 where = child_path(item_path("robots", owner), "id_prefix") if entry.id_prefix is not None \
                     else item_path("robots", owner)
-                raise src.error(where, f"expected unique robot ids, got {robot.id!r} generated by this group "
+                raise src.error(where, f"expected unique robot ids, got {ident!r} generated by this group "
                                        f"and also used by {_entry_name(first, scenario)}; set another id_prefix")
             raise src.error(child_path(item_path("robots", owner), "id"),
-                            f"expected a unique robot id, got {robot.id!r}, also generated by "
+                            f"expected a unique robot id, got {ident!r}, also generated by "
                             f"{_entry_name(first, scenario)}")
-        seen.setdefault(robot.id, owner)
+        seen.setdefault(ident, owner)
 
 
-def _check_robot_overlaps(scenario: Scenario, robots: Sequence[RobotSpec], owners: np.ndarray,
-                          src: Source) -> None:
-    if len(robots) < 2:
+def _check_robot_overlaps(scenario: Scenario, placed: _Placed, src: Source) -> None:
+    ids, xy, radii, owners = placed
+    if len(ids) < 2:
         return
-    xy = np.array([r.position for r in robots], dtype=float)
-    radii = np.array([r.radius for r in robots], dtype=float)
     # candidates within the largest possible reach; then the exact test, where touching counts as overlapping
     # (placement keeps discs strictly apart, and so does this check)
     first, second = shapely.STRtree(shapely.points(xy)).query(shapely.points(xy), predicate="dwithin",
@@ -275,7 +320,6 @@ def _check_robot_overlaps(scenario: Scenario, robots: Sequence[RobotSpec], owner
     entry = scenario.robots[owner]
     where = item_path("robots", owner) if isinstance(entry, RobotGroup) else \
         child_path(item_path("robots", owner), "position")
-    other = repr(robots[a].id) if owners[a] == owner else \
-        f"{robots[a].id!r} ({_entry_name(int(owners[a]), scenario)})"
-    raise src.error(where, f"expected robots apart, got robot {robots[b].id!r} overlapping robot {other}: centres "
+    other = repr(ids[a]) if owners[a] == owner else f"{ids[a]!r} ({_entry_name(int(owners[a]), scenario)})"
+    raise src.error(where, f"expected robots apart, got robot {ids[b]!r} overlapping robot {other}: centres "
                            f"{gap[worst]:.3g} m apart, radii {radii[a]:g} + {radii[b]:g}")

@@ -76,6 +76,7 @@ OBSTACLE_TAIL_KEYS = (
 OBSTACLE_TYPE = Choice(tuple(OBSTACLE_KEYS))
 
 
+@functools.cache      # one tuple per type: read_keys caches its tables by the tuple
 def _obstacle_keys(type_name: str) -> tuple[Key, ...]:
     return OBSTACLE_HEAD_KEYS + OBSTACLE_KEYS[type_name] + OBSTACLE_TAIL_KEYS
 

@@ -53,6 +53,16 @@ def _text_hint(value: Any) -> str:
     return " (text, not a number: remove the quotes)"
 
 
+NOT_QUICK = object()     # ``Kind.quick``'s answer for a value that needs ``read``
+
+
+def _quick_number(value: Any) -> float | object:
+    """``finite(value)`` for an int or float within MAX_MAGNITUDE (NaN and infinities fail the comparison)."""
+    if (type(value) is float or type(value) is int) and -MAX_MAGNITUDE <= value <= MAX_MAGNITUDE:
+        return float(value)
+    return NOT_QUICK
+
+
 class Kind:
     """How one value of the file is read into the model and written back."""
 
@@ -60,6 +70,11 @@ class Kind:
 
     def read(self, value: Any, path: str, src: Source) -> Any:
         raise NotImplementedError
+
+    def quick(self, value: Any) -> Any:
+        """``read``'s result for a common, valid value, without building paths; NOT_QUICK when ``read`` must
+        decide (a value it refuses, or a kind without a quick form). Never accepts what ``read`` refuses."""
+        return NOT_QUICK
 
     def write(self, value: Any) -> Any:
         return value
@@ -88,6 +103,12 @@ class Number(Kind):
         if self.minimum is not None and (number < self.minimum or (number == self.minimum and not self.inclusive)):
             raise self.refuse(value, path, src)
         return number
+
+    def quick(self, value):
+        number = _quick_number(value)
+        if number is NOT_QUICK or self.minimum is None:
+            return number
+        return number if number > self.minimum or (number == self.minimum and self.inclusive) else NOT_QUICK
 
     def write(self, value) -> float:
         return float(value)
@@ -120,6 +141,9 @@ class Integer(Kind):
             raise self.refuse(value, path, src, _text_hint(value))
         return value
 
+    def quick(self, value):
+        return value if type(value) is int and value >= self.minimum else NOT_QUICK
+
 
 @dataclass(frozen=True)
 class Boolean(Kind):
@@ -129,6 +153,9 @@ class Boolean(Kind):
         if not isinstance(value, bool):
             raise self.refuse(value, path, src)
         return value
+
+    def quick(self, value):
+        return value if type(value) is bool else NOT_QUICK
 
 
 @dataclass(frozen=True)
@@ -148,6 +175,9 @@ class Text(Kind):
             raise self.refuse(value, path, src, hint)
         return value
 
+    def quick(self, value):
+        return value if type(value) is str and (self.blank_ok or value.strip()) else NOT_QUICK
+
 
 @dataclass(frozen=True)
 class Choice(Kind):
@@ -161,6 +191,9 @@ class Choice(Kind):
         if not isinstance(value, str) or value not in self.options:
             raise self.refuse(value, path, src, did_you_mean(value, self.options) if isinstance(value, str) else "")
         return value
+
+    def quick(self, value):
+        return value if type(value) is str and value in self.options else NOT_QUICK
 
 
 @dataclass(frozen=True)
@@ -177,6 +210,9 @@ class Nullable(Kind):
         if is_number(value) or not isinstance(self.inner, Number):
             return self.inner.read(value, path, src)
         raise self.refuse(value, path, src)
+
+    def quick(self, value):
+        return None if value is None else self.inner.quick(value)
 
     def write(self, value):
         return None if value is None else self.inner.write(value)
@@ -211,6 +247,14 @@ class Pair(Kind):
         if self.positive and min(pair) <= 0:
             raise self.refuse(value, path, src)
         return pair
+
+    def quick(self, value):
+        if type(value) is not list or len(value) != 2:
+            return NOT_QUICK
+        x, y = _quick_number(value[0]), _quick_number(value[1])
+        if x is NOT_QUICK or y is NOT_QUICK or (self.positive and min(x, y) <= 0):
+            return NOT_QUICK
+        return (x, y)
 
     def write(self, value) -> list[float]:
         return [float(value[0]), float(value[1])]
@@ -289,18 +333,35 @@ def read_keys(value: Any, path: str, src: Source, keys: Sequence[Key], owner: st
     if not isinstance(value, dict):
         raise src.error(path, f"expected {owner} as a mapping ({', '.join(k.name for k in keys[:4])}, ...), "
                               f"got {describe(value)}")
-    refuse_unknown(value, path, src, keys, owner, elsewhere)
-    table = {key.name: key for key in keys}
-    for key in keys:
-        if key.required and key.name not in value:
+    table, required = _tables(keys)
+    if not value.keys() <= table.keys():
+        refuse_unknown(value, path, src, keys, owner, elsewhere)
+    for key in required:
+        if key.name not in value:
             raise src.error(path, f"missing required key {key.name!r} ({key.kind.what})", at_key=True)
     result: dict[str, Any] = {}
     for name, item in value.items():
-        key = table[name]
-        converted = key.kind.read(item, child_path(path, name), src)
-        if key.model_attr is not None:
-            result[key.model_attr] = converted
+        kind, attr = table[name]
+        converted = kind.quick(item)      # a big file's values: no path string unless one is needed
+        if converted is NOT_QUICK:
+            converted = kind.read(item, child_path(path, name), src)
+        if attr is not None:
+            result[attr] = converted
     return result
+
+
+_TABLES: dict[int, tuple[Sequence[Key], dict[str, tuple[Kind, str | None]], tuple[Key, ...]]] = {}
+
+
+def _tables(keys: Sequence[Key]) -> tuple[dict[str, tuple[Kind, str | None]], tuple[Key, ...]]:
+    """name → (kind, model attribute) of ``keys``, and the required keys; built once per table, as read_keys
+    runs once per entry of a file."""
+    cached = _TABLES.get(id(keys))
+    if cached is None or cached[0] is not keys:
+        # the entry holds ``keys``, so its id is not reused while it is cached
+        table = {key.name: (key.kind, key.model_attr) for key in keys}
+        cached = _TABLES[id(keys)] = (keys, table, tuple(key for key in keys if key.required))
+    return cached[1], cached[2]
 
 
 def refuse_unknown(value: dict, path: str, src: Source, keys: Sequence[Key], owner: str,

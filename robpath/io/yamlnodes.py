@@ -4,12 +4,17 @@
 dicts, lists, str, int, float, bool and None itself, refusing what a scenario never needs (tags, merge keys,
 duplicate keys, non-text keys, recursive or exploding aliases). Paths are written the way error messages show them:
 ``obstacles[3].center``; the root is ``""``.
+
+``compose_fast`` gives the same data without the lines, for the files that ``compose`` accepts; for anything it is
+not sure of (aliases, tags, odd keys, YAML errors) it raises NeedsFullRead, and ``compose`` reads the file instead.
 """
 
 from __future__ import annotations
 
+import gc
 import math
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -113,8 +118,46 @@ def short_tag(tag: str) -> str:
     return "!!" + tag[len(STANDARD_TAG):] if tag.startswith(STANDARD_TAG) else tag
 
 
-# libyaml's parser gives the same nodes and marks about ten times faster (a 100,000-robot file in seconds)
-_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """libyaml's parser gives the same nodes and marks about ten times faster (a 100,000-robot file in seconds)."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._plain_tags: dict[str, str] = {}
+
+    def resolve(self, kind, value, implicit):
+        # A plain scalar's tag depends on its text alone, and a big file repeats its numbers and keys: each
+        # distinct text goes through the resolver's regexes once.
+        if kind is ScalarNode and implicit[0]:
+            tag = self._plain_tags.get(value)
+            if tag is None:
+                tag = self._plain_tags[value] = super().resolve(kind, value, implicit)
+            return tag
+        return super().resolve(kind, value, implicit)
+
+    # The composer calls these path-resolver hooks for every node; the safe loader has no path resolvers, so
+    # they only cost time.
+    def descend_resolver(self, current_node, current_index):
+        pass
+
+    def ascend_resolver(self):
+        pass
+
+
+_LOADER = _Loader
+
+
+@contextmanager
+def gc_paused():
+    """The cyclic collector off while a file is read: parsing allocates millions of small acyclic objects, and
+    the collector's passes over them took more than half of loading a 100,000-robot file."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 def compose(text: str, filename: str) -> tuple[Any, LineMap]:
@@ -240,3 +283,84 @@ class _Builder:
             self.lines.keys[child_at] = line
             result[key] = self.build(value_node, child_at, via_alias=via_alias)
         return result
+
+
+# --- the fast reading: plain data without lines ------------------------------------------------------------------
+
+class NeedsFullRead(Exception):
+    """The fast reading met something that only ``compose`` reports exactly (or reads at all): read it that way."""
+
+
+_SIMPLE_INT = re.compile(r"[-+]?(?:0|[1-9][0-9]*)")
+_SIMPLE_FLOAT = re.compile(r"[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+_STR, _INT, _FLOAT = STANDARD_TAG + "str", STANDARD_TAG + "int", STANDARD_TAG + "float"
+_SEQ, _MAP = STANDARD_TAG + "seq", STANDARD_TAG + "map"
+_PLAIN_TEXT_TAGS = TEXT_TAGS | {_STR}
+
+
+def compose_fast(text: str) -> Any:
+    """The same plain data as ``compose(text, ...)[0]``, without remembering lines, for a file that ``compose``
+    accepts; NeedsFullRead for anything else (and for aliases), so that ``compose`` gives the message.
+
+    Line marks are what makes ``compose`` slow on a big file: its walk stores two path strings per value.
+    """
+    if "*" in text:
+        raise NeedsFullRead("aliases")     # every alias starts with '*'; without one, no node is shared
+    try:
+        root = yaml.compose(text, Loader=_LOADER)
+    except (yaml.YAMLError, RecursionError):
+        raise NeedsFullRead("not readable YAML") from None
+    if root is None:
+        raise NeedsFullRead("empty")
+    try:
+        return _FastBuilder().build(root)
+    except RecursionError:
+        raise NeedsFullRead("nested too deeply") from None
+
+
+class _FastBuilder:
+    """``_Builder``'s conversions for the common cases; every other case is left to ``_Builder``."""
+
+    def __init__(self):
+        self.constructor = SafeConstructor()
+        self.floats: dict[str, float] = {}      # a big file repeats its numbers: each text is converted once
+
+    def scalar(self, node: ScalarNode) -> Any:
+        tag, value = node.tag, node.value
+        if tag in _PLAIN_TEXT_TAGS:
+            return value
+        # decimal spellings, read by SafeConstructor exactly as int() and float() read them
+        if tag == _FLOAT:
+            number = self.floats.get(value)
+            if number is not None:
+                return number
+            if _SIMPLE_FLOAT.fullmatch(value):
+                number = self.floats[value] = float(value)
+                return number
+        if tag == _INT and _SIMPLE_INT.fullmatch(value):
+            return int(value)
+        if tag not in SCALAR_TAGS:
+            raise NeedsFullRead("tag")
+        try:
+            return self.constructor.construct_object(node)
+        except (ValueError, KeyError, OverflowError, yaml.YAMLError):
+            raise NeedsFullRead("unreadable scalar") from None
+
+    def build(self, node: Node) -> Any:
+        kind = type(node)
+        if kind is ScalarNode:
+            return self.scalar(node)
+        if kind is SequenceNode and node.tag == _SEQ:
+            scalar, build = self.scalar, self.build
+            return [scalar(child) if type(child) is ScalarNode else build(child) for child in node.value]
+        if kind is MappingNode and node.tag == _MAP:
+            result: dict[str, Any] = {}
+            for key_node, value_node in node.value:
+                # only text keys (not merge keys, numbers, lists), each once
+                if type(key_node) is not ScalarNode or key_node.tag not in _PLAIN_TEXT_TAGS \
+                        or key_node.value in result:
+                    raise NeedsFullRead("key")
+                result[key_node.value] = self.scalar(value_node) if type(value_node) is ScalarNode \
+                    else self.build(value_node)
+            return result
+        raise NeedsFullRead("tag")

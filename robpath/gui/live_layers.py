@@ -21,6 +21,8 @@ TRAIL_MAX_PIXELS = 4_000_000     # trail image area (16 MB); zoomed in further, 
 TRAIL_MIN_DENSITY = 2.0          # [px / m]
 TRAIL_ALPHA = 170
 TRAIL_PEN = ((0, 0), (1, 0), (0, 1), (1, 1))     # pixel offsets stamped per position: a 2-pixel line
+_PEN_X = np.array([[ox] for ox, _ in TRAIL_PEN], np.intp)
+_PEN_Y = np.array([[oy] for _, oy in TRAIL_PEN], np.intp)
 MAX_STAMPS = 64                  # pixels stamped between two positions at most (a jump, e.g. a rebuild, is cut)
 
 STATE_PALETTE = ("#8a8f98", "#2ca02c", "#ff7f0e", "#d62728", "#17becf", "#9467bd")      # indexed by Place
@@ -147,18 +149,25 @@ class TrailsItem(QGraphicsItem):
         last = self._last if self._last is not None and self._last.shape == p.shape else p
         self._last = p.copy()
         travel = float(np.max(np.abs(p - last), initial=0.0))
-        count = min(MAX_STAMPS, int(math.ceil(travel))) + 1
-        if travel * 0 != 0 or count > MAX_STAMPS:     # NaN, or a jump: no joining line
+        # points 1 px apart at most, back from p to (not including) last, which the previous stamp marked
+        count = max(1, int(math.ceil(travel))) if travel * 0 == 0 else MAX_STAMPS + 1
+        if count > MAX_STAMPS:                         # NaN, or a jump: no joining line
             last, count = p, 1
-        colours = self._colours[np.clip(colour_index, 0, len(self._colours) - 1)]
+        colours = self._colours.take(np.clip(colour_index, 0, len(self._colours) - 1))
+        flat = self._pixels.reshape(-1)
         for t in np.linspace(1.0, 0.0, count, endpoint=False) if count > 1 else (1.0,):
             q = last + (p - last) * t
             ix = q[:, 0].astype(np.intp)
             iy = (top - q[:, 1]).astype(np.intp)
-            for ox, oy in TRAIL_PEN:
-                jx, jy = ix + ox, iy + oy
-                inside = (jx >= 0) & (jx < w) & (jy >= 0) & (jy < h)
-                self._pixels[jy[inside], jx[inside]] = colours[inside]
+            # every pen pixel of every robot as one flat index (pen offset by pen offset, as painted before);
+            # compress and one flat store: boolean-mask indexing costs several times more at 10,000 robots
+            jx = ix[None, :] + _PEN_X
+            jy = iy[None, :] + _PEN_Y
+            inside = ((jx >= 0) & (jx < w) & (jy >= 0) & (jy < h)).ravel()
+            where, values = (jy * w + jx).ravel(), np.tile(colours, len(TRAIL_PEN))
+            if not inside.all():
+                where, values = where.compress(inside), values.compress(inside)
+            flat[where] = values
 
     def boundingRect(self) -> QRectF:
         return self._rect

@@ -28,6 +28,18 @@ SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond th
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
 
 
+class PixmapCache(dict):
+    """Pixmaps drawn once per key, emptied whole when full (each is at most a few kB)."""
+
+    def get_or_draw(self, key, draw) -> QPixmap:
+        pixmap = self.get(key)
+        if pixmap is None:
+            if len(self) >= PIXMAP_CACHE_LIMIT:
+                self.clear()
+            pixmap = self[key] = draw()
+        return pixmap
+
+
 def fragment_rows(dx: np.ndarray, dy: np.ndarray, dpr: float) -> np.ndarray:
     """(N, 10) QPainter.PixmapFragment rows centred at device pixels (dx, dy); the caller fills the source
     rectangle (columns 2–5). Scale 1/dpr: pixmaps are drawn at the device's pixel density."""
@@ -66,7 +78,7 @@ class RobotsItem(QGraphicsItem):
         self._offset_indices = np.empty(0, dtype=np.intp)
         self._offset = (0.0, 0.0)
         self._bounds = QRectF()
-        self._pixmaps: dict[tuple, QPixmap] = {}
+        self._pixmaps = PixmapCache()
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)   # picking is done by `pick`, not by Qt
         self.setZValue(10)
 
@@ -214,11 +226,9 @@ class RobotsItem(QGraphicsItem):
         return self._cached((colour, radius_px, dpr, "sheet"), range(HEADING_BINS), colour, radius_px, dpr)
 
     def _cached(self, key, heading_bins, colour: int, radius_px: float, dpr: float) -> QPixmap:
-        cached = self._pixmaps.get(key)
-        if cached is not None:
-            return cached
-        if len(self._pixmaps) >= PIXMAP_CACHE_LIMIT:
-            self._pixmaps.clear()
+        return self._pixmaps.get_or_draw(key, lambda: self._draw(heading_bins, colour, radius_px, dpr))
+
+    def _draw(self, heading_bins, colour: int, radius_px: float, dpr: float) -> QPixmap:
         r = radius_px * dpr
         side = int(math.ceil(2 * r + 4))
         pixmap = QPixmap(side * len(heading_bins), side)
@@ -238,7 +248,6 @@ class RobotsItem(QGraphicsItem):
             angle = heading_bin * 2 * math.pi / HEADING_BINS      # screen angle: y grows downward
             p.drawLine(QPointF(cx, cy), QPointF(cx + 0.9 * r * math.cos(angle), cy + 0.9 * r * math.sin(angle)))
         p.end()
-        self._pixmaps[key] = pixmap
         return pixmap
 
     def _paint_selection(self, painter: QPainter, xy: np.ndarray, scale: float):

@@ -17,7 +17,7 @@ from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPainterPath, 
 from PySide6.QtWidgets import QGraphicsItem
 
 from robpath.gui.items import TARGET_FILL_ALPHA, TARGET_PEN_PIXELS, cosmetic_pen, target_label_colour, target_path
-from robpath.gui.robots_item import PIXMAP_CACHE_LIMIT, RADIUS_STEP, draw_fragments, fragment_rows
+from robpath.gui.robots_item import RADIUS_STEP, PixmapCache, draw_fragments, fragment_rows
 
 SPRITE_MAX_RADIUS = 64.0    # [px] targets bigger on screen (few fit) are drawn as paths, not from pixmaps
 LABEL_MARGIN_PIXELS = 120.0  # room around the targets for their ids, which keep their size on screen
@@ -41,7 +41,7 @@ class TargetsItem(QGraphicsItem):
         self.skipped = np.empty(0, bool)
         self._pixel_size = 0.1        # [m / px] of the view: the labels' margin in the bounding rectangle
         self._rect = QRectF()
-        self._pixmaps: dict[tuple, QPixmap] = {}
+        self._pixmaps = PixmapCache()
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)     # the TargetItems are picked, not this
         self.setZValue(2)
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
@@ -157,12 +157,9 @@ class TargetsItem(QGraphicsItem):
 
     def _pixmap(self, colour: int, radius_px: float, dpr: float) -> QPixmap:
         """A target of ``radius_px`` screen pixels as TargetItem draws it (disc, cross, 2-pixel rim); cached."""
-        key = (colour, radius_px, dpr)
-        cached = self._pixmaps.get(key)
-        if cached is not None:
-            return cached
-        if len(self._pixmaps) >= PIXMAP_CACHE_LIMIT:
-            self._pixmaps.clear()
+        return self._pixmaps.get_or_draw((colour, radius_px, dpr), lambda: self._draw(colour, radius_px, dpr))
+
+    def _draw(self, colour: int, radius_px: float, dpr: float) -> QPixmap:
         r = radius_px * dpr
         side = 2 * int(math.ceil(r + 2 * dpr))      # even: the centre is on a pixel corner, so 2-px lines are crisp
         pixmap = QPixmap(side, side)
@@ -173,5 +170,4 @@ class TargetsItem(QGraphicsItem):
         p.setBrush(self._fill(colour))
         p.drawPath(target_path(side / 2.0, side / 2.0, r))
         p.end()
-        self._pixmaps[key] = pixmap
         return pixmap

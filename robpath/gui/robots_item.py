@@ -230,13 +230,15 @@ class RobotsItem(QGraphicsItem):
 
     def _draw(self, heading_bins, colour: int, radius_px: float, dpr: float) -> QPixmap:
         r = radius_px * dpr
-        side = int(math.ceil(2 * r + 4))
+        rim = max(1.0, 0.12 * r)
+        # the rim's outer half and a pixel of antialiasing, no more: every blitted pixel costs, 10,000 a frame
+        side = int(math.ceil(2 * r + rim + 1))
         pixmap = QPixmap(side * len(heading_bins), side)
         pixmap.fill(Qt.GlobalColor.transparent)
         fill = self.palette[colour]
         p = QPainter(pixmap)
         p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        disc_pen = QPen(fill.darker(170), max(1.0, 0.12 * r))
+        disc_pen = QPen(fill.darker(170), rim)
         marker_pen = QPen(QColor("white") if fill.lightness() < 150 else QColor("black"), max(1.0, 0.22 * r),
                           Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap)
         for cell, heading_bin in enumerate(heading_bins):

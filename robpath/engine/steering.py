@@ -46,23 +46,26 @@ def steer(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray, max_turn_rate
 
     The new heading's unit vector needs no trigonometry for most robots: one whose turn is not limited now faces
     along the force, F/|F|, and one without force has not turned. The others (a limited turn, or a force too
-    small for |F| in floating point) are rotated from where they faced by the turn.
+    small for F/|F| in floating point) are rotated from where they faced by the turn.
     """
     want = desired_turn(cos_h, sin_h, force)
     limit = max_turn_rate * dt
     turn = np.minimum(np.maximum(want, -limit), limit)
     fx, fy = force[:, 0], force[:, 1]
-    size = np.sqrt(fx * fx + fy * fy)
-    inverse = np.divide(1.0, size, out=np.zeros_like(size), where=size > 0)
-    new_cos = np.where(size > 0, fx * inverse, cos_h)
-    new_sin = np.where(size > 0, fy * inverse, sin_h)
+    size2 = fx * fx + fy * fy
+    # F/|F| is exact to rounding while |F|² is a normal float, not for a force below ~1e-154 (its square is
+    # subnormal and has lost digits): those are rotated like limited turns
+    exact = size2 >= np.finfo(size2.dtype).tiny
+    inverse = np.divide(1.0, np.sqrt(size2), out=np.zeros_like(size2), where=exact)
+    new_cos = np.where(exact, fx * inverse, cos_h)
+    new_sin = np.where(exact, fy * inverse, sin_h)
     # the heading error left after the turn is zero unless the turn was limited, and cos 0 = 1 exactly:
     # the cosine is needed for the limited robots only
     speed = speed_cap.copy()
     limited = np.flatnonzero(want != turn)
     if len(limited):
         speed[limited] *= np.maximum(0.0, np.cos(want.take(limited) - turn.take(limited)))
-    rotated = np.flatnonzero((want != turn) | ((size == 0) & (turn != 0)))
+    rotated = np.flatnonzero((want != turn) | (~exact & (turn != 0)))
     if len(rotated):
         c, s = cos_h.take(rotated), sin_h.take(rotated)
         step = turn.take(rotated)

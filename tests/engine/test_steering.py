@@ -14,7 +14,9 @@ from robpath.engine.steering import steer, wrap_angle, wrap_turned
 
 DT = 0.05
 angles = st.floats(-math.pi, math.pi, allow_nan=False)
-components = st.one_of(st.just(0.0), st.floats(-50, 50, allow_nan=False), st.sampled_from([1e-300, -1e-300]))
+# zero, ordinary forces, and forces whose square is subnormal or zero (|F| below ~1.5e-154)
+components = st.one_of(st.just(0.0), st.floats(-50, 50, allow_nan=False),
+                       st.sampled_from([1e-300, -1e-300, 2.6e-160, -2.6e-160, 3e-155, 1.2e-154]))
 
 
 @settings(max_examples=300, deadline=None, database=None)

@@ -242,9 +242,10 @@ class Simulation:
     # ------------------------------------------------------------------ step
     def step(self) -> list[Event]:
         """Advance one Δt; returns the events of this step."""
-        for k, dx, dy in self.motion.advance(self.dt):
+        moved = self.motion.advance(self.dt)
+        for k, dx, dy in moved:
             self.geometry.translate(k, dx, dy)
-        if self.motion.moving:
+        if moved:      # the index keeps the edges it found near each robot: find them again
             self.index = ObstacleIndex(self.geometry, self.index.reach)
             self.technique.obstacles_changed(self)
         v, omega = self.plan()

@@ -152,6 +152,9 @@ def _cmd_bench(args) -> int:
         raise RobpathError(f"--robots: expected numbers separated by commas, got '{args.robots}'") from None
     if not sizes or min(sizes) < 1:
         raise RobpathError(f"--robots: expected positive numbers, got '{args.robots}'")
+    for flag, value in (("--steps", args.steps), ("--frames", args.frames)):
+        if value < 1:
+            raise RobpathError(f"{flag}: expected a positive number, got {value}")
     if args.orca:
         require_pyrvo()         # fail before the RobPath runs, not after them
     results = [bench_engine(n, args.steps, technique=args.technique, conflicts=not args.no_conflicts)

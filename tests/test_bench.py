@@ -59,6 +59,15 @@ def test_cli_bench_load_json_times_the_round_trip():
     assert load["file_mb"] > 0 and load["load_s"] > 0 and load["build_s"] > 0
 
 
+@pytest.mark.parametrize("flag", ["--steps", "--frames"])
+def test_cli_bench_refuses_no_steps_or_frames(flag):
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--robots", "50", flag, "0"],
+                         capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert run.returncode == 2
+    assert run.stderr.strip().endswith(f"{flag}: expected a positive number, got 0")
+    assert "Traceback" not in run.stderr
+
+
 def test_cli_bench_orca_without_pyrvo_names_the_extra():
     probe = ("import sys; sys.modules['pyrvo'] = None\n"
              "from robpath.cli import main\n"

@@ -250,6 +250,10 @@ class LiveActions:
         trails = self._action("showTrailsAction", "Show T&rails", s.set_trails, checkable=True)
         trails.setChecked(s.trails_on)
         menu.addAction(trails)
+        legend = self._action("showLegendAction", "Show &Legend", s.set_legend, checkable=True,
+                              tip="The key to the robot colours, in the canvas corner")
+        legend.setChecked(s.legend_on)
+        menu.addAction(legend)
         menu.addAction(self._action("potentialOverlayAction", "&Potential Overlay", s.set_overlay, checkable=True,
                                     tip="The potential U of the field under the robots"))
 

@@ -69,6 +69,7 @@ class SimulationController(QObject):
         self.steps_per_tick = 1
         self.colouring = "state"
         self.trails_on = True
+        self.legend_on = True
         self.overlay_on = False
         self.tick_count = 0
         self.frame_hook = None                # called with the view after each frame (recording)
@@ -331,6 +332,11 @@ class SimulationController(QObject):
         if not on:
             self.trails.clear()
 
+    def set_legend(self, on: bool):
+        """Show the key to the robot colours in the canvas corner while live (it covers that corner)."""
+        self.legend_on = bool(on)
+        self.legend.setVisible(self.live and self.legend_on)
+
     def set_overlay(self, on: bool):
         self.overlay_on = bool(on)
         self._refresh_overlay()
@@ -366,7 +372,7 @@ class SimulationController(QObject):
             return
         self.live = live
         self._apply_palette()
-        self.legend.setVisible(live)
+        self.legend.setVisible(live and self.legend_on)
         if not live:
             self.scene.robots_item.set_palette(DEFAULT_PALETTE)
             self.editor.refresh()             # the document's robots, where the file puts them

@@ -96,11 +96,25 @@ def test_menus_have_their_actions(window):
                               + ["parametersAction"]),
                              ("manualMenu", ["startAgainAction", "refreshScreenAction", "robotBehaviourAction",
                                              "dragObsAction", "obsDeleteAction"]),
-                             ("viewMenu", ["potentialOverlayAction", "showTrailsAction", "colourByModeAction"])):
+                             ("viewMenu", ["potentialOverlayAction", "showTrailsAction", "showLegendAction",
+                                           "colourByModeAction"])):
         menu = window.findChild(QMenu, menu_name)
         assert menu is not None, menu_name
         present = {a.objectName() for a in menu.actions()}
         assert set(names) <= present, (menu_name, set(names) - present)
+
+
+def test_the_legend_can_be_hidden_and_stays_hidden_across_runs(window, ui, qtbot):
+    ctl = opened(window, yard())
+    ui.trigger("stepAction")
+    assert ctl.legend.isVisible()
+    ui.trigger("showLegendAction")                 # off
+    assert not ctl.legend.isVisible()
+    ui.trigger("startAgainAction")
+    ui.trigger("stepAction")
+    assert not ctl.legend.isVisible()
+    ui.trigger("showLegendAction")                 # on again
+    assert ctl.legend.isVisible()
 
 
 # --- Manual Command menu ----------------------------------------------------------------------------------------

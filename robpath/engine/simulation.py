@@ -66,6 +66,8 @@ class Simulation:
         self.max_speed = np.array([r.max_speed for r in robots], DTYPE)
         self.max_turn_rate = np.radians(np.array([r.max_turn_rate for r in robots], DTYPE))
         self.sensor_range = np.array([r.sensor_range for r in robots], DTYPE)
+        turn_limit = self.max_turn_rate * self.dt        # cos and sin of the largest turn in a step, for steering
+        self._turn_limit_unit = (np.cos(turn_limit), np.sin(turn_limit))
         self.target_ids = [t.id for t in scenario.targets]
         self.target_pos = np.array([t.position for t in scenario.targets], DTYPE).reshape(-1, 2)
         self.target_radius = np.array([t.radius for t in scenario.targets], DTYPE)
@@ -273,7 +275,8 @@ class Simulation:
         speed_cap = np.minimum(speed_cap, sensed.rho_g / self.dt)
         speed_cap = np.minimum(speed_cap, self._clearance_cap(sensed.clearance))
         cos_h, sin_h = self.heading_unit
-        speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap)
+        speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap,
+                                                 limit_unit=self._turn_limit_unit)
         speed = np.where(active, speed, 0.0)
         omega = np.where(active, omega, 0.0)
         new_cos = np.where(active, new_cos, cos_h)      # what does not steer does not turn

@@ -20,13 +20,15 @@ components = st.one_of(st.just(0.0), st.floats(-50, 50, allow_nan=False),
 
 
 @settings(max_examples=300, deadline=None, database=None)
-@given(heading=angles, fx=components, fy=components, turn_rate=st.floats(0.1, 20.0), cap=st.floats(0.0, 2.0))
-def test_steer_matches_the_trigonometric_reading(heading, fx, fy, turn_rate, cap):
+@given(heading=angles, fx=components, fy=components, turn_rate=st.one_of(st.just(0.0), st.floats(0.1, 20.0)),
+       cap=st.floats(0.0, 2.0), kept=st.booleans())
+def test_steer_matches_the_trigonometric_reading(heading, fx, fy, turn_rate, cap, kept):
     """turn = clip(atan2(F_left, F_front), ±ω_max Δt); speed = cap · max(0, cos(the error left)); the returned
-    unit vector is (cos, sin) of heading + turn."""
+    unit vector is (cos, sin) of heading + turn; with or without the caller's cos and sin of the turn limit."""
     h = np.array([heading])
+    limit_unit = (np.cos([turn_rate * DT]), np.sin([turn_rate * DT])) if kept else None
     speed, omega, (c, s) = steer(np.cos(h), np.sin(h), np.array([[fx, fy]]), np.array([turn_rate]), DT,
-                                 np.array([cap]))
+                                 np.array([cap]), limit_unit=limit_unit)
     body = 0.0 if fx == fy == 0 else math.atan2(fy * math.cos(heading) - fx * math.sin(heading),
                                                 fx * math.cos(heading) + fy * math.sin(heading))
     limit = turn_rate * DT

@@ -35,14 +35,6 @@ def body_force(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray) -> tuple
     return f_front, f_left
 
 
-def desired_turn(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray) -> np.ndarray:
-    """Δθ* = atan2(F_lr, F_fr) ∈ (−π, π]; 0 where the force is zero.
-
-    cos_h, sin_h (N,): the heading as a unit vector; force (N, 2) → (N,)."""
-    f_front, f_left = body_force(cos_h, sin_h, force)
-    return np.arctan2(f_left, f_front)
-
-
 def steer(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray, max_turn_rate: np.ndarray, dt: float,
           speed_cap: np.ndarray, limit_unit: tuple[np.ndarray, np.ndarray] | None = None
           ) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:

@@ -138,12 +138,15 @@ QUICK_KINDS = [NUMBER, POSITIVE, NON_NEGATIVE, POSITIVE_INT, NON_NEGATIVE_INT, B
 @pytest.mark.parametrize("kind", QUICK_KINDS, ids=repr)
 def test_quick_values_are_what_read_gives(kind):
     src = Source("q.yaml", LineMap())
+    accepted = 0
     for value in QUICK_VALUES:
         quick = kind.quick(value)
         if quick is NOT_QUICK:
             continue
+        accepted += 1
         read = kind.read(value, "x", src)        # never refused: quick accepts only what read accepts
         assert type(quick) is type(read) and quick == read, (kind, value)
+    assert accepted, f"{kind!r} has no quick form for any common value: the fast reading would gain nothing"
 
 
 def test_collector_is_restored_after_loading():

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from robpath.engine.geometry import scale_rows
+
 TINY = 1e-12
 EPS_FRACTION = 0.01     # ε = 0.01·ρ0: clipping changes behaviour only within ε of contact
 
@@ -35,7 +37,7 @@ def attractive_force(to_goal: np.ndarray, delta: float, m: float) -> np.ndarray:
     scale = np.zeros_like(rho)
     ok = rho > TINY
     scale[ok] = 0.5 * m * delta * rho[ok] ** (m - 2)
-    return scale[:, None] * to_goal
+    return scale_rows(scale, to_goal)
 
 
 def influence(clearance: np.ndarray, rho0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -74,9 +76,9 @@ def repulsive_force(clearance: np.ndarray, normal: np.ndarray, rho0: float, alph
     k, rho_eff = influence(clearance, rho0)
     push = alpha * k / (rho_eff * rho_eff)
     if n is None:
-        return push[:, None] * normal
+        return scale_rows(push, normal)
     rho_g = np.asarray(rho_g, dtype=float)
     push = push * target_factor(rho_g, n, length_scale)
     safe_rho_g = np.maximum(rho_g, TINY)       # ρ_g^(n−1) diverges at the goal for n < 1; F2 := 0 there
     pull = np.where(rho_g > TINY, 0.5 * n * alpha * k * k * safe_rho_g ** (n - 1) / length_scale ** n, 0.0)
-    return push[:, None] * normal + pull[:, None] * goal_unit
+    return scale_rows(push, normal) + scale_rows(pull, goal_unit)

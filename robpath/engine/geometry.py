@@ -25,13 +25,35 @@ CANDIDATE_SKIN = 0.5      # [m] margin of the cached candidate lists, found agai
 
 # NumPy idioms of the hot paths, measured on the benchmark machine at 10,000 robots: rows are gathered with
 # ``a.take(index, axis=0)`` and filtered with ``a.compress(mask, axis=0)`` (5-20 times faster than ``a[index]`` and
-# ``a[mask]`` on (P, 2) arrays), and lengths are ``length(x, y)`` rather than np.hypot.
+# ``a[mask]`` on (P, 2) arrays), lengths are ``length(x, y)`` rather than np.hypot, and (P,) values meet (P, 2)
+# vectors a column at a time (``scale_rows``, ``unit_rows``: broadcasting ``s[:, None] * v`` is 3-4 times slower).
 
 
 def length(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """√(x² + y²) elementwise. np.hypot also guards against overflow, which metre-scale values never reach, and
     is about ten times slower."""
     return np.sqrt(x * x + y * y)
+
+
+def scale_rows(s: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``s[:, None] * v`` for s (P,) and v (P, 2), computed a column at a time."""
+    out = np.empty(v.shape, DTYPE)
+    np.multiply(v[:, 0], s, out=out[:, 0])
+    np.multiply(v[:, 1], s, out=out[:, 1])
+    return out
+
+
+def unit_rows(v: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """``v / size[:, None]`` for v (P, 2) and its lengths size (P,), with the rows whose size is not above TINY
+    (no direction) set to zero, computed a column at a time."""
+    safe = np.maximum(size, TINY)
+    out = np.empty(v.shape, DTYPE)
+    np.divide(v[:, 0], safe, out=out[:, 0])
+    np.divide(v[:, 1], safe, out=out[:, 1])
+    no_direction = np.flatnonzero(~(size > TINY))
+    if len(no_direction):
+        out[no_direction] = 0.0
+    return out
 
 
 def max_moved(pos: np.ndarray, since: np.ndarray) -> float:
@@ -132,7 +154,7 @@ def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     len2 = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
     t = (aq[:, 0] * ab[:, 0] + aq[:, 1] * ab[:, 1]) / np.where(len2 > TINY, len2, 1.0)
     np.clip(t, 0.0, 1.0, out=t)
-    return a + t[:, None] * ab
+    return a + scale_rows(t, ab)
 
 
 class BoxGrid:
@@ -250,9 +272,9 @@ class ObstacleIndex:
         robot, owner, foot = _nearest_per_pair(pos, segments)
         diff = pos.take(robot, axis=0) - foot
         centre_dist = length(diff[:, 0], diff[:, 1])
-        unit = np.divide(diff, centre_dist[:, None], out=np.zeros_like(diff), where=centre_dist[:, None] > TINY)
+        unit = unit_rows(diff, centre_dist)
         cap = g.cap.take(g.starts.take(owner))
-        nearest = foot + cap[:, None] * unit
+        nearest = foot + scale_rows(cap, unit)
         dist = centre_dist - cap                        # negative inside a circle
         normal = unit                                   # a circle's outward direction holds inside it too
 
@@ -267,8 +289,7 @@ class ObstacleIndex:
             d_robot, d_owner, d_foot = _nearest_per_pair(pos, _SegmentCandidates.of(in_robot[seg_of], segs, g))
             to_boundary = d_foot - pos[d_robot]
             depth = length(to_boundary[:, 0], to_boundary[:, 1])
-            d_normal = np.divide(to_boundary, depth[:, None], out=np.zeros_like(to_boundary),
-                                 where=depth[:, None] > TINY)
+            d_normal = unit_rows(to_boundary, depth)
             robot, owner = np.concatenate([robot, d_robot]), np.concatenate([owner, d_owner])
             dist, nearest = np.concatenate([dist, -depth]), np.concatenate([nearest, d_foot])
             normal = np.concatenate([normal, d_normal])

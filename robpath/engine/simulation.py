@@ -15,7 +15,8 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
-from robpath.engine.geometry import DTYPE, TINY, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved
+from robpath.engine.geometry import (DTYPE, TINY, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
+                                     unit_rows)
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
@@ -486,7 +487,7 @@ class Simulation:
         else:
             to_goal = np.zeros((n, 2), DTYPE)
         rho_g = length(to_goal[:, 0], to_goal[:, 1])
-        goal_unit = np.divide(to_goal, rho_g[:, None], out=np.zeros_like(to_goal), where=rho_g[:, None] > TINY)
+        goal_unit = unit_rows(to_goal, rho_g)
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
@@ -525,7 +526,7 @@ class Simulation:
                                      goal_unit=goal_unit.take(r_idx, axis=0), n=n_exp, length_scale=f.length_scale)
         force += _scatter_sum(r_idx, rep, n)
         if len(i):
-            unit_ij = np.divide(d_ij, dist_ij[:, None], out=np.zeros_like(d_ij), where=dist_ij[:, None] > TINY)
+            unit_ij = unit_rows(d_ij, dist_ij)
             # both ends of every pair at once: robot i is pushed along +unit_ij, robot j along −unit_ij
             a = np.concatenate([i, j])
             a_clear = np.concatenate([rr_clear, rr_clear])

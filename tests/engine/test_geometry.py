@@ -6,11 +6,14 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 from shapely import affinity
 from shapely.geometry import Point
 
 import reference as ref
-from robpath.engine.geometry import ObstacleIndex, build_geometry
+from robpath.engine.geometry import TINY, ObstacleIndex, build_geometry, scale_rows, unit_rows
 from robpath.model import CircleObstacle, PointObstacle, PolygonObstacle, RectObstacle, World
 
 TOL = 1e-9
@@ -248,3 +251,25 @@ def test_translate_moves_one_obstacle(kind):
         assert box == pytest.approx([c[0] - r, c[1] - r, c[0] + r, c[1] + r], abs=1e-12)
     elif moved.kind == "region":
         assert box == pytest.approx(moved.geom.bounds, abs=1e-12)
+
+
+# --- the column-at-a-time row helpers of the hot paths: bit for bit the broadcast forms they replace ---------
+_rows = st.integers(0, 40).flatmap(lambda p: st.tuples(
+    arrays(np.float64, (p, 2), elements=st.floats(-1e6, 1e6) | st.sampled_from([0.0, -0.0, 1e-13, np.nan])),
+    arrays(np.float64, (p,), elements=st.floats(-1e6, 1e6) | st.sampled_from([0.0, -0.0, 1e-12, 1e-13, np.nan]))))
+
+
+@settings(max_examples=300, deadline=None, database=None)
+@given(_rows)
+def test_scale_rows_is_the_broadcast_product(rows):
+    v, s = rows
+    np.testing.assert_array_equal(scale_rows(s, v), s[:, None] * v)
+
+
+@settings(max_examples=300, deadline=None, database=None)
+@given(_rows)
+def test_unit_rows_is_the_guarded_division(rows):
+    v, size = rows
+    with np.errstate(all="ignore"):
+        expected = np.divide(v, size[:, None], out=np.zeros_like(v), where=size[:, None] > TINY)
+        np.testing.assert_array_equal(unit_rows(v, size), expected)

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robpath.engine.geometry import TINY, length
+from robpath.engine.geometry import TINY, length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
     MODE_DESCENDING, MODE_RANDOM_WALK, MODE_WALL_FOLLOWING, StepContext, Technique,
@@ -374,5 +374,4 @@ def _rot90(v: np.ndarray) -> np.ndarray:
 
 def _unit(v: np.ndarray) -> np.ndarray:
     """(P, 2) unit vectors; zero rows stay zero."""
-    size = length(v[:, 0], v[:, 1])
-    return np.divide(v, size[:, None], out=np.zeros_like(v), where=size[:, None] > TINY)
+    return unit_rows(v, length(v[:, 0], v[:, 1]))

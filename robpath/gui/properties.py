@@ -241,6 +241,8 @@ class PropertyPanel(QDockWidget):
                 elif isinstance(widget, QLineEdit):
                     if widget.text() != current:
                         widget.setText(current)
+                        widget.setCursorPosition(0)     # a long name too wide for the panel shows its start
+                        widget.setToolTip(current)
                 elif isinstance(widget, QCheckBox):
                     widget.setChecked(bool(current))
                 elif isinstance(widget, QComboBox):

@@ -1,5 +1,7 @@
 """Selecting, moving, deleting, the property panel, and undo/redo over a whole editing session."""
 
+from dataclasses import replace
+
 import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDoubleSpinBox
@@ -147,6 +149,15 @@ def test_scenario_properties_when_nothing_is_selected(window, ui):
     assert window.windowTitle().startswith("Dead ends")
     panel.editor("world.width").setValue(50.0)
     assert window.document.scenario.world.width == 50.0
+
+
+def test_a_long_scenario_name_shows_its_start_and_all_of_it_as_a_tooltip(window, ui):
+    long_name = "Benchmark world with every robot and target written out, 10000 robots"
+    window.document.push(replace(window.document.scenario, name=long_name), "Rename")
+    name = window.properties.editor("name")
+    assert name.text() == long_name
+    assert name.cursorPosition() == 0
+    assert name.toolTip() == long_name
 
 
 def test_undo_back_to_the_start_and_redo_to_the_end(window, ui, dialog_log):

@@ -104,6 +104,17 @@ def _check_obstacles(scenario: Scenario, src: Source) -> list:
     return regions
 
 
+def _first_repeat(ids: list[str]) -> tuple[int, int] | None:
+    """(its index, the index of its first use) of the first id in ``ids`` that is used before, or None."""
+    if len(set(ids)) == len(ids):
+        return None                 # every id once: the common case, found in one C loop
+    first: dict[str, int] = {}
+    for index, ident in enumerate(ids):
+        if first.setdefault(ident, index) != index:
+            break
+    return index, first[ident]
+
+
 def _obstacle_name(scenario: Scenario, index: int) -> str:
     return f"obstacle {scenario.obstacles[index].id!r} (obstacles[{index}])"
 
@@ -116,12 +127,9 @@ def _check_targets(scenario: Scenario, src: Source, tree: shapely.STRtree) -> No
     # Each check runs over all targets at once; the first target with a problem is reported, with its first
     # problem in this order: a repeated id, a position outside the world, a position inside an obstacle.
     problems: list[tuple[int, int]] = []          # (target index, problem)
-    seen: dict[str, int] = {}
-    for index, target in enumerate(targets):
-        if target.id in seen:
-            problems.append((index, 0))
-            break
-        seen[target.id] = index
+    repeated = _first_repeat([t.id for t in targets])
+    if repeated:
+        problems.append((repeated[0], 0))
     xy = np.array([t.position for t in targets], dtype=float).reshape(-1, 2)
     x, y = xy[:, 0], xy[:, 1]
     outside = np.flatnonzero(~((0 <= x) & (x <= width) & (0 <= y) & (y <= height)))
@@ -135,7 +143,7 @@ def _check_targets(scenario: Scenario, src: Source, tree: shapely.STRtree) -> No
     index, problem = min(problems)
     path, target = item_path("targets", index), targets[index]
     if problem == 0:
-        first = item_path("targets", seen[target.id])
+        first = item_path("targets", repeated[1])
         raise src.error(_id_path(path, src), _duplicate_message("target", target.id, first, path, src))
     if problem == 1:
         raise src.error(child_path(path, "position"),
@@ -155,21 +163,19 @@ def _check_robots(scenario: Scenario, src: Source, tree: shapely.STRtree) -> Non
     # reported, with its first problem in this order: an unknown target, too many robots in a group, a repeated
     # id, a position outside the world.
     problems: list[tuple[int, int]] = []          # (entry index, problem)
-    for index, entry in enumerate(robots):
-        if entry.target is not None and entry.target not in known_targets:
-            problems.append((index, 0))
-            break
+    unknown = {entry.target for entry in robots} - known_targets - {None}
+    if unknown:
+        problems.append((next(i for i, entry in enumerate(robots) if entry.target in unknown), 0))
     for index, entry in enumerate(robots):
         if isinstance(entry, RobotGroup) and entry.count > MAX_GROUP_COUNT:
             problems.append((index, 1))
             break
     specs = [(i, e) for i, e in enumerate(robots) if isinstance(e, RobotSpec)]
-    explicit: dict[str, int] = {}
-    for index, robot in specs:
-        if robot.id in explicit:
-            problems.append((index, 2))
-            break
-        explicit[robot.id] = index
+    repeated = _first_repeat([robot.id for _, robot in specs])
+    first_use = None                              # the entry that first has the repeated id
+    if repeated:
+        problems.append((specs[repeated[0]][0], 2))
+        first_use = specs[repeated[1]][0]
     default = scenario.robot_defaults.radius
     placed = _Placed.of([r for _, r in specs], [default if r.radius is None else r.radius for _, r in specs],
                         np.array([i for i, _ in specs], dtype=int))
@@ -179,7 +185,7 @@ def _check_robots(scenario: Scenario, src: Source, tree: shapely.STRtree) -> Non
     if len(outside):
         problems.append((int(placed.owners[outside[0]]), 3))
     if problems:
-        _refuse_robot(scenario, *min(problems), target_ids, explicit, src)
+        _refuse_robot(scenario, *min(problems), target_ids, first_use, src)
     if specs:
         _check_clear_of_obstacles(scenario, specs, placed, tree, src)
     if len(specs) < len(robots):
@@ -188,9 +194,10 @@ def _check_robots(scenario: Scenario, src: Source, tree: shapely.STRtree) -> Non
     _check_robot_overlaps(scenario, placed, src)
 
 
-def _refuse_robot(scenario: Scenario, index: int, problem: int, target_ids: list[str], explicit: dict[str, int],
+def _refuse_robot(scenario: Scenario, index: int, problem: int, target_ids: list[str], first_use: int | None,
                   src: Source) -> None:
-    """Raise the error of ``_check_robots``'s ``problem`` at entry ``index``."""
+    """Raise the error of ``_check_robots``'s ``problem`` at entry ``index``; first_use : for a repeated id, the
+    entry that has it first."""
     path, entry = item_path("robots", index), scenario.robots[index]
     if problem == 0:
         known = f"one of {', '.join(map(repr, target_ids))}" if target_ids else "none: the file has no targets"
@@ -200,7 +207,7 @@ def _refuse_robot(scenario: Scenario, index: int, problem: int, target_ids: list
         raise src.error(child_path(path, "count"),
                         f"expected at most {MAX_GROUP_COUNT} robots in one group, got {entry.count}")
     if problem == 2:
-        first = item_path("robots", explicit[entry.id])
+        first = item_path("robots", first_use)
         raise src.error(child_path(path, "id"), _duplicate_message("robot", entry.id, first, path, src))
     radius = scenario.robot_defaults.radius if entry.radius is None else entry.radius
     width, height = scenario.world.width, scenario.world.height
@@ -215,7 +222,7 @@ def _check_clear_of_obstacles(scenario: Scenario, specs: list[tuple[int, RobotSp
                               tree: shapely.STRtree, src: Source) -> None:
     """specs : (entry index, robot) of every explicit robot; placed : their centres and radii."""
     radii = placed.radii
-    robot_index, obstacle_index = tree.query(shapely.points(placed.xy), predicate="dwithin", distance=radii)
+    robot_index, obstacle_index = tree.query(placed.points, predicate="dwithin", distance=radii)
     if len(robot_index) == 0:
         return
     first = int(np.lexsort((obstacle_index, robot_index))[0])
@@ -227,17 +234,21 @@ def _check_clear_of_obstacles(scenario: Scenario, specs: list[tuple[int, RobotSp
 
 
 class _Placed(NamedTuple):
-    """Robots' ids, centres and radii (defaults filled in), and the index of the file entry that made each."""
+    """Robots' ids, centres and radii (defaults filled in), and the index of the file entry that made each.
+
+    points : the centres as shapely points, made once for all the queries (making them costs more than a query)
+    """
 
     ids: list[str]
     xy: np.ndarray
     radii: np.ndarray
     owners: np.ndarray
+    points: np.ndarray
 
     @classmethod
     def of(cls, robots: Sequence[RobotSpec], radii: Sequence[float], owners: np.ndarray) -> "_Placed":
         xy = np.array([r.position for r in robots], dtype=float).reshape(-1, 2)
-        return cls([r.id for r in robots], xy, np.array(radii, dtype=float), owners)
+        return cls([r.id for r in robots], xy, np.array(radii, dtype=float), owners, shapely.points(xy))
 
 
 def _expanded(scenario: Scenario, src: Source) -> _Placed:
@@ -300,13 +311,12 @@ def _check_generated_ids(scenario: Scenario, placed: _Placed, src: Source) -> No
 
 
 def _check_robot_overlaps(scenario: Scenario, placed: _Placed, src: Source) -> None:
-    ids, xy, radii, owners = placed
+    ids, xy, radii, owners, points = placed
     if len(ids) < 2:
         return
     # candidates within the largest possible reach; then the exact test, where touching counts as overlapping
     # (placement keeps discs strictly apart, and so does this check)
-    first, second = shapely.STRtree(shapely.points(xy)).query(shapely.points(xy), predicate="dwithin",
-                                                              distance=radii + radii.max())
+    first, second = shapely.STRtree(points).query(points, predicate="dwithin", distance=radii + radii.max())
     keep = first < second
     first, second = first[keep], second[keep]
     gap = np.hypot(*(xy[first] - xy[second]).T)

@@ -14,9 +14,9 @@ import yaml
 
 from robpath.io.schema import (
     CONFLICT_KEYS, FIELD_KEYS, GROUP_KEYS, GROUP_ONLY_HINTS, NON_NEGATIVE, OBSTACLE_HEAD_KEYS, OBSTACLE_KEYS,
-    PATH_MOTION_KEYS, ROBOT_DEFAULT_KEYS, ROBOT_KEYS, ROBOT_ONLY_HINTS, SIM_KEYS, TARGET_KEYS, TEXT,
-    VELOCITY_MOTION_KEYS, WORLD_KEYS, Choice, Key, Kind, Text, Version, is_number, read_keys, refuse_unknown,
-    write_keys,
+    NOT_QUICK, PATH_MOTION_KEYS, ROBOT_DEFAULT_KEYS, ROBOT_KEYS, ROBOT_ONLY_HINTS, SIM_KEYS, TARGET_KEYS, TEXT,
+    VELOCITY_MOTION_KEYS, WORLD_KEYS, Choice, Key, Kind, Text, Version, is_number, quick_entries, read_keys,
+    refuse_unknown, write_keys,
 )
 from robpath.errors import ScenarioError
 from robpath.io.yamlnodes import Source, child_path, describe, item_path
@@ -95,9 +95,15 @@ def _keys_of_other_types(type_name: str) -> dict[str, str]:
 
 
 class EntryList(Kind):
-    """A list section; an empty section (null) is an empty list."""
+    """A list section; an empty section (null) is an empty list.
+
+    ``model`` and ``keys``: when given, a list of entries that all look alike is read column by column
+    (``quick_entries``), which gives what ``read_entry`` would give for each of them.
+    """
 
     noun = "entries"
+    model: type | None = None
+    keys: tuple[Key, ...] = ()
 
     @property
     def what(self) -> str:
@@ -108,6 +114,10 @@ class EntryList(Kind):
             return ()
         if not isinstance(value, list):
             raise self.refuse(value, path, src, "; write each entry on a line starting with '- '")
+        if self.model is not None:
+            entries = quick_entries(value, self.keys, self.model)
+            if entries is not NOT_QUICK:
+                return entries
         return tuple(self.read_entry(entry, item_path(path, i), i, src) for i, entry in enumerate(value))
 
     def read_entry(self, entry, path: str, index: int, src: Source):
@@ -143,6 +153,7 @@ class ObstacleList(EntryList):
 
 class RobotList(EntryList):
     noun = "robots"
+    model, keys = RobotSpec, ROBOT_KEYS       # explicit robots; a list with a group is read entry by entry
 
     def read_entry(self, entry, path, index, src):
         if isinstance(entry, dict) and "group" in entry:
@@ -160,6 +171,7 @@ class RobotList(EntryList):
 
 class TargetList(EntryList):
     noun = "targets"
+    model, keys = Target, TARGET_KEYS         # targets with ids; without one, read_entry chooses it
 
     def read_entry(self, entry, path, index, src):
         values = read_keys(entry, path, src, TARGET_KEYS, "a target")

@@ -7,12 +7,16 @@ a plain YAML value into the model's value (refusing it with ``expected <what>, g
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from itertools import chain, repeat
 from typing import Any, Literal
+
+import numpy as np
 
 from robpath.io.yamlnodes import Source, child_path, describe, item_path
 from robpath.model import FORMAT_VERSION, GROUP_KINDS, PRIORITY_RULES
@@ -63,6 +67,20 @@ def _quick_number(value: Any) -> float | object:
     return NOT_QUICK
 
 
+_NUMBER_TYPES = {int, float}      # exact types: a bool is not a number here
+
+
+def _quick_numbers(values: Sequence) -> list[float] | object:
+    """``_quick_number`` of every value (NOT_QUICK if any is not quick), in C loops."""
+    if not set(map(type, values)) <= _NUMBER_TYPES:
+        return NOT_QUICK
+    try:
+        numbers = list(map(float, values))
+    except OverflowError:
+        return NOT_QUICK                  # an int too large for a float, which is beyond MAX_MAGNITUDE anyway
+    return numbers if np.all(np.abs(np.array(numbers, dtype=float)) <= MAX_MAGNITUDE) else NOT_QUICK
+
+
 class Kind:
     """How one value of the file is read into the model and written back."""
 
@@ -75,6 +93,12 @@ class Kind:
         """``read``'s result for a common, valid value, without building paths; NOT_QUICK when ``read`` must
         decide (a value it refuses, or a kind without a quick form). Never accepts what ``read`` refuses."""
         return NOT_QUICK
+
+    def quick_all(self, values: Sequence) -> list | object:
+        """``quick`` of every value as a list, or NOT_QUICK if any of them is NOT_QUICK. The kinds of the values
+        that a big file repeats by the thousand (numbers, pairs, ids) do it in C loops."""
+        converted = list(map(self.quick, values))
+        return NOT_QUICK if any(value is NOT_QUICK for value in converted) else converted
 
     def write(self, value: Any) -> Any:
         return value
@@ -109,6 +133,14 @@ class Number(Kind):
         if number is NOT_QUICK or self.minimum is None:
             return number
         return number if number > self.minimum or (number == self.minimum and self.inclusive) else NOT_QUICK
+
+    def quick_all(self, values):
+        numbers = _quick_numbers(values)
+        if numbers is NOT_QUICK or self.minimum is None:
+            return numbers
+        array = np.array(numbers, dtype=float)
+        above = array >= self.minimum if self.inclusive else array > self.minimum
+        return numbers if above.all() else NOT_QUICK
 
     def write(self, value) -> float:
         return float(value)
@@ -177,6 +209,11 @@ class Text(Kind):
 
     def quick(self, value):
         return value if type(value) is str and (self.blank_ok or value.strip()) else NOT_QUICK
+
+    def quick_all(self, values):
+        if set(map(type, values)) <= {str} and (self.blank_ok or all(map(str.strip, values))):
+            return list(values)
+        return NOT_QUICK
 
 
 @dataclass(frozen=True)
@@ -255,6 +292,14 @@ class Pair(Kind):
         if x is NOT_QUICK or y is NOT_QUICK or (self.positive and min(x, y) <= 0):
             return NOT_QUICK
         return (x, y)
+
+    def quick_all(self, values):
+        if not (set(map(type, values)) <= {list} and set(map(len, values)) <= {2}):
+            return NOT_QUICK
+        numbers = _quick_numbers(list(chain.from_iterable(values)))
+        if numbers is NOT_QUICK or (self.positive and min(numbers, default=1.0) <= 0):
+            return NOT_QUICK
+        return list(zip(numbers[0::2], numbers[1::2]))
 
     def write(self, value) -> list[float]:
         return [float(value[0]), float(value[1])]
@@ -362,6 +407,47 @@ def _tables(keys: Sequence[Key]) -> tuple[dict[str, tuple[Kind, str | None]], tu
         table = {key.name: (key.kind, key.model_attr) for key in keys}
         cached = _TABLES[id(keys)] = (keys, table, tuple(key for key in keys if key.required))
     return cached[1], cached[2]
+
+
+def quick_entries(entries: list, keys: Sequence[Key], model: type) -> tuple | object:
+    """``model(**read_keys(entry, ...))`` of every entry, read column by column; NOT_QUICK unless the entries are
+    mappings with the same keys in the same order, which ``keys`` take, and every value is quick.
+
+    A big file's list of robots or targets: the columns' ``quick_all`` and one ``map`` of the model over them
+    cost a fraction of ``read_keys`` entry by entry. The model is a dataclass; a field that the entries do not
+    give takes its default, and one without a default (a target's id, which its reader chooses) leaves the list
+    to ``read_keys``.
+    """
+    if not entries or set(map(type, entries)) != {dict}:
+        return NOT_QUICK
+    layouts = set(map(tuple, entries))
+    if len(layouts) != 1:
+        return NOT_QUICK
+    (names,) = layouts
+    table, required = _tables(keys)
+    if not table.keys() >= set(names) or any(key.name not in names for key in required):
+        return NOT_QUICK
+    by_attr: dict[str, list] = {}
+    for name, column in zip(names, zip(*map(dict.values, entries))):
+        kind, attr = table[name]
+        converted = kind.quick_all(column)
+        if converted is NOT_QUICK:
+            return NOT_QUICK
+        if attr is not None:
+            by_attr[attr] = converted
+    if not by_attr:
+        return NOT_QUICK              # no column to map over (the defaults alone would repeat forever)
+    arguments = []                    # the model's fields in order, for positional arguments
+    for model_field in dataclasses.fields(model):
+        if not model_field.init:
+            continue
+        if model_field.name in by_attr:
+            arguments.append(by_attr[model_field.name])
+        elif model_field.default is not dataclasses.MISSING:
+            arguments.append(repeat(model_field.default))
+        else:
+            return NOT_QUICK
+    return tuple(map(model, *arguments))
 
 
 def refuse_unknown(value: dict, path: str, src: Source, keys: Sequence[Key], owner: str,

@@ -5,8 +5,9 @@ dicts, lists, str, int, float, bool and None itself, refusing what a scenario ne
 duplicate keys, non-text keys, recursive or exploding aliases). Paths are written the way error messages show them:
 ``obstacles[3].center``; the root is ``""``.
 
-``compose_fast`` gives the same data without the lines, for the files that ``compose`` accepts; for anything it is
-not sure of (aliases, tags, odd keys, YAML errors) it raises NeedsFullRead, and ``compose`` reads the file instead.
+``compose_fast`` gives the same data without the lines, for the files that ``compose`` accepts, straight from the
+parser's events; for anything it is not sure of (aliases, tags, odd keys, YAML errors) it raises NeedsFullRead, and
+``compose`` reads the file instead.
 """
 
 from __future__ import annotations
@@ -20,6 +21,10 @@ from typing import Any
 
 import yaml
 from yaml.constructor import SafeConstructor
+from yaml.events import (
+    DocumentEndEvent, DocumentStartEvent, MappingEndEvent, MappingStartEvent, ScalarEvent, SequenceEndEvent,
+    SequenceStartEvent, StreamEndEvent,
+)
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from robpath.errors import ScenarioError
@@ -296,71 +301,150 @@ _SIMPLE_FLOAT = re.compile(r"[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)
 _STR, _INT, _FLOAT = STANDARD_TAG + "str", STANDARD_TAG + "int", STANDARD_TAG + "float"
 _SEQ, _MAP = STANDARD_TAG + "seq", STANDARD_TAG + "map"
 _PLAIN_TEXT_TAGS = TEXT_TAGS | {_STR}
+MAX_FAST_DEPTH = 64     # deeper documents (a scenario has 6 levels) go to ``compose``, which refuses the deepest
 
 
 def compose_fast(text: str) -> Any:
     """The same plain data as ``compose(text, ...)[0]``, without remembering lines, for a file that ``compose``
     accepts; NeedsFullRead for anything else (and for aliases), so that ``compose`` gives the message.
 
-    Line marks are what makes ``compose`` slow on a big file: its walk stores two path strings per value.
+    The data is built straight from the parser's events: no node tree (nodes with marks, then a walk over them),
+    which made most of the time of loading a big file.
     """
     if "*" in text:
-        raise NeedsFullRead("aliases")     # every alias starts with '*'; without one, no node is shared
+        raise NeedsFullRead("aliases")     # every alias starts with '*'; without one, no value is shared
     try:
-        root = yaml.compose(text, Loader=_LOADER)
-    except (yaml.YAMLError, RecursionError):
-        raise NeedsFullRead("not readable YAML") from None
-    if root is None:
-        raise NeedsFullRead("empty")
-    try:
-        return _FastBuilder().build(root)
-    except RecursionError:
-        raise NeedsFullRead("nested too deeply") from None
-
-
-class _FastBuilder:
-    """``_Builder``'s conversions for the common cases; every other case is left to ``_Builder``."""
-
-    def __init__(self):
-        self.constructor = SafeConstructor()
-        self.floats: dict[str, float] = {}      # a big file repeats its numbers: each text is converted once
-
-    def scalar(self, node: ScalarNode) -> Any:
-        tag, value = node.tag, node.value
-        if tag in _PLAIN_TEXT_TAGS:
-            return value
-        # decimal spellings, read by SafeConstructor exactly as int() and float() read them
-        if tag == _FLOAT:
-            number = self.floats.get(value)
-            if number is not None:
-                return number
-            if _SIMPLE_FLOAT.fullmatch(value):
-                number = self.floats[value] = float(value)
-                return number
-        if tag == _INT and _SIMPLE_INT.fullmatch(value):
-            return int(value)
-        if tag not in SCALAR_TAGS:
-            raise NeedsFullRead("tag")
+        loader = _LOADER(text)           # the pure-Python reader checks the characters here already
         try:
-            return self.constructor.construct_object(node)
+            return _EventReader(loader).document()
+        finally:
+            loader.dispose()
+    except yaml.YAMLError:
+        raise NeedsFullRead("not readable YAML") from None
+
+
+class _EventReader:
+    """The plain data of the one document of a loader's event stream, the way ``compose`` and ``_Builder`` make it
+    for the common cases; every other case is left to them."""
+
+    def __init__(self, loader):
+        self.loader = loader
+        self.patterns = loader.yaml_implicit_resolvers
+
+    def document(self) -> Any:
+        get_event = self.loader.get_event
+        get_event()                                         # the stream's start
+        if type(get_event()) is not DocumentStartEvent:
+            raise NeedsFullRead("empty")                    # the stream's end: no document
+        root = self.node_events(get_event)
+        if type(get_event()) is not StreamEndEvent:
+            raise NeedsFullRead("more than one document")
+        return root
+
+    def node_events(self, get_event) -> Any:
+        """Read the events of the document's root node, up to the document's end, into its value.
+
+        Every open list and mapping is a list of its values so far (a mapping's: key, value, key, value, ...), so
+        that a scalar, the most common event by far, is just appended to the innermost one.
+        """
+        # names bound locally: this loop runs once per event, millions of times for a big file
+        plain, other_scalar = _PlainValues(self.plain_value), self.other_scalar
+        Scalar, SequenceStart, MappingStart, SequenceEnd, MappingEnd = (
+            ScalarEvent, SequenceStartEvent, MappingStartEvent, SequenceEndEvent, MappingEndEvent)
+        root: list = []
+        stack = [root]
+        top = root
+        while True:
+            event = get_event()
+            kind = type(event)
+            if kind is Scalar:
+                # the parser marks a plain scalar without a tag (or with the tag '!') as "plain implicit": the
+                # composer resolves its tag from its text alone
+                top.append(plain[event.value] if event.implicit[0] else other_scalar(event))
+            elif kind is SequenceStart or kind is MappingStart:
+                if event.tag is not None:
+                    _check_collection_tag(event)
+                if len(stack) > MAX_FAST_DEPTH:
+                    raise NeedsFullRead("nested too deeply")
+                top = []
+                stack.append(top)
+            elif kind is SequenceEnd:
+                done = stack.pop()
+                top = stack[-1]
+                top.append(done)
+            elif kind is MappingEnd:
+                done = stack.pop()
+                top = stack[-1]
+                top.append(_mapping(done))
+            elif kind is DocumentEndEvent:
+                return root[0]
+            else:
+                raise NeedsFullRead("alias")        # the only other event inside a document
+
+    def plain_value(self, text: str) -> Any:
+        """A plain untagged scalar's value. Its tag is what ``Resolver.resolve`` gives, without its generality (a
+        call and a list per text): the first pattern that matches among those filed under the text's first
+        character, else str; the safe loader files no pattern under "any character" and has no path resolvers."""
+        for tag, pattern in self.patterns.get(text[:1], ()):
+            if pattern.match(text):
+                return self.converted(tag, text)
+        return text
+
+    def other_scalar(self, event) -> Any:
+        """A quoted or tagged scalar's value; the tag resolved the way the composer resolves it."""
+        tag = event.tag
+        if tag is None:
+            tag = self.loader.resolve(ScalarNode, event.value, event.implicit)
+        return self.converted(tag, event.value)
+
+    def converted(self, tag: str, text: str) -> Any:
+        """``_Builder.scalar``'s value of a scalar with the resolved ``tag``."""
+        if tag in _PLAIN_TEXT_TAGS:
+            return text
+        try:
+            # decimal spellings, read by SafeConstructor exactly as int() and float() read them
+            if tag == _FLOAT and _SIMPLE_FLOAT.fullmatch(text):
+                return float(text)
+            if tag == _INT and _SIMPLE_INT.fullmatch(text):
+                return int(text)
+            if tag not in SCALAR_TAGS:
+                raise NeedsFullRead("tag")
+            return self.loader.construct_object(ScalarNode(tag, text))
         except (ValueError, KeyError, OverflowError, yaml.YAMLError):
+            # int() of more digits than Python converts, or text that an explicit tag cannot read (``!!int abc``)
             raise NeedsFullRead("unreadable scalar") from None
 
-    def build(self, node: Node) -> Any:
-        kind = type(node)
-        if kind is ScalarNode:
-            return self.scalar(node)
-        if kind is SequenceNode and node.tag == _SEQ:
-            scalar, build = self.scalar, self.build
-            return [scalar(child) if type(child) is ScalarNode else build(child) for child in node.value]
-        if kind is MappingNode and node.tag == _MAP:
-            result: dict[str, Any] = {}
-            for key_node, value_node in node.value:
-                # only text keys (not merge keys, numbers, lists), each once
-                if type(key_node) is not ScalarNode or key_node.tag not in _PLAIN_TEXT_TAGS \
-                        or key_node.value in result:
-                    raise NeedsFullRead("key")
-                result[key_node.value] = self.scalar(value_node) if type(value_node) is ScalarNode \
-                    else self.build(value_node)
-            return result
+
+class _PlainValues(dict):
+    """Plain scalars' values by their text, each text read once: a big file repeats its numbers and keys."""
+
+    def __init__(self, read):
+        super().__init__()
+        self.read = read
+
+    def __missing__(self, text: str) -> Any:
+        value = self[text] = self.read(text)
+        return value
+
+
+def _check_collection_tag(event) -> None:
+    """A list or mapping may carry only its own standard tag (or ``!``, which the composer resolves to it)."""
+    own = _SEQ if type(event) is SequenceStartEvent else _MAP
+    if event.tag not in (own, "!"):
         raise NeedsFullRead("tag")
+
+
+def _mapping(items: list) -> dict[str, Any]:
+    """The mapping of ``items`` (key, value, key, value, ...): only text keys (not merge keys, numbers, lists),
+    each once."""
+    pairs = iter(items)
+    try:
+        result = dict(zip(pairs, pairs))
+    except TypeError:
+        raise NeedsFullRead("key") from None       # a list or mapping as a key
+    if 2 * len(result) != len(items):
+        raise NeedsFullRead("key")                 # a key given twice
+    for key in result:
+        if type(key) is not str:
+            raise NeedsFullRead("key")
+    return result

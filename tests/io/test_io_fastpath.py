@@ -22,7 +22,7 @@ from robpath.io.schema import (
     BOOLEAN, ID, NON_NEGATIVE, NON_NEGATIVE_INT, NOT_QUICK, NUMBER, PAIR, POSITIVE, POSITIVE_INT, SIZE, TEXT,
     Choice, Nullable,
 )
-from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast
+from robpath.io.yamlnodes import MAX_FAST_DEPTH, LineMap, NeedsFullRead, Source, compose, compose_fast
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -39,7 +39,7 @@ def _same(a, b) -> bool:
         return False
     if isinstance(a, dict):
         return list(a) == list(b) and all(_same(a[k], b[k]) for k in a)
-    if isinstance(a, list):
+    if isinstance(a, (list, tuple)):
         return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
     if isinstance(a, float):
         return (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1, a) == math.copysign(1, b))
@@ -119,6 +119,41 @@ def test_scalar_spellings_read_the_same_both_ways():
 
 
 @pytest.mark.parametrize("text", [
+    "a: ! 5\nb: ! [1, x]\nc: ! {d: '1'}\n",                   # '!' resolves like no tag
+    "a: !!seq [1]\nb: !!map {c: 2}\nc: !!str\n",
+    "a: &x [1, 2]\nb: &y {c: 3}\n",                             # anchors without aliases share nothing
+    "a:\nb: ''\nc: []\nd: {}\ne: [~, null, '']\n",
+    "? complex\n: value\n'quoted key': 1\n\"double\": \"x\"\n",
+    "--- \na: 1\n...\n", "---\n", "~\n", "- 1\n- [2, {b: 3}]\n", "plain text\n",
+    "a: " + "[" * (MAX_FAST_DEPTH - 1) + "]" * (MAX_FAST_DEPTH - 1) + "\n",
+    VALID,
+])
+def test_documents_read_the_same_both_ways(text):
+    assert _same(compose_fast(text), compose(text, "d.yaml")[0])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(alphabet="0123456789.+-_:eExXoObB~nNuUlLtTrRfFaAsSyY<=' ", min_size=0, max_size=8))
+def test_plain_texts_resolve_as_the_composer_resolves_them(word):
+    """The fast reading resolves plain scalars without the resolver's call; the values are the composer's."""
+    text = f"a: [{word}]\n{word}: 1\n"
+    try:
+        fast = compose_fast(text)
+    except NeedsFullRead:
+        return                                 # the line-keeping reading decides
+    assert _same(fast, compose(text, "w.yaml")[0])
+
+
+def test_the_fast_resolution_holds_for_the_loader():
+    """What the fast reading's resolution of plain scalars leaves out of ``Resolver.resolve``."""
+    from robpath.io.yamlnodes import _LOADER
+    assert None not in _LOADER.yaml_implicit_resolvers         # no pattern for "any first character"
+    assert not _LOADER.yaml_path_resolvers
+
+
+@pytest.mark.parametrize("text", [
+    "a: !!map [1]\n", "a: !!seq {b: 1}\n", "a: !!omap [{b: 1}]\n", "a: !!int " + "9" * 5000 + "\n",
+    "a: " + "9" * 5000 + "\n", "a: " + "[" * (MAX_FAST_DEPTH + 1) + "]" * (MAX_FAST_DEPTH + 1) + "\n",
     "a: *x\n", "a: &x 1\nb: *x\n", "{1: a}\n", "a: 1\na: 2\n", "<<: {a: 1}\n", "a: !!set {b}\n", "a: !custom 1\n",
     "a: !!int abc\n", "a: !!float x\n", "a: !!bool maybe\n", "", "# only a comment\n", "a: [1\n", "a: 1\n---\nb: 2\n",
     "[[1]]: x\n", "a: !!binary aGk=\n",
@@ -147,6 +182,12 @@ def test_quick_values_are_what_read_gives(kind):
         read = kind.read(value, "x", src)        # never refused: quick accepts only what read accepts
         assert type(quick) is type(read) and quick == read, (kind, value)
     assert accepted, f"{kind!r} has no quick form for any common value: the fast reading would gain nothing"
+
+
+def test_an_integer_of_too_many_digits_is_refused_with_a_message():
+    text = VALID.replace("seed: 3", "seed: " + "9" * 5000)   # more digits than Python's int() converts
+    with pytest.raises(ScenarioError, match=r"^f\.yaml:4: sim\.seed: "):
+        parse_scenario(text, "f.yaml")
 
 
 def test_collector_is_restored_after_loading():

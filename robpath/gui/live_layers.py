@@ -147,8 +147,13 @@ class TrailsItem(QGraphicsItem):
         top = self._rect.height() * self._density
         p = pos * self._density
         last = self._last if self._last is not None and self._last.shape == p.shape else p
-        self._last = p.copy()
         travel = float(np.max(np.abs(p - last), initial=0.0))
+        if last is not p and travel < 1.0:
+            # No robot has moved a pixel since the last stamp: wait until one has, then join from there. Zoomed
+            # out, a crowd moves a fraction of a pixel a step, so most steps stamp nothing; what is not stamped
+            # yet lies under the robots' own discs.
+            return
+        self._last = p.copy()
         # points 1 px apart at most, back from p to (not including) last, which the previous stamp marked
         count = max(1, int(math.ceil(travel))) if travel * 0 == 0 else MAX_STAMPS + 1
         if count > MAX_STAMPS:                         # NaN, or a jump: no joining line

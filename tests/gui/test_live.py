@@ -12,6 +12,7 @@ from PySide6.QtWidgets import QApplication, QDialog, QLabel, QMenu, QPushButton
 
 from robpath.engine.simulation import Simulation
 from robpath.engine.techniques import technique_names
+from robpath.gui.live_layers import TrailsItem
 from robpath.gui.live_menus import technique_action_name
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
@@ -131,6 +132,27 @@ def test_start_again_restores_the_initial_state_exactly(window, ui, qtbot):
     ui.trigger("stepAction")
     fresh.step()
     assert np.array_equal(ctl.sim.pos, fresh.pos)          # and it runs on exactly as a new run would
+
+
+@pytest.mark.parametrize("metres_per_step", [0.013, 0.25])     # a fraction of a pixel, and 2.5 pixels
+def test_trails_are_unbroken_lines_however_slowly_robots_move(qapp, metres_per_step):
+    trails = TrailsItem()
+    trails.set_world(10.0, 10.0)
+    trails.set_density(10.0)                                   # 10 px per metre: a 100 × 100 image
+    trails.set_palette(["#d62728"])
+    colour = np.zeros(1, np.intp)
+    x = 1.0
+    trails.stamp(np.array([[x, 5.0]]), colour)
+    for _ in range(int(4.0 / metres_per_step)):                # 4 m to the right
+        before = trails._pixels.copy()
+        x += metres_per_step
+        trails.stamp(np.array([[x, 5.0]]), colour)
+        if metres_per_step < 0.1 and not np.array_equal(before, trails._pixels):
+            assert trails._last[0, 0] == pytest.approx(x * 10.0)     # it stamps once it has moved a pixel
+    row = trails._pixels[100 - 50]                             # image rows run down from y = 10 m
+    marked = np.flatnonzero(row)
+    assert marked[0] == 10 and marked[-1] >= int(x * 10.0) - 1 - 1   # from the start to within a pixel of the end
+    assert np.all(np.diff(marked) == 1)                        # no gaps
 
 
 def test_refresh_screen_clears_the_trails(window, ui, qtbot):

@@ -88,12 +88,10 @@ def _entries(draw, values: dict[str, tuple[list, list]], required: tuple[str, ..
     return entries
 
 
-@settings(max_examples=300, deadline=None)
-@given(_entries(ROBOT_VALUES, ("id", "position")))
-def test_robots_read_by_columns_as_one_by_one(entries):
-    columns = quick_entries(entries, ROBOT_KEYS, RobotSpec)
-    one_by_one = _one_by_one(entries, RobotList())
-    # a robot's keys all have quick forms that accept every valid value: only a refused list is read one by one
+def _check_columns(entries: list, keys, model, reader) -> None:
+    columns = quick_entries(entries, keys, model)
+    one_by_one = _one_by_one(entries, reader)
+    # every key has a quick form that accepts every valid value: only a refused list is read one by one
     assert (columns is NOT_QUICK) == isinstance(one_by_one, str), one_by_one
     if columns is not NOT_QUICK:
         assert columns == one_by_one
@@ -101,14 +99,15 @@ def test_robots_read_by_columns_as_one_by_one(entries):
 
 
 @settings(max_examples=300, deadline=None)
+@given(_entries(ROBOT_VALUES, ("id", "position")))
+def test_robots_read_by_columns_as_one_by_one(entries):
+    _check_columns(entries, ROBOT_KEYS, RobotSpec, RobotList())
+
+
+@settings(max_examples=300, deadline=None)
 @given(_entries(TARGET_VALUES, ("id", "position")))
 def test_targets_read_by_columns_as_one_by_one(entries):
-    columns = quick_entries(entries, TARGET_KEYS, Target)
-    one_by_one = _one_by_one(entries, TargetList())
-    assert (columns is NOT_QUICK) == isinstance(one_by_one, str), one_by_one
-    if columns is not NOT_QUICK:
-        assert len(columns) == len(one_by_one)
-        assert all(_same(vars(a), vars(b)) for a, b in zip(columns, one_by_one))
+    _check_columns(entries, TARGET_KEYS, Target, TargetList())
 
 
 @pytest.mark.parametrize("entries", [

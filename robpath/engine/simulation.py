@@ -15,7 +15,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
-from robpath.engine.geometry import (DTYPE, TINY, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
+from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
                                      unit_rows)
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion

@@ -51,6 +51,20 @@ def fragment_rows(dx: np.ndarray, dy: np.ndarray, dpr: float) -> np.ndarray:
     return fragments
 
 
+def device_xy(t, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scene points xy (N, 2) [m] in device pixels under the painter's world transform t: (x (N,), y (N,))."""
+    return t.m11() * xy[:, 0] + t.m21() * xy[:, 1] + t.dx(), t.m12() * xy[:, 0] + t.m22() * xy[:, 1] + t.dy()
+
+
+def sorted_runs(key: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
+    """Rows grouped by a non-negative key, one draw call per group: (the stable order that sorts ``key``, the
+    sorted keys, the (lo, hi) row ranges of equal keys in that order)."""
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    bounds = np.append(np.flatnonzero(np.diff(key, prepend=-1)), len(key)).tolist()
+    return order, key, list(zip(bounds[:-1], bounds[1:]))
+
+
 def draw_fragments(painter: QPainter, fragments: np.ndarray, lo: int, hi: int, pixmap: QPixmap):
     """Blit rows lo:hi of ``fragment_rows`` with one drawPixmapFragments call (painter in device pixels)."""
     # Qt gets a pointer to the first PixmapFragment; the rows stay alive in the caller during the call.
@@ -170,8 +184,7 @@ class RobotsItem(QGraphicsItem):
         # Positions and headings in device pixels: every fragment is then a plain translated blit of a cell of a
         # pixmap drawn once per (colour, size), the fast path of the raster engine; rotating and scaling each
         # fragment costs ~20× more.
-        dx = t.m11() * xy[:, 0] + t.m21() * xy[:, 1] + t.dx()
-        dy = t.m12() * xy[:, 0] + t.m22() * xy[:, 1] + t.dy()
+        dx, dy = device_xy(t, xy)
         if t.m12() == 0 and t.m21() == 0 and t.m11() > 0 and abs(t.m22()) == t.m11():
             screen_heading = self.heading * math.copysign(1.0, t.m22())    # the canvas's y flip: no trigonometry
         else:
@@ -185,14 +198,12 @@ class RobotsItem(QGraphicsItem):
         # One run per (colour, size); only big robots, drawn from single pixmaps, also split by heading.
         on_sheet = steps * RADIUS_STEP <= SHEET_MAX_RADIUS
         key = (colours * n_steps + steps) * HEADING_BINS + np.where(on_sheet, 0, bins)
-        order = np.argsort(key, kind="stable")
-        key = key[order]
-        bounds = np.append(np.flatnonzero(np.diff(key, prepend=-1)), n)
+        order, key, runs = sorted_runs(key)
         fragments = fragment_rows(dx[order], dy[order], dpr)
         bins = bins[order]
         painter.save()
         painter.resetTransform()
-        for lo, hi in zip(bounds[:-1].tolist(), bounds[1:].tolist()):
+        for lo, hi in runs:
             rest, heading_bin = divmod(int(key[lo]), HEADING_BINS)
             colour, step = divmod(rest, n_steps)
             radius_px = step * RADIUS_STEP

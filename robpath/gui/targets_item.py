@@ -17,7 +17,8 @@ from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPainterPath, 
 from PySide6.QtWidgets import QGraphicsItem
 
 from robpath.gui.items import TARGET_FILL_ALPHA, TARGET_PEN_PIXELS, cosmetic_pen, target_label_colour, target_path
-from robpath.gui.robots_item import RADIUS_STEP, PixmapCache, draw_fragments, fragment_rows
+from robpath.gui.robots_item import (RADIUS_STEP, PixmapCache, device_xy, draw_fragments, fragment_rows,
+                                     sorted_runs)
 
 SPRITE_MAX_RADIUS = 64.0    # [px] targets bigger on screen (few fit) are drawn as paths, not from pixmaps
 LABEL_MARGIN_PIXELS = 120.0  # room around the targets for their ids, which keep their size on screen
@@ -122,16 +123,12 @@ class TargetsItem(QGraphicsItem):
         dpr = painter.device().devicePixelRatioF() if painter.device() else 1.0
         xy = self.xy[shown]
         key = self.colour_index[shown] * (int(steps.max()) + 1) + steps       # one run per (colour, size)
-        order = np.argsort(key, kind="stable")
-        key = key[order]
-        bounds = np.append(np.flatnonzero(np.diff(key, prepend=-1)), len(key))
-        xy = xy[order]
-        fragments = fragment_rows(t.m11() * xy[:, 0] + t.m21() * xy[:, 1] + t.dx(),
-                                  t.m12() * xy[:, 0] + t.m22() * xy[:, 1] + t.dy(), dpr)
+        order, _, runs = sorted_runs(key)
+        fragments = fragment_rows(*device_xy(t, xy[order]), dpr)
         colours, steps = self.colour_index[shown][order], steps[order]
         painter.save()
         painter.resetTransform()
-        for lo, hi in zip(bounds[:-1].tolist(), bounds[1:].tolist()):
+        for lo, hi in runs:
             pixmap = self._pixmap(int(colours[lo]), steps[lo] * RADIUS_STEP, dpr)
             fragments[lo:hi, 4:6] = float(pixmap.width())
             draw_fragments(painter, fragments, lo, hi, pixmap)

@@ -22,8 +22,8 @@ DEFAULT_PALETTE = ("#8a8f98", "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f
 MIN_PIXEL_RADIUS = 4.0      # [px] a robot never shrinks below this on screen, or a zoomed-out swarm vanishes
 RADIUS_STEP = 0.5           # [px] on-screen radii are rounded to this, so zooming reuses a handful of pixmaps
 PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; each is at most a few kB
-HEADING_BINS = 48           # heading markers are pre-drawn every 7.5°
-SHEET_MAX_RADIUS = 24.0     # [px] up to this on-screen radius all headings share one sheet pixmap (≤ 2.5k px wide)
+HEADING_BINS = 64           # heading markers are pre-drawn every 5.6° (a power of two: see RobotsItem._blit)
+SHEET_MAX_RADIUS = 24.0     # [px] up to this on-screen radius all headings share one sheet pixmap (≤ 3.4k px wide)
 SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond this only the first ones
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
 
@@ -59,10 +59,21 @@ def device_xy(t, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def sorted_runs(key: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
     """Rows grouped by a non-negative key, one draw call per group: (the stable order that sorts ``key``, the
     sorted keys, the (lo, hi) row ranges of equal keys in that order)."""
-    order = np.argsort(key, kind="stable")
-    key = key[order]
-    bounds = np.append(np.flatnonzero(np.diff(key, prepend=-1)), len(key)).tolist()
+    # keys that fit 16 bits get NumPy's radix sort, several times faster than the general stable sort
+    order = np.argsort(key.astype(np.uint16) if key.max(initial=0) < 1 << 16 else key, kind="stable")
+    key = key.take(order)
+    bounds = [0, *(np.flatnonzero(key[1:] != key[:-1]) + 1).tolist(), len(key)]
     return order, key, list(zip(bounds[:-1], bounds[1:]))
+
+
+def _on_device(device, dx: np.ndarray, dy: np.ndarray, r_px: np.ndarray) -> np.ndarray | None:
+    """Indices of the robots whose disc reaches into the device's area, or None when all of them do."""
+    width, height = device.width(), device.height()
+    reach = float(r_px.max()) + 2.0        # the rim and a pixel of antialiasing beyond the radius
+    if dx.min() > -reach and dy.min() > -reach and dx.max() < width + reach and dy.max() < height + reach:
+        return None
+    return np.flatnonzero((dx > -r_px - 2.0) & (dx < width + r_px + 2.0)
+                          & (dy > -r_px - 2.0) & (dy < height + r_px + 2.0))
 
 
 def draw_fragments(painter: QPainter, fragments: np.ndarray, lo: int, hi: int, pixmap: QPixmap):
@@ -93,6 +104,7 @@ class RobotsItem(QGraphicsItem):
         self._offset = (0.0, 0.0)
         self._bounds = QRectF()
         self._pixmaps = PixmapCache()
+        self._fragments = np.zeros((0, _FRAGMENT_FIELDS))
         self.setAcceptedMouseButtons(Qt.MouseButton.NoButton)   # picking is done by `pick`, not by Qt
         self.setZValue(10)
 
@@ -172,35 +184,53 @@ class RobotsItem(QGraphicsItem):
         return QPainterPath()      # never hit by Qt's item picking or rubber band
 
     def paint(self, painter: QPainter, option, widget=None):
-        n = self.count
-        if n == 0:
+        if self.count == 0:
             return
         t = painter.worldTransform()
         scale = math.hypot(t.m11(), t.m12())           # [px / m]
         if scale <= 0:
             return
-        dpr = painter.device().devicePixelRatioF() if painter.device() else 1.0
+        device = painter.device()
+        dpr = device.devicePixelRatioF() if device else 1.0
         xy = self._display_positions()
         # Positions and headings in device pixels: every fragment is then a plain translated blit of a cell of a
         # pixmap drawn once per (colour, size), the fast path of the raster engine; rotating and scaling each
         # fragment costs ~20× more.
         dx, dy = device_xy(t, xy)
-        if t.m12() == 0 and t.m21() == 0 and t.m11() > 0 and abs(t.m22()) == t.m11():
-            screen_heading = self.heading * math.copysign(1.0, t.m22())    # the canvas's y flip: no trigonometry
-        else:
-            cos, sin = np.cos(self.heading), np.sin(self.heading)
-            screen_heading = np.arctan2(t.m12() * cos + t.m22() * sin, t.m11() * cos + t.m21() * sin)
-        bins = np.rint(screen_heading * (HEADING_BINS / (2 * math.pi))).astype(np.intp) % HEADING_BINS
         r_px = np.maximum(self.radius * scale, MIN_PIXEL_RADIUS)
-        steps = np.rint(r_px / RADIUS_STEP).astype(np.intp)
-        colours = np.clip(self.colour_index, 0, len(self.palette) - 1)
+        heading, colour_index = self.heading, self.colour_index
+        shown = _on_device(device, dx, dy, r_px) if device else None
+        if shown is not None:                      # zoomed in: only the robots on screen cost a blit
+            dx, dy, r_px, heading, colour_index = (a.take(shown) for a in (dx, dy, r_px, heading, colour_index))
+        if len(dx):
+            self._blit(painter, t, dpr, dx, dy, r_px, heading, colour_index)
+        self._paint_selection(painter, xy, scale)
+
+    def _blit(self, painter: QPainter, t, dpr: float, dx, dy, r_px, heading, colour_index):
+        """Draw robots at device pixels (dx, dy) with on-screen radii r_px, in runs of one pixmap each."""
+        if t.m12() == 0 and t.m21() == 0 and t.m11() > 0 and abs(t.m22()) == t.m11():
+            screen_heading = heading * (HEADING_BINS / (2 * math.pi) * math.copysign(1.0, t.m22()))  # the y flip
+        else:
+            cos, sin = np.cos(heading), np.sin(heading)
+            screen_heading = np.arctan2(t.m12() * cos + t.m22() * sin, t.m11() * cos + t.m21() * sin)
+            screen_heading *= HEADING_BINS / (2 * math.pi)
+        # HEADING_BINS is a power of two, so the bitwise and is the modulo, negative bins included (and ~6×
+        # cheaper than %)
+        bins = np.rint(screen_heading, out=screen_heading).astype(np.intp)
+        bins &= HEADING_BINS - 1
+        steps = np.rint(r_px * (1.0 / RADIUS_STEP)).astype(np.intp)
+        colours = np.minimum(np.maximum(colour_index, 0), len(self.palette) - 1)
         n_steps = int(steps.max()) + 1
         # One run per (colour, size); only big robots, drawn from single pixmaps, also split by heading.
-        on_sheet = steps * RADIUS_STEP <= SHEET_MAX_RADIUS
-        key = (colours * n_steps + steps) * HEADING_BINS + np.where(on_sheet, 0, bins)
+        key = colours * n_steps
+        key += steps
+        key *= HEADING_BINS
+        big = steps > SHEET_MAX_RADIUS / RADIUS_STEP
+        if big.any():
+            key[big] += bins[big]
         order, key, runs = sorted_runs(key)
-        fragments = fragment_rows(dx[order], dy[order], dpr)
-        bins = bins[order]
+        fragments = self._fragment_rows(dx.take(order), dy.take(order), dpr)
+        bins = bins.take(order)
         painter.save()
         painter.resetTransform()
         for lo, hi in runs:
@@ -210,14 +240,24 @@ class RobotsItem(QGraphicsItem):
             if radius_px <= SHEET_MAX_RADIUS:
                 pixmap = self._sheet(colour, radius_px, dpr)
                 side = pixmap.height()
-                fragments[lo:hi, 2] = bins[lo:hi] * side       # the heading's cell of the sheet
+                np.multiply(bins[lo:hi], side, out=fragments[lo:hi, 2], casting="unsafe")  # the heading's cell
             else:
                 pixmap = self._pixmap(colour, radius_px, dpr, heading_bin)
                 side = pixmap.width()
+                fragments[lo:hi, 2] = 0.0
             fragments[lo:hi, 4:6] = float(side)
             draw_fragments(painter, fragments, lo, hi, pixmap)
         painter.restore()
-        self._paint_selection(painter, xy, scale)
+
+    def _fragment_rows(self, dx: np.ndarray, dy: np.ndarray, dpr: float) -> np.ndarray:
+        """``fragment_rows`` in a buffer kept from frame to frame (only x and y change between frames)."""
+        buffer = self._fragments
+        if buffer.shape[0] != len(dx) or buffer[0, 6] != 1.0 / dpr:
+            buffer = self._fragments = fragment_rows(dx, dy, dpr)
+        else:
+            buffer[:, 0] = dx
+            buffer[:, 1] = dy
+        return buffer
 
     # --- helpers ----------------------------------------------------------------------------------------------
     def _display_positions(self) -> np.ndarray:

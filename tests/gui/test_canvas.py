@@ -97,3 +97,65 @@ def test_robots_item_paints_ten_thousand_robots(qapp):
     assert abs(pixel.red() - red.red()) < 40 and abs(pixel.green() - red.green()) < 40
     covered = sum(image.pixelColor(x, y) != QColor("white") for x in range(0, 400, 8) for y in range(0, 400, 8))
     assert covered > 0.2 * 50 * 50
+
+
+def _paint_robots(item: RobotsItem, size: int, pixels_per_metre: float, origin=(0.0, 0.0)) -> QImage:
+    """The item painted into a white size × size image, y up, world point ``origin`` at the bottom-left corner."""
+    image = QImage(size, size, QImage.Format.Format_ARGB32_Premultiplied)
+    image.fill(QColor("white"))
+    painter = QPainter(image)
+    painter.translate(0, size)
+    painter.scale(pixels_per_metre, -pixels_per_metre)
+    painter.translate(-origin[0], -origin[1])
+    item.paint(painter, None)
+    painter.end()
+    return image
+
+
+@pytest.mark.parametrize("heading", [0.0, 0.6, np.pi / 2, -3 * np.pi / 4, 3.0, 7.0, -100.0])
+def test_robot_heading_marker_points_along_the_heading(qapp, heading):
+    # 10 px radius on screen; any angle, also unwrapped or negative, must put the marker on the heading's side
+    item = RobotsItem()
+    item.set_state(np.array([[5.0, 5.0]]), np.array([heading]), 1.0, np.array([1]))
+    image = _paint_robots(item, 100, 10.0)
+    fill = QColor(item.palette[1])
+    cx, cy = 50, 50
+    ahead = image.pixelColor(round(cx + 6 * np.cos(heading)), round(cy - 6 * np.sin(heading)))
+    behind = image.pixelColor(round(cx - 6 * np.cos(heading)), round(cy + 6 * np.sin(heading)))
+    assert ahead.lightness() > 200                      # the white marker
+    assert abs(behind.red() - fill.red()) < 30 and abs(behind.blue() - fill.blue()) < 30
+
+
+def test_zoomed_in_only_robots_on_screen_are_drawn_but_edge_robots_are_whole(qapp):
+    # a 200 × 200 m crowd seen through a 10 × 10 m window: robots off screen are skipped, one whose centre lies
+    # just outside the left edge still shows the part of its disc that is inside
+    rng = np.random.default_rng(4)
+    pos = rng.uniform(0, 200, (20_000, 2))
+    pos[0] = (99.8, 105.0)                  # centre 2 px left of the window (x from 100 m), radius 5 px
+    pos[1] = (105.0, 105.0)
+    item = RobotsItem()
+    item.set_state(pos, np.zeros(len(pos)), 0.5, np.ones(len(pos), np.intp))
+    image = _paint_robots(item, 100, 10.0, origin=(100.0, 100.0))
+    assert image.pixelColor(1, 50) != QColor("white")
+    assert image.pixelColor(45, 50) != QColor("white")
+
+
+class _Device:
+    def __init__(self, width, height):
+        self._size = (width, height)
+
+    def width(self):
+        return self._size[0]
+
+    def height(self):
+        return self._size[1]
+
+
+def test_on_device_keeps_every_disc_that_reaches_the_area():
+    from robpath.gui.robots_item import _on_device
+    dx = np.array([50.0, -3.0, -9.0, 104.0, 50.0, 50.0])
+    dy = np.array([50.0, 50.0, 50.0, 50.0, -6.9, 120.0])
+    r = np.full(6, 5.0)
+    # reach is the radius plus 2 px of rim and antialiasing: −3 and −6.9 (dy) reach in, −9 and 120 do not
+    assert _on_device(_Device(100, 100), dx, dy, r).tolist() == [0, 1, 3, 4]
+    assert _on_device(_Device(100, 100), dx[:2], dy[:2], r[:2]) is None      # all on screen: no copies

@@ -62,7 +62,7 @@ def sorted_runs(key: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[tuple[int
     # keys that fit 16 bits get NumPy's radix sort, several times faster than the general stable sort
     order = np.argsort(key.astype(np.uint16) if key.max(initial=0) < 1 << 16 else key, kind="stable")
     key = key.take(order)
-    bounds = [0, *(np.flatnonzero(key[1:] != key[:-1]) + 1).tolist(), len(key)]
+    bounds = [0, *(np.flatnonzero(key[1:] != key[:-1]) + 1).tolist(), len(key)] if len(key) else [0]
     return order, key, list(zip(bounds[:-1], bounds[1:]))
 
 

@@ -159,3 +159,13 @@ def test_on_device_keeps_every_disc_that_reaches_the_area():
     # reach is the radius plus 2 px of rim and antialiasing: −3 and −6.9 (dy) reach in, −9 and 120 do not
     assert _on_device(_Device(100, 100), dx, dy, r).tolist() == [0, 1, 3, 4]
     assert _on_device(_Device(100, 100), dx[:2], dy[:2], r[:2]) is None      # all on screen: no copies
+
+
+@pytest.mark.parametrize("offset", [0, 1 << 16])          # 16-bit keys take the radix sort, larger ones not
+def test_sorted_runs_groups_equal_keys_in_a_stable_order(offset):
+    from robpath.gui.robots_item import sorted_runs
+    order, key, runs = sorted_runs(np.array([3, 1, 3, 0, 1]) + offset)
+    assert order.tolist() == [3, 1, 4, 0, 2]
+    assert (key - offset).tolist() == [0, 1, 1, 3, 3]
+    assert runs == [(0, 1), (1, 3), (3, 5)]
+    assert sorted_runs(np.empty(0, np.intp))[2] == []

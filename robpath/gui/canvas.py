@@ -10,9 +10,9 @@ import enum
 import math
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QTransform
-from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView
+from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView, QWidget
 
 from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
 from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_path
@@ -489,6 +489,7 @@ class EditorView(QGraphicsView):
     cursorMoved = Signal(float, float)
     MIN_SCALE, MAX_SCALE = 0.05, 5000.0      # [px / m]
     FIT_MARGIN = 0.04                         # fraction of the world left around it by "fit"
+    OVERLAY_GAP = 8                           # [px] between the corner overlay and a fitted world
 
     def __init__(self, scene: EditorScene, parent=None):
         super().__init__(scene, parent)
@@ -503,6 +504,7 @@ class EditorView(QGraphicsView):
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.viewport().setMouseTracking(True)
         self.auto_fit = True          # keep fitting the world on resize until the user zooms or pans
+        self._corner_overlay: QWidget | None = None
         self._space_held = False
         self._pan_from = None
         self._band = None
@@ -520,13 +522,43 @@ class EditorView(QGraphicsView):
         return math.hypot(t.m11(), t.m12())
 
     def fit_world(self):
+        """The whole world in view, clear of the corner overlay (the live legend) when that is shown."""
         world = self.editor_scene.world
         vw, vh = max(self.viewport().width(), 1), max(self.viewport().height(), 1)
         m = 1 + 2 * self.FIT_MARGIN
         s = min(vw / (world.width * m), vh / (world.height * m))
+        left = self._overlay_room()
+        if left and (vw - world.width * s) / 2 < left and (vh - world.height * s) / 2 < self._overlay_bottom():
+            # the world's top-left corner would lie under the overlay: fit it into the part of the view beside it
+            s = min(max(vw - left, 1) / (world.width * m), vh / (world.height * m))
+        else:
+            left = 0.0
         self.setTransform(QTransform.fromScale(s, -s))
-        self.centerOn(world.width / 2, world.height / 2)
+        self.centerOn(world.width / 2 - left / (2 * s), world.height / 2)
         self._zoom_changed()
+
+    def set_corner_overlay(self, widget: QWidget):
+        """A widget kept in the view's top-left corner (the live legend): ``fit_world`` leaves room for it, and
+        while the view fits the world automatically it fits again when the widget appears, goes or resizes."""
+        self._corner_overlay = widget
+        widget.installEventFilter(self)
+
+    def eventFilter(self, watched, event) -> bool:
+        if watched is self._corner_overlay and self.auto_fit and event.type() in (
+                QEvent.Type.Show, QEvent.Type.Hide, QEvent.Type.Resize):
+            self.fit_world()
+        return super().eventFilter(watched, event)
+
+    def _overlay_room(self) -> float:
+        """[px] from the viewport's left edge to just right of the corner overlay; 0 when none is shown."""
+        w = self._corner_overlay
+        if w is None or w.isHidden():
+            return 0.0
+        return float(self.viewport().mapFrom(self, w.geometry().topRight()).x() + self.OVERLAY_GAP)
+
+    def _overlay_bottom(self) -> float:
+        w = self._corner_overlay
+        return float(self.viewport().mapFrom(self, w.geometry().bottomLeft()).y() + self.OVERLAY_GAP)
 
     def zoom_by(self, factor: float, anchor: QPointF | None = None):
         """Scale by ``factor`` keeping the scene point under ``anchor`` (viewport pixels; default: the centre)."""

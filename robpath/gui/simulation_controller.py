@@ -89,6 +89,7 @@ class SimulationController(QObject):
         scene.addItem(self.overlay)
         self.legend = Legend(view)
         self.legend.hide()
+        view.set_corner_overlay(self.legend)
         self._apply_palette()
         view.viewport().installEventFilter(self)
         view.zoomChanged.connect(self.trails.set_density)
@@ -333,7 +334,7 @@ class SimulationController(QObject):
             self.trails.clear()
 
     def set_legend(self, on: bool):
-        """Show the key to the robot colours in the canvas corner while live (it covers that corner)."""
+        """Show the key to the robot colours in the canvas corner while live (a fitted view leaves room for it)."""
         self.legend_on = bool(on)
         self.legend.setVisible(self.live and self.legend_on)
 

@@ -118,6 +118,34 @@ def test_the_legend_can_be_hidden_and_stays_hidden_across_runs(window, ui, qtbot
     assert ctl.legend.isVisible()
 
 
+def _world_on_screen(view):
+    """The world rectangle in viewport pixels: (left, top, right, bottom)."""
+    world = view.editor_scene.world
+    top_left, bottom_right = view.mapFromScene(0.0, world.height), view.mapFromScene(world.width, 0.0)
+    return top_left.x(), top_left.y(), bottom_right.x(), bottom_right.y()
+
+
+def test_a_fitted_world_is_not_covered_by_the_legend(window, ui):
+    # a world of the viewport's shape fills it but for the fit margin: its top-left corner would lie under the legend
+    view = window.view
+    aspect = view.viewport().height() / view.viewport().width()
+    ctl = opened(window, replace(yard(), world=World(30.0, 30.0 * aspect, True)))
+    full_width = _world_on_screen(view)[2] - _world_on_screen(view)[0]
+    ui.trigger("stepAction")
+    assert ctl.legend.isVisible()
+    left, top, right, bottom = _world_on_screen(view)
+    legend = view.viewport().mapFrom(view, ctl.legend.geometry().topRight())
+    assert left > legend.x() and right <= view.viewport().width()
+    assert top >= 0 and bottom <= view.viewport().height()
+    ui.trigger("showLegendAction")                 # off: the world takes the whole width again
+    left, _, right, _ = _world_on_screen(view)
+    assert right - left == pytest.approx(full_width, abs=1)
+    view.zoom_by(1.5)                              # zoomed by hand, the view no longer follows the legend
+    width = _world_on_screen(view)[2] - _world_on_screen(view)[0]
+    ui.trigger("showLegendAction")
+    assert _world_on_screen(view)[2] - _world_on_screen(view)[0] == pytest.approx(width, abs=1)
+
+
 # --- Manual Command menu ----------------------------------------------------------------------------------------
 def test_start_again_restores_the_initial_state_exactly(window, ui, qtbot):
     ctl = opened(window, yard())

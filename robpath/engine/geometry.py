@@ -267,7 +267,8 @@ class ObstacleIndex:
         """
         g = self.geometry
         n = len(pos)
-        reach = np.broadcast_to(self.reach if reach is None else reach, (n,))
+        reach = self.reach if reach is None else reach
+        reach = np.full(n, float(reach)) if np.ndim(reach) == 0 else np.asarray(reach, float)
         segments, polygons = self._candidates(pos)
         robot, owner, foot = _nearest_per_pair(pos, segments)
         diff = pos.take(robot, axis=0) - foot
@@ -382,5 +383,5 @@ def _nearest_per_pair(pos, c: _SegmentCandidates):
     group_min = np.minimum.reduceat(dist, c.starts)
     is_min = np.flatnonzero(dist == np.repeat(group_min, c.counts))
     group = c.group.take(is_min)
-    pick = is_min[np.r_[True, group[1:] != group[:-1]]]
+    pick = is_min[np.concatenate(([True], group[1:] != group[:-1]))]     # np.r_ costs ~10 µs more
     return c.robot.take(pick), c.owner.take(pick), foot.take(pick, axis=0)

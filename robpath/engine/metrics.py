@@ -34,12 +34,19 @@ class Metrics:
         hit = obs_clearance < -CONTACT_TOLERANCE
         keys = np.concatenate([obs_robot[hit] * (n_obstacles + 1) + obs_index[hit],
                                np.flatnonzero(outside_world) * (n_obstacles + 1) + n_obstacles])
-        new_obs = keys[~np.isin(keys, self._obstacle_contacts)]
+        new_obs = _not_in(keys, self._obstacle_contacts)
         self.robot_obstacle += len(new_obs)
         self._obstacle_contacts = keys
         touch = pair_clearance < -CONTACT_TOLERANCE
         rkeys = pair_i[touch].astype(np.int64) * self.n + pair_j[touch]
-        new_rr = rkeys[~np.isin(rkeys, self._robot_contacts)]
+        new_rr = _not_in(rkeys, self._robot_contacts)
         self.robot_robot += len(new_rr)
         self._robot_contacts = rkeys
         return new_obs // (n_obstacles + 1), np.concatenate([new_rr // self.n, new_rr % self.n])
+
+
+def _not_in(keys: np.ndarray, known: np.ndarray) -> np.ndarray:
+    """The keys not among ``known``; without np.isin when either is empty (no contacts: almost every step)."""
+    if len(keys) == 0 or len(known) == 0:
+        return keys
+    return keys[~np.isin(keys, known)]

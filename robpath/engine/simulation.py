@@ -492,11 +492,11 @@ class Simulation:
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
         # robot pairs within reach of either the field, the conflict predicate or one step
-        r_max = float(np.max(self.radius, initial=0.0))
-        step_reach = 2 * float(np.max(self.max_speed, initial=0.0)) * self.dt
+        r_max = float(self.radius.max(initial=0.0))
+        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
         reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
         i, j, d_ij, dist_ij = self._robot_pairs(reach)
-        pairs = np.stack([i, j])
+        pairs = np.array((i, j))
         rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
 
         outside = ((self.pos[:, 0] < 0) | (self.pos[:, 1] < 0) | (self.pos[:, 0] > self.scenario.world.width)
@@ -504,8 +504,9 @@ class Simulation:
             else np.zeros(n, bool)
         new_obs, new_rr = self.metrics.record_contacts(obs.robot, obs.obstacle, obs_clear,
                                                        self.geometry.n_obstacles, i, j, rr_clear, outside)
-        for r in np.unique(np.concatenate([new_obs, new_rr])):
-            self._events_append(Event(self.step_count, "collided", int(r)))
+        if len(new_obs) or len(new_rr):
+            for r in np.unique(np.concatenate([new_obs, new_rr])):
+                self._events_append(Event(self.step_count, "collided", int(r)))
 
         # clearance for the safety cap: everything within one step's reach or sensed
         clearance = np.full(n, np.inf)

@@ -25,6 +25,7 @@ PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; each is at most a few kB
 HEADING_BINS = 64           # heading markers are pre-drawn every 5.6° (a power of two: see RobotsItem._blit)
 SHEET_MAX_RADIUS = 24.0     # [px] up to this on-screen radius all headings share one sheet pixmap (≤ 3.4k px wide)
 SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond this only the first ones
+RIM_FRACTION = 0.12         # the rim's width, a share of the radius (at least a pixel)
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
 
 
@@ -69,11 +70,12 @@ def sorted_runs(key: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[tuple[int
 def _on_device(device, dx: np.ndarray, dy: np.ndarray, r_px: np.ndarray) -> np.ndarray | None:
     """Indices of the robots whose disc reaches into the device's area, or None when all of them do."""
     width, height = device.width(), device.height()
-    reach = float(r_px.max()) + 2.0        # the rim and a pixel of antialiasing beyond the radius
-    if dx.min() > -reach and dy.min() > -reach and dx.max() < width + reach and dy.max() < height + reach:
+    # beyond the radius a sprite holds the rim's outer half (at least half a pixel) and a pixel of antialiasing
+    reach = r_px * (1.0 + RIM_FRACTION / 2) + 2.0
+    far = float(reach.max())
+    if dx.min() > -far and dy.min() > -far and dx.max() < width + far and dy.max() < height + far:
         return None
-    return np.flatnonzero((dx > -r_px - 2.0) & (dx < width + r_px + 2.0)
-                          & (dy > -r_px - 2.0) & (dy < height + r_px + 2.0))
+    return np.flatnonzero((dx > -reach) & (dx < width + reach) & (dy > -reach) & (dy < height + reach))
 
 
 def draw_fragments(painter: QPainter, fragments: np.ndarray, lo: int, hi: int, pixmap: QPixmap):
@@ -281,7 +283,7 @@ class RobotsItem(QGraphicsItem):
 
     def _draw(self, heading_bins, colour: int, radius_px: float, dpr: float) -> QPixmap:
         r = radius_px * dpr
-        rim = max(1.0, 0.12 * r)
+        rim = max(1.0, RIM_FRACTION * r)
         # the rim's outer half and a pixel of antialiasing, no more: every blitted pixel costs, 10,000 a frame
         side = int(math.ceil(2 * r + rim + 1))
         pixmap = QPixmap(side * len(heading_bins), side)

@@ -5,7 +5,7 @@ records ⟨winner, loser, created, swaps⟩ as parallel arrays. Every step, :met
 the predicates once on the continuous state (positions and velocities at the start of the step) and fires the
 transitions in the phase order T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1. Each token fires at most once per
 step; marking-dependent guards (``free``, ``near_pair``) see the marking left by the earlier phases, and
-transitions of one phase see the marking at the start of that phase. See ``design/potential-field.md`` §4.
+transitions of one phase see the marking at the start of that phase. See ``docs/model.md`` §5.
 
 Everything is vectorised over robots and candidate pairs; the only loops are over the phases and over the
 rounds of the T3 matching.
@@ -40,10 +40,10 @@ __all__ = [
 #: the current distance. Dividing by a smaller |Δv|² would only amplify rounding noise.
 REL_SPEED_EPS = 1e-18
 
-#: Speed [m/s] a held robot may show and still count as static (design invariant 4).
+#: Speed [m/s] a held robot may show and still count as static (``docs/model.md`` §5.5, invariant 4).
 STATIC_SPEED_TOL = 1e-12
 
-#: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (design invariant 5).
+#: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (``docs/model.md`` §5.5, invariant 5).
 OVERLAP_TOL = 1e-9
 
 
@@ -318,7 +318,7 @@ class ConflictNet:
       entered : (N,) int, the step the robot entered its current place [steps]
       fired : (N,) int8, the ``Transition`` the token fired in the last update, -1 for none
       timed_out : (N,) bool, True for the loser of a record that timed out in the last update (the
-        Simulation may make it back off, §4.5)
+        Simulation may make it back off, ``docs/model.md`` §5.5)
     The records K (axis 0 is the record):
       rec_winner, rec_loser : (K,) intp; rec_created : (K,) int [step]; rec_swaps : (K,) int;
       rec_since : (K,) int, step of creation or of the last swap [step];
@@ -587,7 +587,7 @@ class ConflictNet:
 
     def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
                          check_overlap: bool = True) -> list[str]:
-        """Descriptions of the violated invariants of §4.6 (empty when all hold).
+        """Descriptions of the violated invariants of ``docs/model.md`` §5.5 (empty when all hold).
 
         pos : (N, 2) float [m] and vel : (N, 2) float [m/s], the state after the robots moved with the
         marking of the last update (vel is the velocity they actually moved with); radius : (N,) float [m].

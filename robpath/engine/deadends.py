@@ -2,7 +2,7 @@
 
 ``dead_end(seed)`` builds one scene: a U obstacle with a random cavity width and depth, a random bar thickness
 and rotation, one robot starting inside the cavity and its target behind the back wall, with a fixed step budget.
-With the field alone the robot comes to rest inside the cavity (``design/potential-field.md`` §3, "How escape is
+With the field alone the robot comes to rest inside the cavity (``docs/model.md`` §4.5, "How escape is
 measured"). ``shortest_path_length`` is the length of the shortest path for a disc robot (a visibility graph over
 the obstacles grown by the robot radius), the yardstick for the path-length ratios the benchmark reports.
 

@@ -1,6 +1,6 @@
 """Attractive, classic (Khatib) and modified (Ge & Cui) repulsive potentials and forces: pure functions.
 
-Notation (``design/potential-field.md`` §1): clearance ρ, influence distance ρ0, k = 1/ρ − 1/ρ0,
+Notation (``docs/model.md`` §1–§2): clearance ρ, influence distance ρ0, k = 1/ρ − 1/ρ0,
 target distance ρ_g, target factor (ρ_g / L_g)^n. Every force is −∇U of the matching potential.
 Shapes: P interaction pairs or N points; vectors are (·, 2) [m]. A clearance below ε = EPS_FRACTION·ρ0 is
 clipped to ε, so contact gives a large but finite force; "no interaction" is exactly 0.

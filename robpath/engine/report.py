@@ -37,7 +37,7 @@ def _finite(x: float) -> float | None:
 
 
 def metrics_dict(sim: Simulation, scenario_name: str, wall_time: float) -> dict:
-    """The metrics object of ``design/cli.md``: stable keys, JSON-ready (infinities become null)."""
+    """The metrics object of ``robpath run --json`` (its keys are listed in README.md): stable keys, JSON-ready (infinities become null)."""
     m = sim.metrics
     counters = sim.conflicts.counters if sim.conflicts is not None else {}
     lengths = m.path_length

@@ -1,11 +1,11 @@
-"""A slow, loop-based reference for the potential-field engine, written from ``design/potential-field.md`` §1.
+"""A slow, loop-based reference for the potential-field engine, written from ``docs/model.md`` §1–§3.
 
 Everything here works on one point at a time with plain Python floats and ``math``; obstacle regions are shapely
 geometries built from the model's parameters (the documented shapes, not the engine's edge arrays). Circles and
 points use exact formulas. Nothing from ``robpath.engine`` is used to compute a reference value; the one engine
 hook at the end (``ForceProbe``) only records what the engine itself computed, so tests can compare the two.
 
-Conventions (§1.1–§1.8):
+Conventions (``docs/model.md`` §1–§2.4):
 - clearance ρ of a disc robot of radius r is d(q, O) − r; negative inside an obstacle;
 - n_OR is the unit vector from the obstacle's nearest boundary point toward free space at q;
 - k = 1/ρ_eff − 1/ρ0 for ρ ≤ ρ0 (ρ_eff = max(ρ, 0.01 ρ0)), else 0;
@@ -27,7 +27,7 @@ from robpath.model import (
     Scenario, SimParams, Target, UObstacle, WallObstacle, World,
 )
 
-EPS_FRACTION = 0.01          # ε = 0.01 ρ0 (§1.5)
+EPS_FRACTION = 0.01          # ε = 0.01 ρ0 (``docs/model.md`` §2.4)
 WALL_MITRE_LIMIT = 4.0       # the scenario format's mitre limit for wall joins; test walls keep their joins blunt
 
 
@@ -116,7 +116,7 @@ def _unit(dx: float, dy: float) -> tuple[float, float]:
 
 
 def nearest(q: tuple[float, float], ob: RefObstacle) -> Nearest:
-    """The obstacle's nearest boundary point to q (§1.6)."""
+    """The obstacle's nearest boundary point to q (§2.4)."""
     x, y = float(q[0]), float(q[1])
     if ob.kind == "point":
         px, py = ob.center
@@ -141,7 +141,7 @@ def nearest(q: tuple[float, float], ob: RefObstacle) -> Nearest:
 # --------------------------------------------------------------------------- potentials and forces
 @dataclass(frozen=True)
 class Field:
-    """The field parameters of §1 (names as in the scenario's ``field:``); ``technique`` "classic"/"modified"."""
+    """The field parameters of ``docs/model.md`` §1 (names as in the scenario's ``field:``); ``technique`` "classic"/"modified"."""
 
     delta: float = 1.0
     m: float = 2.0
@@ -167,7 +167,7 @@ def k_value(rho: float, rho0: float) -> float:
 
 
 def u_att(q, goal, delta: float, m: float = 2.0) -> float:
-    """U_att = ½ δ ρ_g^m (§1.2)."""
+    """U_att = ½ δ ρ_g^m (§2.1)."""
     return 0.5 * delta * math.hypot(goal[0] - q[0], goal[1] - q[1]) ** m
 
 
@@ -187,7 +187,7 @@ def target_factor(rho_g: float, n: float, length_scale: float) -> float:
 
 def u_rep(rho: float, alpha: float, rho0: float, rho_g: float | None = None, n: float | None = None,
           length_scale: float = 1.0) -> float:
-    """Classic ½ α k² (§1.3), or modified ½ α k² (ρ_g/L)^n (§1.4) when n is given."""
+    """Classic ½ α k² (§2.2), or modified ½ α k² (ρ_g/L)^n (§2.3) when n is given."""
     k = k_value(rho, rho0)
     u = 0.5 * alpha * k * k
     if n is not None:
@@ -197,7 +197,7 @@ def u_rep(rho: float, alpha: float, rho0: float, rho_g: float | None = None, n: 
 
 def f_rep(rho: float, normal, alpha: float, rho0: float, goal_unit=None, rho_g: float | None = None,
           n: float | None = None, length_scale: float = 1.0) -> tuple[float, float]:
-    """Classic α k/ρ² n_OR, or modified F1 n_OR + F2 n_RG (§1.4); ρ is clipped at ε for the force."""
+    """Classic α k/ρ² n_OR, or modified F1 n_OR + F2 n_RG (§2.3); ρ is clipped at ε for the force."""
     f1, f2 = f_rep_split(rho, alpha, rho0, rho_g, n, length_scale)
     fx, fy = f1 * normal[0], f1 * normal[1]
     if n is not None:
@@ -255,7 +255,7 @@ def total_force(q, goal, obstacles: list[RefObstacle], fld: Field, radius: float
 
 
 def robot_clearance(qi, ri: float, qj, rj: float) -> float:
-    """Rim-to-rim gap |q_i − q_j| − r_i − r_j (§1.5)."""
+    """Rim-to-rim gap |q_i − q_j| − r_i − r_j (§1)."""
     return math.hypot(qi[0] - qj[0], qi[1] - qj[1]) - ri - rj
 
 
@@ -351,7 +351,7 @@ CONTACT_FLOOR = 1e-6   # [m]
 
 def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float, rho_g: float, c_min: float,
               dt: float, speed_gain: float = 1.0) -> tuple[tuple[float, float], float, float]:
-    """§1.8 for one robot: (new position, new heading, speed)."""
+    """``docs/model.md`` §3 for one robot: (new position, new heading, speed)."""
     fx, fy = force
     f_fr = fx * math.cos(heading) + fy * math.sin(heading)
     f_lr = -fx * math.sin(heading) + fy * math.cos(heading)
@@ -361,8 +361,8 @@ def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float
     new_heading = wrap(heading + turn)
     residual = want - turn
     if c_min <= CONTACT_FLOOR:
-        raise ValueError("collision state: the reference does not step a robot in contact (§1.5)")
-    # §1.5's half-clearance cap, measured above the engine's documented contact floor of 1 µm
+        raise ValueError("collision state: the reference does not step a robot in contact (docs/model.md §3.2)")
+    # the half-clearance cap of docs/model.md §3.2, measured above the engine's documented contact floor of 1 µm
     cap = 0.5 * (c_min - CONTACT_FLOOR) / dt
     v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt, cap) * max(0.0, math.cos(residual))
     new_pos = (pos[0] + v * dt * math.cos(new_heading), pos[1] + v * dt * math.sin(new_heading))

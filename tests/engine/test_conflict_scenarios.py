@@ -1,4 +1,4 @@
-"""The Petri-net conflict resolver in whole runs of the real Simulation (design §4.6, scenarios S1–S5).
+"""The Petri-net conflict resolver in whole runs of the real Simulation (``docs/model.md`` §5.5–§5.6, scenarios S1–S5).
 
 Every bundled ``scenarios/conflict_*.yaml`` runs with the net on, and the net's invariants are checked after
 every single step; then each runs again with ``conflicts.enabled: false``, where only safety is required (the

@@ -1,7 +1,7 @@
 """The total field one robot sees (robpath.engine.fieldmap), checked on the paper's Fig. 1 scene and by hand.
 
 The Fig. 1 scene: target at the origin (here shifted to (5, 5)), point obstacles at (0.5, 0), (−1, 0) and
-(−0.5, 0.5) relative to it, δ = α = 1, ρ0 = 2, n = 2. Numbers checked (design note §1.7): the classic potential's
+(−0.5, 0.5) relative to it, δ = α = 1, ρ0 = 2, n = 2. Numbers checked (``docs/errata.md``): the classic potential's
 minimum along the x axis is at x_g − 0.1322 and is not a 2-D critical point; the classic field's true minima are
 at (−0.110, −0.754) and (0.412, 0.915); the modified field (n = 2) has the target as its only minimum.
 """

@@ -96,7 +96,7 @@ def test_fig1_modified_n2_reaches_the_target(start):
 
 
 def test_fig1_modified_small_n_is_still_trapped():
-    """§1.4: for small n spurious minima survive in the Fig. 1 scene."""
+    """``docs/model.md`` §2.3: for small n spurious minima survive in the Fig. 1 scene."""
     sim = Simulation(fig1("modified", (-3.0, 0.2), n=0.5))
     for _ in range(600):
         sim.step()

@@ -1,4 +1,4 @@
-"""``modified-escape``: the modified repulsion with a dead-end escape layer (``design/potential-field.md`` §3).
+"""``modified-escape``: the modified repulsion with a dead-end escape layer (``docs/model.md`` §4).
 
 Every robot is in one of three modes, kept as arrays over robots:
 

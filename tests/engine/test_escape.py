@@ -14,9 +14,8 @@ from robpath.engine.deadends import dead_end, packed, shortest_path_length
 from robpath.engine.simulation import Simulation
 from robpath.engine.techniques import make_technique, technique_names
 from robpath.engine.techniques.base import MODE_DESCENDING, MODE_WALL_FOLLOWING
-from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import RectObstacle, WallObstacle
-from robpath.model.params import ConflictParams, SimParams, World
+from robpath.model.params import ConflictParams, World
 from robpath.model.scenario import DEFAULT_TECHNIQUE, Scenario
 from robpath.model.shapes import obstacle_region
 

@@ -21,14 +21,50 @@ def _norm(v: np.ndarray) -> np.ndarray:
 
 
 def attractive_potential(rho_g: np.ndarray, delta: float, m: float) -> np.ndarray:
-    """U_att = ½ δ ρ_g^m. rho_g : (N,) [m] → (N,)."""
+    """U_att = ½ δ ρ_g^m (``docs/model.md`` §2.1).
+
+    Parameters
+    ----------
+    rho_g : array_like, shape (N,)
+        Distances to the targets [m].
+    delta : float
+        Attractive gain δ.
+    m : float
+        Exponent (2: the linear spring).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+
+    Examples
+    --------
+    >>> attractive_potential(np.array([0.0, 2.0]), delta=1.0, m=2).tolist()
+    [0.0, 2.0]
+    """
     return 0.5 * delta * np.asarray(rho_g, dtype=float) ** m
 
 
 def attractive_force(to_goal: np.ndarray, delta: float, m: float) -> np.ndarray:
-    """F_att = (m/2) δ ρ_g^(m−1) n_RG, which is δ (q_g − q) for m = 2.
+    """F_att = (m/2) δ ρ_g^(m−1) n_RG, which is δ (q_g − q) for m = 2 (``docs/model.md`` §2.1).
 
-    to_goal : (N, 2) q_g − q [m] → (N, 2). Zero at the goal itself (the cone m = 1 has no gradient there).
+    Parameters
+    ----------
+    to_goal : array_like, shape (N, 2)
+        q_g − q [m].
+    delta, m : float
+        Gain δ and exponent m of ``attractive_potential``.
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+        Zero at the goal itself (the cone m = 1 has no gradient there).
+
+    Examples
+    --------
+    >>> attractive_force(np.array([[3.0, 4.0]]), delta=0.5, m=2).tolist()
+    [[1.5, 2.0]]
+    >>> attractive_force(np.array([[0.0, 0.0]]), delta=1.0, m=1).tolist()
+    [[0.0, 0.0]]
     """
     to_goal = np.asarray(to_goal, dtype=float)
     if m == 2:
@@ -41,20 +77,85 @@ def attractive_force(to_goal: np.ndarray, delta: float, m: float) -> np.ndarray:
 
 
 def influence(clearance: np.ndarray, rho0: float) -> tuple[np.ndarray, np.ndarray]:
-    """k = 1/ρ_eff − 1/ρ0 inside the influence radius, else 0; and ρ_eff = max(ρ, ε). Both (P,)."""
+    """k = 1/ρ_eff − 1/ρ0 inside the influence radius, else 0, and ρ_eff = max(ρ, ε) (``docs/model.md`` §2.4).
+
+    Parameters
+    ----------
+    clearance : ndarray, shape (P,)
+        Clearances ρ [m], negative in overlap.
+    rho0 : float
+        Influence distance ρ0 [m]; ε = EPS_FRACTION·ρ0.
+
+    Returns
+    -------
+    k, rho_eff : ndarray, shape (P,)
+
+    Examples
+    --------
+    >>> k, rho_eff = influence(np.array([0.5, 1.0, 3.0, 0.0]), rho0=2.0)
+    >>> k.tolist(), rho_eff.tolist()
+    ([1.5, 0.5, 0.0, 49.5], [0.5, 1.0, 3.0, 0.02])
+    """
     rho_eff = np.maximum(clearance, EPS_FRACTION * rho0)
     k = np.where(clearance <= rho0, 1.0 / rho_eff - 1.0 / rho0, 0.0)
     return k, rho_eff
 
 
 def target_factor(rho_g: np.ndarray, n: float, length_scale: float) -> np.ndarray:
-    """(ρ_g / L_g)^n, the modified repulsion's factor. rho_g : (P,) [m] → (P,)."""
+    """(ρ_g / L_g)^n, the modified repulsion's factor (``docs/model.md`` §2.3).
+
+    Parameters
+    ----------
+    rho_g : array_like, shape (P,)
+        Distances to the targets [m].
+    n : float
+        Exponent.
+    length_scale : float
+        L_g [m].
+
+    Returns
+    -------
+    ndarray, shape (P,)
+
+    Examples
+    --------
+    >>> target_factor(np.array([2.0, 0.5]), n=2, length_scale=1.0).tolist()
+    [4.0, 0.25]
+    """
     return (np.asarray(rho_g, dtype=float) / length_scale) ** n
 
 
 def repulsive_potential(clearance: np.ndarray, rho0: float, alpha, rho_g=None, n: float | None = None,
                         length_scale: float = 1.0) -> np.ndarray:
-    """Classic ½ α k², or modified ½ α k² (ρ_g/L_g)^n when ``n`` is given. clearance, rho_g : (P,) [m]."""
+    """Classic ½ α k², or modified ½ α k² (ρ_g/L_g)^n when ``n`` is given (``docs/model.md`` §2.2–§2.3).
+
+    Parameters
+    ----------
+    clearance : array_like, shape (P,)
+        Clearances ρ [m].
+    rho0 : float
+        Influence distance ρ0 [m].
+    alpha : float or array_like, shape (P,)
+        Repulsive gain α.
+    rho_g : array_like, shape (P,), optional
+        Distances to the targets [m]; needed with ``n``.
+    n : float, optional
+        Exponent of the modified repulsion; None for the classic one.
+    length_scale : float
+        L_g [m].
+
+    Returns
+    -------
+    ndarray, shape (P,)
+        0 outside the influence distance.
+
+    Examples
+    --------
+    >>> repulsive_potential(np.array([1.0, 3.0]), rho0=2.0, alpha=1.0).tolist()
+    [0.125, 0.0]
+    >>> repulsive_potential(np.array([1.0]), rho0=2.0, alpha=1.0, rho_g=np.array([2.0]), n=2).tolist()
+    [0.5]
+    """
     k, _ = influence(np.asarray(clearance, dtype=float), rho0)
     u = 0.5 * np.asarray(alpha, dtype=float) * k * k
     if n is not None:
@@ -64,12 +165,44 @@ def repulsive_potential(clearance: np.ndarray, rho0: float, alpha, rho_g=None, n
 
 def repulsive_force(clearance: np.ndarray, normal: np.ndarray, rho0: float, alpha, *, rho_g=None,
                     goal_unit=None, n: float | None = None, length_scale: float = 1.0) -> np.ndarray:
-    """−∇ of ``repulsive_potential`` for robots at the given clearances.
+    """−∇ of ``repulsive_potential`` for robots at the given clearances (``docs/model.md`` §2.2–§2.3).
 
-    clearance : (P,) [m]; normal : (P, 2) unit ∇ρ (away from the obstacle); alpha : scalar or (P,).
-    Classic (n is None): α k / ρ² · n_OR.
-    Modified: F1 n_OR + F2 n_RG with F1 = α k (ρ_g/L)^n / ρ², F2 = (n/2) α k² ρ_g^(n−1) / L^n, where
-    goal_unit : (P, 2) n_RG and rho_g : (P,) [m]. F2 is 0 at the goal itself.
+    Classic (n is None): α k / ρ² · n_OR. Modified: F1 n_OR + F2 n_RG with F1 = α k (ρ_g/L)^n / ρ² and
+    F2 = (n/2) α k² ρ_g^(n−1) / L^n; F2 is 0 at the goal itself.
+
+    Parameters
+    ----------
+    clearance : array_like, shape (P,)
+        Clearances ρ [m].
+    normal : ndarray, shape (P, 2)
+        Unit ∇ρ, n_OR (away from the obstacle).
+    rho0 : float
+        Influence distance ρ0 [m].
+    alpha : float or array_like, shape (P,)
+        Repulsive gain α.
+    rho_g : array_like, shape (P,), optional
+        Distances to the targets [m]; needed with ``n``.
+    goal_unit : ndarray, shape (P, 2), optional
+        n_RG, the unit vectors toward the targets; needed with ``n``.
+    n : float, optional
+        Exponent of the modified repulsion; None for the classic one.
+    length_scale : float
+        L_g [m].
+
+    Returns
+    -------
+    ndarray, shape (P, 2)
+
+    Examples
+    --------
+    One unit of clearance inside ρ0 = 2: k = 0.5, so the classic push is α k / ρ² = 0.5; the modified one at
+    ρ_g = 2 adds the factor 4 to the push and a pull F2 = (2/2)·0.25·2 = 0.5 toward the goal.
+
+    >>> away, up = np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]])
+    >>> repulsive_force(np.array([1.0]), away, rho0=2.0, alpha=1.0).tolist()
+    [[0.5, 0.0]]
+    >>> repulsive_force(np.array([1.0]), away, 2.0, 1.0, rho_g=np.array([2.0]), goal_unit=up, n=2).tolist()
+    [[2.0, 0.5]]
     """
     clearance = np.asarray(clearance, dtype=float)
     alpha = np.asarray(alpha, dtype=float)

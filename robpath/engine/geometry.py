@@ -31,12 +31,45 @@ CANDIDATE_SKIN = 0.5      # [m] margin of the cached candidate lists, found agai
 
 def length(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """√(x² + y²) elementwise. np.hypot also guards against overflow, which metre-scale values never reach, and
-    is about ten times slower."""
+    is about ten times slower.
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Components, of one shape.
+
+    Returns
+    -------
+    ndarray
+        The lengths, of the same shape.
+
+    Examples
+    --------
+    >>> length(np.array([3.0]), np.array([4.0])).tolist()
+    [5.0]
+    """
     return np.sqrt(x * x + y * y)
 
 
 def scale_rows(s: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``s[:, None] * v`` for s (P,) and v (P, 2), computed a column at a time."""
+    """``s[:, None] * v`` for s (P,) and v (P, 2), computed a column at a time.
+
+    Parameters
+    ----------
+    s : ndarray, shape (P,)
+        Scale of each row.
+    v : ndarray, shape (P, 2)
+        Vectors.
+
+    Returns
+    -------
+    ndarray, shape (P, 2)
+
+    Examples
+    --------
+    >>> scale_rows(np.array([2.0, 0.5]), np.array([[1.0, 1.0], [4.0, 2.0]])).tolist()
+    [[2.0, 2.0], [2.0, 1.0]]
+    """
     out = np.empty(v.shape, DTYPE)
     np.multiply(v[:, 0], s, out=out[:, 0])
     np.multiply(v[:, 1], s, out=out[:, 1])
@@ -45,7 +78,25 @@ def scale_rows(s: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def unit_rows(v: np.ndarray, size: np.ndarray) -> np.ndarray:
     """``v / size[:, None]`` for v (P, 2) and its lengths size (P,), with the rows whose size is not above TINY
-    (no direction) set to zero, computed a column at a time."""
+    (no direction) set to zero, computed a column at a time.
+
+    Parameters
+    ----------
+    v : ndarray, shape (P, 2)
+        Vectors.
+    size : ndarray, shape (P,)
+        Their lengths.
+
+    Returns
+    -------
+    ndarray, shape (P, 2)
+        Unit vectors; zero rows for vectors without a direction.
+
+    Examples
+    --------
+    >>> unit_rows(np.array([[3.0, 4.0], [0.0, 0.0]]), np.array([5.0, 0.0])).tolist()
+    [[0.6, 0.8], [0.0, 0.0]]
+    """
     safe = np.maximum(size, TINY)
     out = np.empty(v.shape, DTYPE)
     np.divide(v[:, 0], safe, out=out[:, 0])
@@ -57,7 +108,23 @@ def unit_rows(v: np.ndarray, size: np.ndarray) -> np.ndarray:
 
 
 def max_moved(pos: np.ndarray, since: np.ndarray) -> float:
-    """The largest distance any point moved from ``since`` to ``pos`` (both (N, 2)) [m]; 0 for no points."""
+    """The largest distance any point moved from ``since`` to ``pos``.
+
+    Parameters
+    ----------
+    pos, since : ndarray, shape (N, 2)
+        Positions now and before [m].
+
+    Returns
+    -------
+    float
+        [m]; 0 for no points.
+
+    Examples
+    --------
+    >>> max_moved(np.array([[1.0, 1.0], [3.0, 4.0]]), np.zeros((2, 2)))
+    5.0
+    """
     if len(pos) == 0:
         return 0.0
     d = pos - since
@@ -108,7 +175,32 @@ class ObstacleGeometry:
 
 def build_geometry(obstacles: tuple[Obstacle, ...] | list[Obstacle], world: World, default_alpha: float
                    ) -> ObstacleGeometry:
-    """Capsule arrays for the scenario's obstacles, followed by the four border walls when ``world.walls``."""
+    """Capsule arrays for the scenario's obstacles, followed by the four border walls when ``world.walls``.
+
+    Parameters
+    ----------
+    obstacles : sequence of Obstacle
+        The scenario's obstacles.
+    world : World
+        Its size and whether the border is a wall.
+    default_alpha : float
+        α of the obstacles that do not set their own.
+
+    Returns
+    -------
+    ObstacleGeometry
+
+    Examples
+    --------
+    A 2 m square is four edges, a circle one zero-length capsule of its radius:
+
+    >>> from robpath.model.obstacles import CircleObstacle, RectObstacle
+    >>> from robpath.model.params import World
+    >>> g = build_geometry([RectObstacle(id="box", center=(5.0, 5.0), size=(2.0, 2.0)),
+    ...                     CircleObstacle(id="c", center=(0.0, 0.0), radius=1.0)], World(10, 10, walls=False), 1.0)
+    >>> g.ids, len(g.a), g.bounds().tolist()
+    (['box', 'c'], 5, [[4.0, 4.0, 6.0, 6.0], [-1.0, -1.0, 1.0, 1.0]])
+    """
     a, b, cap, owner, alpha, solid, ids = [], [], [], [], [], [], []
     for k, obstacle in enumerate(obstacles):
         alpha.append(default_alpha if obstacle.alpha is None else obstacle.alpha)
@@ -147,7 +239,20 @@ def build_geometry(obstacles: tuple[Obstacle, ...] | list[Obstacle], world: Worl
 def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Nearest points on segments [a, b] to points q, elementwise.
 
-    q, a, b : (P, 2) [m] → (P, 2) [m]. A zero-length segment gives its point.
+    Parameters
+    ----------
+    q, a, b : ndarray, shape (P, 2)
+        Points and segment end points [m].
+
+    Returns
+    -------
+    ndarray, shape (P, 2)
+        [m]. A zero-length segment gives its point.
+
+    Examples
+    --------
+    >>> segment_nearest(np.array([[1.0, 2.0]]), np.array([[0.0, 0.0]]), np.array([[4.0, 0.0]])).tolist()
+    [[1.0, 0.0]]
     """
     ab = b - a
     aq = q - a
@@ -262,8 +367,27 @@ class ObstacleIndex:
     def pairs(self, pos: np.ndarray, reach: np.ndarray | float | None = None) -> ObstaclePairs:
         """The nearest boundary point of every obstacle within ``reach`` of each robot centre.
 
-        pos : (N, 2) [m]; reach : scalar or (N,) [m] (at most the index's reach). An obstacle containing the
-        robot's centre is always reported, at any depth.
+        Parameters
+        ----------
+        pos : ndarray, shape (N, 2)
+            Robot centres [m].
+        reach : float or ndarray, shape (N,), optional
+            [m], at most the index's reach (its default). An obstacle containing the robot's centre is always
+            reported, at any depth.
+
+        Returns
+        -------
+        ObstaclePairs
+
+        Examples
+        --------
+        >>> from robpath.model.obstacles import CircleObstacle, RectObstacle
+        >>> from robpath.model.params import World
+        >>> g = build_geometry([RectObstacle(id="box", center=(5.0, 5.0), size=(2.0, 2.0)),
+        ...                     CircleObstacle(id="c", center=(0.0, 0.0), radius=1.0)], World(10, 10, False), 1.0)
+        >>> p = ObstacleIndex(g, reach=3.0).pairs(np.array([[8.0, 5.0], [2.0, 0.0]]))
+        >>> p.robot.tolist(), p.obstacle.tolist(), p.distance.tolist(), p.nearest.tolist()
+        ([0, 1], [0, 1], [2.0, 1.0], [[6.0, 5.0], [1.0, 0.0]])
         """
         g = self.geometry
         n = len(pos)

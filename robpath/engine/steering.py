@@ -11,14 +11,46 @@ import numpy as np
 
 
 def wrap_angle(theta: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (−π, π]."""
+    """Angles wrapped to (−π, π].
+
+    Parameters
+    ----------
+    theta : ndarray
+        Angles [rad], any shape.
+
+    Returns
+    -------
+    ndarray
+        The same angles in (−π, π]; −π becomes π.
+
+    Examples
+    --------
+    >>> wrap_angle(np.array([np.pi, -np.pi, 1.5 * np.pi])).round(4).tolist()
+    [3.1416, 3.1416, -1.5708]
+    """
     wrapped = np.mod(theta + np.pi, 2 * np.pi) - np.pi
     return np.where(wrapped == -np.pi, np.pi, wrapped)
 
 
 def wrap_turned(theta: np.ndarray) -> np.ndarray:
     """``wrap_angle`` for angles within (−3π, 3π], such as a wrapped heading plus one step's turn: two compares,
-    several times cheaper than np.mod on large arrays. Other angles go through ``wrap_angle``."""
+    several times cheaper than np.mod on large arrays. Other angles go through ``wrap_angle``.
+
+    Parameters
+    ----------
+    theta : ndarray, shape (N,)
+        Angles [rad].
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The same angles in (−π, π].
+
+    Examples
+    --------
+    >>> wrap_turned(np.array([4.0, -4.0, 1.0])).round(4).tolist()
+    [-2.2832, 2.2832, 1.0]
+    """
     out = np.where(theta > np.pi, theta - 2 * np.pi, theta)
     out = np.where(out <= -np.pi, out + 2 * np.pi, out)
     if len(out) and not (-np.pi < out.min() and out.max() <= np.pi):
@@ -27,8 +59,28 @@ def wrap_turned(theta: np.ndarray) -> np.ndarray:
 
 
 def body_force(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The force in the robot's frame: (F_front, F_left), each (N,). cos_h, sin_h (N,): the heading as a unit
-    vector; force (N, 2)."""
+    """The force in the robot's frame (``docs/model.md`` §3.1).
+
+    Parameters
+    ----------
+    cos_h, sin_h : ndarray, shape (N,)
+        The heading as a unit vector.
+    force : ndarray, shape (N, 2)
+        The force in the world frame.
+
+    Returns
+    -------
+    f_front, f_left : ndarray, shape (N,)
+        F_fr along the heading, and F_lr to its left (counter-clockwise).
+
+    Examples
+    --------
+    A robot facing +y feels (1, 2) as 2 ahead and 1 to its right:
+
+    >>> f_front, f_left = body_force(np.array([0.0]), np.array([1.0]), np.array([[1.0, 2.0]]))
+    >>> f_front.tolist(), f_left.tolist()
+    ([2.0], [-1.0])
+    """
     f_front = force[:, 0] * cos_h + force[:, 1] * sin_h
     f_front += 0.0        # −0 becomes +0 (and nothing else changes): a zero force gives atan2(±0, +0) = ±0, no turn
     f_left = force[:, 1] * cos_h - force[:, 0] * sin_h
@@ -38,12 +90,42 @@ def body_force(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray) -> tuple
 def steer(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray, max_turn_rate: np.ndarray, dt: float,
           speed_cap: np.ndarray, limit_unit: tuple[np.ndarray, np.ndarray] | None = None
           ) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:
-    """One steering step: turn first (as in (A2)), then the speed.
+    """One steering step: turn first (as in (A2)), then the speed (``docs/model.md`` §3.1–§3.2).
 
-    cos_h, sin_h (N,): the heading as a unit vector; force (N, 2); max_turn_rate (N,) [rad/s]; speed_cap (N,)
-    [m/s], already the minimum of v_max, k_v|F|, ρ_g/Δt and the clearance cap; limit_unit: (cos, sin) of
-    max_turn_rate·Δt, each (N,), if the caller keeps them (they are constants of a run). Returns (speed (N,)
-    [m/s], turn rate (N,) [rad/s], (cos, sin) of the heading after the turn, each (N,)).
+    Parameters
+    ----------
+    cos_h, sin_h : ndarray, shape (N,)
+        The heading as a unit vector.
+    force : ndarray, shape (N, 2)
+        The vector each robot steers by.
+    max_turn_rate : ndarray, shape (N,)
+        ω_max [rad/s].
+    dt : float
+        Δt [s].
+    speed_cap : ndarray, shape (N,)
+        [m/s], already the minimum of v_max, k_v|F|, ρ_g/Δt and the clearance cap.
+    limit_unit : (ndarray, ndarray), each shape (N,), optional
+        (cos, sin) of max_turn_rate·Δt, if the caller keeps them (they are constants of a run).
+
+    Returns
+    -------
+    speed : ndarray, shape (N,)
+        [m/s], the cap times clip(cos e, 0, 1) of the heading error e left after the turn.
+    turn_rate : ndarray, shape (N,)
+        [rad/s].
+    heading : (ndarray, ndarray), each shape (N,)
+        (cos, sin) of the heading after the turn.
+
+    Examples
+    --------
+    Two robots facing +x with ω_max Δt = 18°: the first is pushed along +y, turns the full 18° and keeps
+    cos 72° of its speed; the second is pushed straight ahead and keeps all of it.
+
+    >>> speed, turn_rate, (c, s) = steer(np.array([1.0, 1.0]), np.array([0.0, 0.0]),
+    ...                                  np.array([[0.0, 1.0], [2.0, 0.0]]), np.array([np.pi, np.pi]), 0.1,
+    ...                                  np.array([1.0, 1.0]))
+    >>> speed.round(4).tolist(), turn_rate.round(4).tolist(), c.round(4).tolist(), s.round(4).tolist()
+    ([0.309, 1.0], [3.1416, 0.0], [0.9511, 1.0], [0.309, 0.0])
 
     No trigonometry but one atan2 for almost every robot. One whose turn is not limited now faces along the
     force, F/|F|, and keeps its speed cap (no heading error is left); one without force has not turned. A limited

@@ -24,10 +24,34 @@ __all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario
 
 
 def parse_scenario(text: str, filename: str = "<string>", known_techniques: Iterable[str] | None = None) -> Scenario:
-    """The scenario that the YAML ``text`` describes, checked; ``filename`` is only used in messages.
+    """The scenario that the YAML ``text`` describes, checked.
 
-    known_techniques : the registered technique names; when given, ``technique`` must be one of them.
-    Raises ScenarioError naming the file, line and path of the first problem.
+    Parameters
+    ----------
+    text : str
+        YAML in the scenario format (``docs/scenario-format.md``).
+    filename : str
+        Only used in messages.
+    known_techniques : iterable of str, optional
+        The registered technique names; when given, ``technique`` must be one of them.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file, line and path of the first problem.
+
+    Examples
+    --------
+    >>> parse_scenario("version: 1\\nworld: {width: 10, height: 5}\\n").world
+    World(width=10.0, height=5.0, walls=True)
+    >>> parse_scenario("version: 1\\nworld: {width: -1, height: 5}\\n", "bad.yaml")
+    Traceback (most recent call last):
+    ...
+    robpath.errors.ScenarioError: bad.yaml:2: world.width: expected a number > 0, got -1
     """
     known = None if known_techniques is None else tuple(known_techniques)    # read twice on a bad file
     with gc_paused():
@@ -53,7 +77,31 @@ def _parse(text: str, filename: str, known_techniques: tuple[str, ...] | None, *
 
 
 def load_scenario(path: str | os.PathLike, known_techniques: Iterable[str] | None = None) -> Scenario:
-    """The scenario in the file at ``path`` (UTF-8 YAML), checked like ``parse_scenario``."""
+    """The scenario in the file at ``path`` (UTF-8 YAML), checked like ``parse_scenario``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    known_techniques : iterable of str, optional
+        As for ``parse_scenario``.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        When the file cannot be read, is not UTF-8, or is not a valid scenario.
+
+    Examples
+    --------
+    >>> from importlib.resources import files
+    >>> scenario = load_scenario(files("robpath.scenarios") / "default.yaml")
+    >>> scenario.name, len(scenario.robots), scenario.technique
+    ('A small yard', 10, 'modified-escape')
+    """
     filename = os.fspath(path)
     try:
         with open(filename, "rb") as handle:
@@ -73,7 +121,27 @@ def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:
     """Write ``scenario`` to ``path`` atomically (a temporary file in the same folder, then a rename).
 
     The scenario is written as it is, without validation, so that an editor can save work in progress.
-    Raises RobpathError when the file cannot be written; the old file, if any, is then unchanged.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    path : str or os.PathLike
+
+    Raises
+    ------
+    RobpathError
+        When the file cannot be written; the old file, if any, is then unchanged.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from robpath.model import Scenario, World
+    >>> scenario = Scenario(world=World(10.0, 5.0), name="yard")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     save_scenario(scenario, Path(folder) / "yard.yaml")
+    ...     load_scenario(Path(folder) / "yard.yaml") == scenario
+    True
     """
     text = dump_scenario(scenario)
     try:

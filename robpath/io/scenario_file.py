@@ -220,7 +220,30 @@ TOP_LEVEL_KEYS = TOP_LEVEL_KEYS + (Key("hardware", HardwareKind()),)   # default
 
 
 def scenario_from_data(data: Any, src: Source) -> Scenario:
-    """The Scenario that the plain data of a whole file describes (types and keys checked, not yet semantics)."""
+    """The Scenario that the plain data of a whole file describes (types and keys checked, not yet semantics).
+
+    Parameters
+    ----------
+    data : Any
+        The file's YAML as plain data (dicts, lists, scalars).
+    src : Source
+        The file name and line marks, for messages.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file, line and key of the first problem.
+
+    Examples
+    --------
+    >>> from robpath.io.yamlnodes import LineMap, Source
+    >>> scenario_from_data({"version": 1, "world": {"width": 10, "height": 5}}, Source("a.yaml", LineMap())).world
+    World(width=10.0, height=5.0, walls=True)
+    """
     if not isinstance(data, dict):
         raise src.error("", f"expected a scenario as a mapping (version, world, obstacles, ...), got "
                             f"{describe(data)}")
@@ -232,7 +255,24 @@ def scenario_from_data(data: Any, src: Source) -> Scenario:
 
 
 def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
-    """The scenario as plain data (dicts, lists, str, float, int, bool, None) in the file's key order."""
+    """The scenario as plain data (dicts, lists, str, float, int, bool, None) in the file's key order.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    dict
+        Every key of the format, defaults included (``hardware`` only when set).
+
+    Examples
+    --------
+    >>> from robpath.model import Scenario, World
+    >>> data = scenario_to_dict(Scenario(world=World(10.0, 5.0)))
+    >>> list(data)[:4], data["world"]
+    (['version', 'name', 'world', 'technique'], {'width': 10.0, 'height': 5.0, 'walls': True})
+    """
     return write_keys(scenario, TOP_LEVEL_KEYS)
 
 
@@ -292,7 +332,30 @@ HEADER_KEYS = ("version", "name", "description")     # written together; a blank
 
 
 def dump_scenario(scenario: Scenario) -> str:
-    """The scenario as YAML text of the format (``parse_scenario`` of it gives an equal Scenario)."""
+    """The scenario as YAML text of the format (``parse_scenario`` of it gives an equal Scenario).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    str
+        YAML, one blank line between sections.
+
+    Examples
+    --------
+    >>> from robpath.io import parse_scenario
+    >>> from robpath.model import Scenario, World
+    >>> scenario = Scenario(world=World(10.0, 5.0), name="yard")
+    >>> print(dump_scenario(scenario).split("\\n\\n")[1])
+    world:
+      width: 10.0
+      height: 5.0
+      walls: true
+    >>> parse_scenario(dump_scenario(scenario)) == scenario
+    True
+    """
     data = scenario_to_dict(scenario)
     header = {key: value for key, value in data.items() if key in HEADER_KEYS}
     chunks = [header] + [{key: value} for key, value in data.items() if key not in HEADER_KEYS]

@@ -127,7 +127,36 @@ class HardwareConfig:
 def parse_address(value: Any, path: str, default_port: int | None, allow_port_zero: bool = False
                   ) -> tuple[str, int]:
     """ "host:port", "host" (default_port; None: a port is required), "[v6]:port" or a port number alone
-    (host 127.0.0.1) → (host, port)."""
+    (host 127.0.0.1) → (host, port).
+
+    Parameters
+    ----------
+    value : str or int
+        The address as written in the file.
+    path : str
+        The key's path, for messages.
+    default_port : int or None
+        The port of an address without one; None: a port is required.
+    allow_port_zero : bool
+        Whether port 0 (any free port) is accepted.
+
+    Returns
+    -------
+    (str, int)
+        Host and port.
+
+    Raises
+    ------
+    ScenarioError
+        Naming ``path``, for an address that cannot be read.
+
+    Examples
+    --------
+    >>> parse_address("10.0.0.2:9000", "hardware.address", None)
+    ('10.0.0.2', 9000)
+    >>> parse_address(9000, "hardware.address", None)
+    ('127.0.0.1', 9000)
+    """
     if type(value) is int:
         host, port_text = DEFAULT_HOST, str(value)
     elif isinstance(value, str) and value.strip():

@@ -102,7 +102,23 @@ OBSTACLE_TYPES: dict[str, type] = {
 
 
 def reference_point(obstacle: Obstacle) -> Vec2:
-    """The point that moves with the obstacle: its centre, position or first vertex [m]."""
+    """The point that moves with the obstacle: its centre, position or first vertex [m].
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+
+    Returns
+    -------
+    (float, float)
+
+    Examples
+    --------
+    >>> reference_point(WallObstacle(id="w", points=((0.0, 0.0), (4.0, 0.0))))
+    (0.0, 0.0)
+    >>> reference_point(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0)))
+    (5.0, 5.0)
+    """
     if isinstance(obstacle, PointObstacle):
         return obstacle.position
     if isinstance(obstacle, (PolygonObstacle, WallObstacle)):
@@ -111,7 +127,24 @@ def reference_point(obstacle: Obstacle) -> Vec2:
 
 
 def translated(obstacle: Obstacle, dx: float, dy: float) -> Obstacle:
-    """The same obstacle moved by (dx, dy) [m]; its motion is moved along so that a path stays attached."""
+    """The same obstacle moved by (dx, dy) [m]; its motion is moved along so that a path stays attached.
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+    dx, dy : float
+        [m].
+
+    Returns
+    -------
+    Obstacle
+        A new obstacle of the same kind (obstacles are frozen).
+
+    Examples
+    --------
+    >>> translated(WallObstacle(id="w", points=((0.0, 0.0), (4.0, 0.0))), 1.0, 2.0).points
+    ((1.0, 2.0), (5.0, 2.0))
+    """
     from dataclasses import replace
 
     def move(p: Vec2) -> Vec2:

@@ -23,7 +23,28 @@ def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
 
     Groups become robots named ``prefix + k``. A robot without a target gets the nearest one (straight-line
     distance at start); without any target in the scenario its target stays None (it stands still).
-    Raises ScenarioError (path ``robots[i]``) when a group cannot be placed.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    tuple of RobotSpec
+
+    Raises
+    ------
+    ScenarioError
+        With the path ``robots[i]``, when a group cannot be placed.
+
+    Examples
+    --------
+    >>> from robpath.model import RobotGroup, RobotSpec, Scenario, Target, World
+    >>> group = RobotGroup(count=3, area=(2.0, 2.0, 8.0, 4.0), kind="grid")
+    >>> scenario = Scenario(world=World(10.0, 10.0), robots=(RobotSpec("a", (1.0, 1.0)), group),
+    ...                     targets=(Target("t", (9.0, 9.0)),))
+    >>> [(r.id, r.position, r.target) for r in expand_robots(scenario)]
+    [('a', (1.0, 1.0), 't'), ('g1-1', (3.0, 3.0), 't'), ('g1-2', (5.0, 3.0), 't'), ('g1-3', (7.0, 3.0), 't')]
     """
     regions = [obstacle_region(o) for o in scenario.obstacles]
     placed: list[RobotSpec] = []

@@ -39,10 +39,40 @@ class Scenario:
     version: int = FORMAT_VERSION
 
     def with_(self, **changes) -> "Scenario":
-        """A copy with some fields replaced (``dataclasses.replace``)."""
+        """A copy with some fields replaced (``dataclasses.replace``).
+
+        Parameters
+        ----------
+        **changes
+            Field names and their new values.
+
+        Returns
+        -------
+        Scenario
+
+        Examples
+        --------
+        >>> Scenario(name="yard").with_(technique="classic").technique
+        'classic'
+        """
         return replace(self, **changes)
 
     def target_by_id(self, target_id: str) -> Target:
+        """The target named ``target_id``; KeyError when there is none.
+
+        Parameters
+        ----------
+        target_id : str
+
+        Returns
+        -------
+        Target
+
+        Examples
+        --------
+        >>> Scenario(targets=(Target("t", (9.0, 9.0)),)).target_by_id("t").position
+        (9.0, 9.0)
+        """
         for target in self.targets:
             if target.id == target_id:
                 return target

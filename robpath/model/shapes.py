@@ -27,7 +27,23 @@ def _rotated(geom, angle_deg: float, center) -> Polygon:
 
 
 def obstacle_region(obstacle: Obstacle):
-    """The closed region the obstacle occupies: a Polygon (or Point for a point obstacle)."""
+    """The closed region the obstacle occupies: a Polygon (or Point for a point obstacle).
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+
+    Returns
+    -------
+    shapely.Polygon or shapely.Point
+        A circle is its circumscribed polygon, so that "clear of the polygon" implies clear of the circle.
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import RectObstacle
+    >>> obstacle_region(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0))).area
+    2.0
+    """
     if isinstance(obstacle, RectObstacle):
         (cx, cy), (w, h) = obstacle.center, obstacle.size
         return _rotated(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), obstacle.angle, (cx, cy))
@@ -63,6 +79,21 @@ def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
     """The boundary rings of a non-circle obstacle, each a closed ``(k, 2)`` float array (first == last).
 
     A point obstacle is one ring of a single repeated point: one zero-length edge, whose distance is to the point.
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+        Not a CircleObstacle (the engine treats circles exactly, as one capsule).
+
+    Returns
+    -------
+    list of ndarray, each shape (k, 2)
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import RectObstacle
+    >>> obstacle_rings(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0)))[0].tolist()
+    [[6.0, 4.5], [6.0, 5.5], [4.0, 5.5], [4.0, 4.5], [6.0, 4.5]]
     """
     if isinstance(obstacle, PointObstacle):
         p = np.asarray(obstacle.position, dtype=float)
@@ -77,7 +108,22 @@ def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
 
 
 def bounding_box(obstacle: Obstacle) -> tuple[float, float, float, float]:
-    """(xmin, ymin, xmax, ymax) of the obstacle [m]."""
+    """(xmin, ymin, xmax, ymax) of the obstacle [m].
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+
+    Returns
+    -------
+    (float, float, float, float)
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import CircleObstacle
+    >>> bounding_box(CircleObstacle(id="c", center=(1.0, 2.0), radius=0.5))
+    (0.5, 1.5, 1.5, 2.5)
+    """
     if isinstance(obstacle, CircleObstacle):
         (cx, cy), r = obstacle.center, obstacle.radius
         return (cx - r, cy - r, cx + r, cy + r)
@@ -87,7 +133,26 @@ def bounding_box(obstacle: Obstacle) -> tuple[float, float, float, float]:
 def clear_discs(regions, xy: np.ndarray, radius: np.ndarray | float) -> np.ndarray:
     """Which discs keep clear of every region.
 
-    xy : (N, 2) float [m]; radius : (N,) or scalar [m]; returns (N,) bool, True where the disc touches nothing.
+    Parameters
+    ----------
+    regions : sequence of shapely geometries
+        As from ``obstacle_region``.
+    xy : array_like, shape (N, 2)
+        Disc centres [m].
+    radius : float or array_like, shape (N,)
+        Disc radii [m].
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+        True where the disc touches nothing.
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import RectObstacle
+    >>> box = obstacle_region(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0)))
+    >>> clear_discs([box], np.array([[5.0, 5.0], [8.0, 5.0]]), 0.5).tolist()
+    [False, True]
     """
     xy = np.asarray(xy, dtype=float).reshape(-1, 2)
     ok = np.ones(len(xy), dtype=bool)

@@ -24,7 +24,8 @@ _LAZY = {
     "ScenarioError": "robpath.errors",
 }
 
-__all__ = [*_LAZY, "techniques", "__version__"]
+__all__ = ["load_scenario", "parse_scenario", "save_scenario", "Scenario", "Simulation", "run_to_end", "RobpathError",
+           "ScenarioError", "techniques", "__version__"]
 
 if TYPE_CHECKING:
     from robpath import techniques

@@ -68,3 +68,7 @@ def test_the_api_md_script_runs_and_plots(tmp_path):
     assert re.fullmatch(r"10 of 10 robots arrived in \d+ steps \(\d+\.\d s\); contact episodes: 0\n", done.stdout)
     picture = tmp_path / "trajectories.png"
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and picture.stat().st_size > 10_000
+
+
+def test_all_names_the_lazy_table():
+    assert set(robpath.__all__) == set(robpath._LAZY) | {"techniques", "__version__"}

@@ -19,6 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.errors import ScenarioError
 from robpath.model.params import PRIORITY_RULES, ConflictParams
 
@@ -136,7 +137,7 @@ class ConflictSettings:
     hysteresis_factor: float = 0.5
     t_neg: int = 200
     t_wait: int = 200
-    progress_window: int = 60
+    progress_window: int = PROGRESS_WINDOW
     max_swaps: int = 2
     min_dwell: int = 3
 
@@ -369,10 +370,6 @@ class ConflictNet:
         """(N,) bool: robots that must not move this step (P1, P6, and the losers in P4)."""
         place = self.place
         return (place == _P1) | (place == _P6) | ((place == _P4) & ~self.winner)
-
-    def static_obstacles(self) -> np.ndarray:
-        """(N,) bool: robots the others should treat as static discs; the same set as :meth:`hold`."""
-        return self.hold()
 
     # ------------------------------------------------------------------ update
     def update(self, step: int, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, rho_g: np.ndarray,

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from robpath.engine.geometry import scale_rows
+from robpath.engine.geometry import TINY, scale_rows
 
-TINY = 1e-12
 EPS_FRACTION = 0.01     # ε = 0.01·ρ0: clipping changes behaviour only within ε of contact
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
+from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
                                      unit_rows)
 from robpath.engine.metrics import Metrics
@@ -30,8 +31,7 @@ SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots sl
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
-STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
-STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
+STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt is no progress (W = PROGRESS_WINDOW)
 
 
 @dataclass(frozen=True)
@@ -226,11 +226,6 @@ class Simulation:
             self.arrived[robot] = False
             self._arrive()
 
-    def set_target(self, robot: int, target_id: str | None) -> None:
-        self.target_index[robot] = -1 if target_id is None else self.target_ids.index(target_id)
-        self.arrived[robot] = False
-        self._arrive()
-
     def with_field(self, **changes) -> None:
         """Change field parameters live (δ, α, ρ0, n, ...)."""
         self.scenario = self.scenario.with_(field=replace(self.scenario.field, **changes))
@@ -373,12 +368,6 @@ class Simulation:
             self._heading_unit = cached
         return cached[1], cached[2]
 
-    @property
-    def last_force(self) -> np.ndarray | None:
-        """(N, 2) the total field force of the last planned step (None before the first)."""
-        ctx = getattr(self, "_ctx", None)
-        return None if ctx is None else ctx.force
-
     def stuck_steps(self) -> np.ndarray:
         """(N,) steps since each robot last moved more than the progress threshold."""
         return self.step_count - self._anchor_step
@@ -393,7 +382,7 @@ class Simulation:
     def _update_progress(self) -> None:
         """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts."""
         d = self.pos - self._anchor
-        moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
+        moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * PROGRESS_WINDOW * self.dt
         moved |= getattr(self, "_held", False)
         rows = np.flatnonzero(moved)        # row indices: boolean masks on (N, 2) arrays are far slower
         self._anchor[rows] = self.pos.take(rows, axis=0)

@@ -170,7 +170,3 @@ def assign_target(scenario: Scenario, robot_indices, target_id: str | None) -> S
     return scenario.with_(robots=tuple(replace(r, target=target_id) if i in chosen else r
                                        for i, r in enumerate(scenario.robots)))
 
-
-def existing_keys(scenario: Scenario, keys) -> list[Key]:
-    """The keys that still name an entry of ``scenario``."""
-    return [(k, i) for k, i in keys if 0 <= i < len(entries(scenario, k))]

@@ -137,10 +137,6 @@ class TrailsItem(QGraphicsItem):
         self._last = None
         self.update()
 
-    def forget_last(self):
-        """The next stamp starts new lines (after Start Again or a rebuild) instead of joining the old ones."""
-        self._last = None
-
     def stamp(self, pos: np.ndarray, colour_index: np.ndarray):
         """Mark (N, 2) positions [m] in colours ``colour_index`` (N,), joined to the previous stamp's."""
         h, w = self._pixels.shape

@@ -37,7 +37,6 @@ def test_modified_escape_is_registered_and_the_default():
     assert DEFAULT_TECHNIQUE == "modified-escape"
     technique = make_technique("modified-escape")
     assert technique.repulsion == "modified"
-    assert not technique.needs_global_map
 
 
 # --------------------------------------------------------------------------- generator

@@ -61,7 +61,6 @@ class Technique:
     name: ClassVar[str] = ""
     summary: ClassVar[str] = ""
     repulsion: ClassVar[str] = "modified"     # "classic" or "modified"
-    needs_global_map: ClassVar[bool] = False
 
     def __init__(self) -> None:
         self.mode = np.zeros(0, np.int8)

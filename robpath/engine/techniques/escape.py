@@ -3,7 +3,7 @@
 Every robot is in one of three modes, kept as arrays over robots:
 
 * **descending** — it steers by the potential-field force, like ``modified``.
-* **wall following** — entered when the robot is stuck (no net progress for W = 60 active steps, no gain in
+* **wall following** — entered when the robot is stuck (no net progress for W = PROGRESS_WINDOW active steps, no gain in
   target distance for a long while, or a heading that stays against the force while the robot stands still).
   It steers along the tangent of the nearest obstacle (its outward normal turned by ±90°) with a proportional
   term that holds the rim clearance at ½·ρ0, so it neither touches the wall nor loses it. The direction is the
@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import TINY, length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
@@ -33,7 +34,6 @@ from robpath.engine.techniques.base import (
 if TYPE_CHECKING:
     from robpath.engine.simulation import Simulation
 
-STUCK_WINDOW = 60            # W [steps] without net progress (only active steps count) before escaping
 NO_GAIN_WINDOW = 160         # [steps] without beating the best target distance by GAIN_MARGIN: stuck, even while
                              # the robot chatters along a crease far enough to keep resetting the progress anchor
 GAIN_MARGIN = 0.1            # [m]
@@ -140,7 +140,7 @@ class ModifiedEscape(Technique):
         self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
-        return descending & ((self.idle >= STUCK_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
+        return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
                              | (self.misaligned >= MISALIGNED_WINDOW))
 
     def _escape(self, sim: "Simulation", ctx: StepContext, stuck: np.ndarray) -> None:
@@ -210,7 +210,7 @@ class ModifiedEscape(Technique):
         too_long = sim.step_count - self.follow_start > self.cycle_limit
         back = self.left_hit & (away < RETURN_NEAR)
         # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
-        blocked = self.idle >= STUCK_WINDOW
+        blocked = self.idle >= PROGRESS_WINDOW
         failed = follow & (too_long | back | blocked)
         if failed.any():
             self.failed_cycles[failed] += 1

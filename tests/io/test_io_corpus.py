@@ -2,19 +2,21 @@
 
 Each file of ``invalid/`` has one defect (its first line says which). The table names the line the message must
 point at and a part of the field path it must name, so a message on the wrong line or field fails the test.
+The files go through the command line's own entry point (``robpath.cli.main``) in this process; one file also
+goes through a real ``python -m robpath validate`` process, for the exit status and the output streams.
 """
 
 from __future__ import annotations
 
-import functools
 import os
 import re
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
+
+from robpath.cli import main
 
 REPO = Path(__file__).resolve().parents[2]
 CORPUS = Path(__file__).resolve().parent / "invalid"
@@ -74,18 +76,14 @@ EXPECTED: dict[str, tuple[int, str]] = {
 }
 
 
-def _run_validate(path: Path) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")])))
-    return subprocess.run([sys.executable, "-m", "robpath", "validate", str(path)], capture_output=True, text=True,
-                          cwd=REPO, env=env, timeout=300)
-
-
-@functools.cache
-def _results() -> dict[str, subprocess.CompletedProcess]:
-    """One `robpath validate FILE` process per file, run a few at a time: interpreter start-up dominates."""
-    names = sorted(EXPECTED)
-    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 2)) as pool:
-        return dict(zip(names, pool.map(lambda n: _run_validate(CORPUS / f"{n}.yaml"), names)))
+def _check_message(name: str, message: str) -> None:
+    line, needle = EXPECTED[name]
+    assert "Traceback" not in message
+    assert 1 <= len(message.splitlines()) <= 3, message
+    assert f"{name}.yaml:{line}:" in message, message
+    assert needle in message, message
+    # one message per file, of the form file:line: ...
+    assert re.match(rf"^.*{re.escape(name)}\.yaml:\d+: ", message)
 
 
 def test_the_table_lists_every_corpus_file():
@@ -95,14 +93,19 @@ def test_the_table_lists_every_corpus_file():
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
-def test_validate_refuses_with_file_line_and_field(name):
-    line, needle = EXPECTED[name]
-    result = _results()[name]
-    message = result.stderr.strip()
-    assert result.returncode == 2, (result.stdout, result.stderr)
-    assert "Traceback" not in result.stderr
-    assert 1 <= len(message.splitlines()) <= 3, message
-    assert f"{name}.yaml:{line}:" in message, message
-    assert needle in message, message
-    # one message per file, of the form file:line: ...
-    assert re.match(rf"^.*{re.escape(name)}\.yaml:\d+: ", message)
+def test_validate_refuses_with_file_line_and_field(name, capsys):
+    status = main(["validate", str(CORPUS / f"{name}.yaml")])
+    out, err = capsys.readouterr()
+    assert status == 2, (out, err)
+    assert out == ""
+    _check_message(name, err.strip())
+
+
+def test_the_validate_process_exits_2_with_the_message():
+    name = "obstacle_center_text"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")])))
+    result = subprocess.run([sys.executable, "-m", "robpath", "validate", str(CORPUS / f"{name}.yaml")],
+                            capture_output=True, text=True, cwd=REPO, env=env, timeout=300)
+    assert result.returncode == 2 and result.stdout == "", (result.stdout, result.stderr)
+    _check_message(name, result.stderr.strip())
+    assert result.stderr == f"{CORPUS / name}.yaml:9: obstacles[3].center: expected two numbers [x, y], got 'north'\n"

@@ -241,10 +241,8 @@ def _bench_live_window(sizes: list[int], args) -> list[dict]:
 
 
 def _technique_names():
-    try:
-        from robpath.engine.techniques import technique_names
-    except ImportError:      # the engine is optional for validation while it is being built
-        return None
+    from robpath.engine.techniques import technique_names
+
     return technique_names()
 
 

@@ -106,9 +106,9 @@ def target_factor(rho_g: np.ndarray, n: float, length_scale: float) -> np.ndarra
     Parameters
     ----------
     rho_g : array_like, shape (P,)
-        Distances to the targets [m].
+        ρ_g [m] of the robot of each interaction pair.
     n : float
-        Exponent.
+        The exponent n.
     length_scale : float
         L_g [m].
 
@@ -171,22 +171,12 @@ def repulsive_force(clearance: np.ndarray, normal: np.ndarray, rho0: float, alph
 
     Parameters
     ----------
-    clearance : array_like, shape (P,)
-        Clearances ρ [m].
+    clearance, rho0, alpha, rho_g, n, length_scale
+        As for ``repulsive_potential``.
     normal : ndarray, shape (P, 2)
         Unit ∇ρ, n_OR (away from the obstacle).
-    rho0 : float
-        Influence distance ρ0 [m].
-    alpha : float or array_like, shape (P,)
-        Repulsive gain α.
-    rho_g : array_like, shape (P,), optional
-        Distances to the targets [m]; needed with ``n``.
     goal_unit : ndarray, shape (P, 2), optional
         n_RG, the unit vectors toward the targets; needed with ``n``.
-    n : float, optional
-        Exponent of the modified repulsion; None for the classic one.
-    length_scale : float
-        L_g [m].
 
     Returns
     -------

@@ -94,10 +94,8 @@ def steer(cos_h: np.ndarray, sin_h: np.ndarray, force: np.ndarray, max_turn_rate
 
     Parameters
     ----------
-    cos_h, sin_h : ndarray, shape (N,)
-        The heading as a unit vector.
-    force : ndarray, shape (N, 2)
-        The vector each robot steers by.
+    cos_h, sin_h, force
+        As for ``body_force``: the headings, and the (N, 2) vector each robot steers by.
     max_turn_rate : ndarray, shape (N,)
         ω_max [rad/s].
     dt : float

@@ -38,6 +38,7 @@ def parse_scenario(text: str, filename: str = "<string>", known_techniques: Iter
     Returns
     -------
     Scenario
+        Checked in full: types and keys, then ids, overlaps and the placement of groups.
 
     Raises
     ------
@@ -89,6 +90,7 @@ def load_scenario(path: str | os.PathLike, known_techniques: Iterable[str] | Non
     Returns
     -------
     Scenario
+        As ``parse_scenario`` returns it.
 
     Raises
     ------

@@ -232,6 +232,7 @@ def scenario_from_data(data: Any, src: Source) -> Scenario:
     Returns
     -------
     Scenario
+        Its types and keys checked; ``robpath.io.checks.check_scenario`` checks what it means.
 
     Raises
     ------

@@ -51,6 +51,7 @@ def register(cls: type[Technique]) -> type[Technique]:
 
 
 def technique_names() -> list[str]:
+    """The registered names: the built-ins in their fixed order, then the plug-ins and scripts' techniques."""
     _load()
     return list(_REGISTRY)
 

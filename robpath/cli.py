@@ -23,7 +23,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_gui(args) -> int:
-    from robpath.gui.app import run_gui  # Qt is imported only for this command
+    from robpath.gui.app import run_gui     # Qt is imported only for this command
 
     return run_gui(args)
 

@@ -16,7 +16,8 @@ from scipy.spatial import cKDTree
 
 from robpath.engine import fields
 from robpath.engine.constants import PROGRESS_WINDOW
-from robpath.engine.geometry import DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved, unit_rows
+from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
+                                     unit_rows)
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
 from robpath.engine.steering import steer, wrap_angle, wrap_turned

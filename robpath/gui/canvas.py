@@ -19,13 +19,7 @@ from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_p
 from robpath.gui.robots_item import DEFAULT_PALETTE, RobotsItem
 from robpath.gui.targets_item import TargetsItem
 from robpath.model.obstacles import (
-    CircleObstacle,
-    LObstacle,
-    PointObstacle,
-    PolygonObstacle,
-    RectObstacle,
-    UObstacle,
-    WallObstacle,
+    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
 )
 from robpath.model.params import World
 

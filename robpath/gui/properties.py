@@ -10,29 +10,14 @@ from typing import Callable
 
 from PySide6.QtCore import Signal
 from PySide6.QtWidgets import (
-    QCheckBox,
-    QComboBox,
-    QDockWidget,
-    QDoubleSpinBox,
-    QFormLayout,
-    QLabel,
-    QLineEdit,
-    QSpinBox,
-    QWidget,
+    QCheckBox, QComboBox, QDockWidget, QDoubleSpinBox, QFormLayout, QLabel, QLineEdit, QSpinBox, QWidget,
 )
 
 from robpath.errors import ScenarioError
 from robpath.gui import edits
 from robpath.model.entities import GROUP_KINDS, RobotGroup, RobotSpec, Target
 from robpath.model.obstacles import (
-    CircleObstacle,
-    LObstacle,
-    PointObstacle,
-    PolygonObstacle,
-    RectObstacle,
-    UObstacle,
-    WallObstacle,
-    translated,
+    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle, translated,
 )
 from robpath.model.placement import expand_robots
 

@@ -17,7 +17,9 @@ from shapely.geometry import Polygon, box
 from robpath.errors import ScenarioError
 from robpath.io.schema import did_you_mean
 from robpath.io.yamlnodes import LineMap, Source, child_path, describe, item_path
-from robpath.model import LObstacle, PolygonObstacle, RobotGroup, RobotSpec, Scenario, UObstacle, WallObstacle
+from robpath.model import (
+    LObstacle, PolygonObstacle, RobotGroup, RobotSpec, Scenario, UObstacle, WallObstacle,
+)
 from robpath.model.shapes import obstacle_region
 
 MAX_GROUP_COUNT = 1_000_000    # robots in one group; beyond this, placement alone would exhaust memory

@@ -117,7 +117,7 @@ def _inside_world(xy: np.ndarray, radius: float, scenario: Scenario) -> np.ndarr
 
 
 def _clear_of_robots(xy: np.ndarray, radius: float, existing: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    from scipy.spatial import cKDTree  # only groups need it; plain files validate without SciPy
+    from scipy.spatial import cKDTree     # only groups need it; plain files validate without SciPy
 
     ex_xy, ex_r = existing
     if len(ex_xy) == 0 or len(xy) == 0:

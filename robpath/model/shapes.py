@@ -14,14 +14,7 @@ from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.polygon import orient
 
 from robpath.model.obstacles import (
-    CircleObstacle,
-    LObstacle,
-    Obstacle,
-    PointObstacle,
-    PolygonObstacle,
-    RectObstacle,
-    UObstacle,
-    WallObstacle,
+    CircleObstacle, LObstacle, Obstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
 )
 
 CIRCLE_QUAD_SEGMENTS = 16   # only for overlap tests; the engine treats circles exactly

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QTransform
-from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView, QWidget
+from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView
 
 from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
 from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_path
@@ -106,6 +106,8 @@ class EditorScene(QGraphicsScene):
         self._move_origin: QPointF | None = None         # where a move-drag started
         self._robot_drag = False
         self._moving = False
+        self._press_screen: QPointF | None = None        # where (screen pixels) the press of a move happened
+        self._dragging = False                           # the cursor has left the press by the drag distance
         self._grab_reference = (0.0, 0.0)
         self._preview = QGraphicsPathItem()
         self._preview.setPen(cosmetic_pen("#1f77b4", 1.5, Qt.PenStyle.DashLine))
@@ -279,6 +281,14 @@ class EditorScene(QGraphicsScene):
     def mouseMoveEvent(self, event):
         p = event.scenePos()
         if self.mode == Mode.SELECT:
+            if self._moving and not self._dragging:
+                # A click is not a drag: nothing moves until the cursor, on the screen, has left the press by the
+                # platform's drag distance. The view replays the last mouse event when its transform changes,
+                # so without this a click whose selection relaid the window out moved what it selected.
+                if not self._beyond_drag_distance(event.screenPos()):
+                    event.accept()
+                    return
+                self._dragging = True
             if self._robot_drag:
                 self._drag_selection_to(self.constrain_drag(p - self._move_origin))
                 event.accept()
@@ -356,6 +366,8 @@ class EditorScene(QGraphicsScene):
 
     # --- helpers ----------------------------------------------------------------------------------------------
     def _press_select(self, event, p: QPointF):
+        self._press_screen = QPointF(event.screenPos())
+        self._dragging = False
         additive = bool(event.modifiers() & (Qt.KeyboardModifier.ControlModifier
                                              | Qt.KeyboardModifier.ShiftModifier))
         hit = self.robots_item.pick(p.x(), p.y(), PICK_PIXELS * self.pixel_size)
@@ -388,6 +400,12 @@ class EditorScene(QGraphicsScene):
             self._grab_reference = item.reference
         super().mousePressEvent(event)
 
+    def _beyond_drag_distance(self, screen_pos) -> bool:
+        if self._press_screen is None:
+            return True
+        d = QPointF(screen_pos) - self._press_screen
+        return d.manhattanLength() >= QApplication.startDragDistance()
+
     def _entry_item_at(self, p: QPointF):
         for item in self.items(p):          # topmost first
             if isinstance(item, (ObstacleItem, TargetItem)):
@@ -416,6 +434,7 @@ class EditorScene(QGraphicsScene):
                 offset = moved[0].pos()
         self._moving = False
         self._robot_drag = False
+        self._dragging = False
         keys = self.selected_keys()
         for item in self._obstacle_items + self._target_items:
             item.setPos(0.0, 0.0)
@@ -482,14 +501,15 @@ class EditorScene(QGraphicsScene):
 class EditorView(QGraphicsView):
     """The canvas widget: y up, zoom at the cursor (wheel), pan (middle button or Space + drag), fit, grid.
 
-    Signals: ``zoomChanged(pixels_per_metre)``, ``cursorMoved(x, y)`` [m].
+    Signals: ``zoomChanged(pixels_per_metre)``, ``cursorMoved(x, y)`` [m], ``spaceTapped()`` (Space pressed and
+    released without panning: the window's Start/Pause).
     """
 
     zoomChanged = Signal(float)
     cursorMoved = Signal(float, float)
+    spaceTapped = Signal()
     MIN_SCALE, MAX_SCALE = 0.05, 5000.0      # [px / m]
     FIT_MARGIN = 0.04                         # fraction of the world left around it by "fit"
-    OVERLAY_GAP = 8                           # [px] between the corner overlay and a fitted world
 
     def __init__(self, scene: EditorScene, parent=None):
         super().__init__(scene, parent)
@@ -503,9 +523,12 @@ class EditorView(QGraphicsView):
         self.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.viewport().setMouseTracking(True)
-        self.auto_fit = True          # keep fitting the world on resize until the user zooms or pans
-        self._corner_overlay: QWidget | None = None
+        # Fit the world again on resize only until the user first works on the canvas (a click, a key, a zoom or
+        # a pan): from then on the view changes only when the user zooms, pans or asks to fit, whatever the
+        # docks around it do.
+        self.auto_fit = True
         self._space_held = False
+        self._space_panned = False
         self._pan_from = None
         self._band = None
         self.rubberBandChanged.connect(self._on_rubber_band_changed)
@@ -522,43 +545,14 @@ class EditorView(QGraphicsView):
         return math.hypot(t.m11(), t.m12())
 
     def fit_world(self):
-        """The whole world in view, clear of the corner overlay (the live legend) when that is shown."""
+        """The whole world in view. The live legend floats over the canvas and never changes the fit."""
         world = self.editor_scene.world
         vw, vh = max(self.viewport().width(), 1), max(self.viewport().height(), 1)
         m = 1 + 2 * self.FIT_MARGIN
         s = min(vw / (world.width * m), vh / (world.height * m))
-        left = self._overlay_room()
-        if left and (vw - world.width * s) / 2 < left and (vh - world.height * s) / 2 < self._overlay_bottom():
-            # the world's top-left corner would lie under the overlay: fit it into the part of the view beside it
-            s = min(max(vw - left, 1) / (world.width * m), vh / (world.height * m))
-        else:
-            left = 0.0
         self.setTransform(QTransform.fromScale(s, -s))
-        self.centerOn(world.width / 2 - left / (2 * s), world.height / 2)
+        self.centerOn(world.width / 2, world.height / 2)
         self._zoom_changed()
-
-    def set_corner_overlay(self, widget: QWidget):
-        """A widget kept in the view's top-left corner (the live legend): ``fit_world`` leaves room for it, and
-        while the view fits the world automatically it fits again when the widget appears, goes or resizes."""
-        self._corner_overlay = widget
-        widget.installEventFilter(self)
-
-    def eventFilter(self, watched, event) -> bool:
-        if watched is self._corner_overlay and self.auto_fit and event.type() in (
-                QEvent.Type.Show, QEvent.Type.Hide, QEvent.Type.Resize):
-            self.fit_world()
-        return super().eventFilter(watched, event)
-
-    def _overlay_room(self) -> float:
-        """[px] from the viewport's left edge to just right of the corner overlay; 0 when none is shown."""
-        w = self._corner_overlay
-        if w is None or w.isHidden():
-            return 0.0
-        return float(self.viewport().mapFrom(self, w.geometry().topRight()).x() + self.OVERLAY_GAP)
-
-    def _overlay_bottom(self) -> float:
-        w = self._corner_overlay
-        return float(self.viewport().mapFrom(self, w.geometry().bottomLeft()).y() + self.OVERLAY_GAP)
 
     def zoom_by(self, factor: float, anchor: QPointF | None = None):
         """Scale by ``factor`` keeping the scene point under ``anchor`` (viewport pixels; default: the centre)."""
@@ -596,18 +590,33 @@ class EditorView(QGraphicsView):
         if self.auto_fit:
             self.fit_world()
 
+    def event(self, event):
+        # Space is the window's Start/Pause shortcut; on the canvas it also pans while held with a drag, so the
+        # canvas takes the key itself and tells a tap (spaceTapped) from a pan when it is released.
+        if event.type() == QEvent.Type.ShortcutOverride and event.key() == Qt.Key.Key_Space \
+                and not event.modifiers():
+            event.accept()
+            return True
+        return super().event(event)
+
     def keyPressEvent(self, event):
-        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
-            self._space_held = True
+        self.auto_fit = False
+        if event.key() == Qt.Key.Key_Space:
+            if not event.isAutoRepeat():
+                self._space_held = True
+                self._space_panned = False
             self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
             event.accept()
             return
         super().keyPressEvent(event)
 
     def keyReleaseEvent(self, event):
-        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
-            self._space_held = False
-            self._on_mode_changed(self.editor_scene.mode)
+        if event.key() == Qt.Key.Key_Space:
+            if not event.isAutoRepeat():
+                self._space_held = False
+                self._on_mode_changed(self.editor_scene.mode)
+                if not self._space_panned:
+                    self.spaceTapped.emit()
             event.accept()
             return
         super().keyReleaseEvent(event)
@@ -616,9 +625,11 @@ class EditorView(QGraphicsView):
         if event.button() == Qt.MouseButton.MiddleButton or (
                 event.button() == Qt.MouseButton.LeftButton and self._space_held):
             self._pan_from = event.position()
+            self._space_panned = self._space_held
             self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
             event.accept()
             return
+        self.auto_fit = False
         self.setFocus()
         super().mousePressEvent(event)
 

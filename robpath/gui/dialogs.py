@@ -37,6 +37,54 @@ class UnsavedChanges:
                 QMessageBox.StandardButton.Discard: cls.DISCARD}.get(QMessageBox.StandardButton(answer), cls.CANCEL)
 
 
+class Confirm:
+    @classmethod
+    def ask(cls, parent, text: str) -> bool:
+        """True when the user answers OK to ``text``."""
+        answer = QMessageBox.question(parent, "RobPath", text,
+                                      QMessageBox.StandardButton.Ok | QMessageBox.StandardButton.Cancel,
+                                      QMessageBox.StandardButton.Cancel)
+        return answer == QMessageBox.StandardButton.Ok
+
+
+class NewWorldDialog(QDialog):
+    """File ▸ New: the size of the new world and whether its border is a wall."""
+
+    def __init__(self, parent, world):
+        super().__init__(parent)
+        self.setWindowTitle("New scenario")
+        self.setObjectName("newWorldDialog")
+        form = QFormLayout(self)
+        self.width_box = QDoubleSpinBox(objectName="newWorldWidthSpin")
+        self.height_box = QDoubleSpinBox(objectName="newWorldHeightSpin")
+        for box, value, what in ((self.width_box, world.width, "Width"), (self.height_box, world.height, "Height")):
+            box.setRange(0.1, 1e6)
+            box.setDecimals(2)
+            box.setSuffix(" m")
+            box.setValue(float(value))
+            box.setToolTip(f"{what} of the world [metres]")
+        self.walls = QCheckBox("The border is a wall", objectName="newWorldWallsCheck")
+        self.walls.setChecked(bool(world.walls))
+        form.addRow("World width", self.width_box)
+        form.addRow("World height", self.height_box)
+        form.addRow(self.walls)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+
+    def world(self):
+        from robpath.model.params import World
+
+        return World(self.width_box.value(), self.height_box.value(), self.walls.isChecked())
+
+    @classmethod
+    def ask(cls, parent, world):
+        """The World of the new scenario (``world`` proposed), or None when cancelled."""
+        dialog = cls(parent, world)
+        return dialog.world() if dialog.exec() == QDialog.DialogCode.Accepted else None
+
+
 class FileDialogs:
     @classmethod
     def open_path(cls, parent, directory: str = "") -> str | None:

@@ -40,6 +40,7 @@ class LiveActions:
         self.tools.robotPicked.connect(self._on_robot_picked)
         self.tools.refreshRequested.connect(self.simulation.refresh_screen)
         window.document.changed.connect(self._show_technique)
+        window.actions.mode_group.triggered.connect(self._leave_tool)     # V or a drawing tool ends a live tool
         self._show_running(False)
         self._show_technique()
 
@@ -60,7 +61,9 @@ class LiveActions:
     def _make_run_menu(self):
         s = self.simulation
         menu = self._menu("&Run", "runMenu")
-        for action in (self._action("startAction", "&Start", s.start, tip="Run the simulation"),
+        for action in (self._action("startPauseAction", "Start / Pa&use", self.start_or_pause,
+                                    tip="Run, or pause a run (Space)"),
+                       self._action("startAction", "&Start", s.start, tip="Run the simulation"),
                        self._action("pauseAction", "&Pause", s.pause, tip="Stop the clock"),
                        self._action("stepAction", "S&tep", s.step_once, tip="Advance exactly one step"),
                        None,
@@ -101,6 +104,14 @@ class LiveActions:
             if name == kind:
                 colour_action.setChecked(True)
         self.simulation.set_colouring(kind)
+
+    def start_or_pause(self):
+        """Space: start a paused run, pause a running one (not while typing in a text field)."""
+        from robpath.gui.manual import typing_in_text_field
+
+        if typing_in_text_field():
+            return
+        (self.simulation.pause if self.simulation.running else self.simulation.start)()
 
     def _show_running(self, running: bool):
         self.by_name["startAction"].setEnabled(not running)
@@ -215,6 +226,7 @@ class LiveActions:
         if self.manual_dialog is None:
             self.manual_dialog = RobotBehaviourDialog(self.simulation, self.window)
             self.manual_dialog.pickRequested.connect(self._pick_robot)
+            self.manual_dialog.closedByUser.connect(self._end_picking)
         self.manual_dialog.show()
         self.manual_dialog.raise_()
         return self.manual_dialog
@@ -222,6 +234,14 @@ class LiveActions:
     def _pick_robot(self):
         self.tools.set_tool(Tool.PICK_ROBOT)
         self.window.show_status("Click the robot to drive")
+
+    def _end_picking(self):
+        """The dialog closed: a pending "Pick on canvas" has nobody to pick for."""
+        if self.tools.tool == Tool.PICK_ROBOT:
+            self.tools.set_tool(Tool.NONE)
+
+    def _leave_tool(self, *_):
+        self.tools.set_tool(Tool.NONE)
 
     def _on_robot_picked(self, index: int):
         if self.manual_dialog is not None:

@@ -43,6 +43,7 @@ class LiveTools(QObject):
         self._dragged: ObstacleItem | None = None
         self._from = QPointF()
         view.viewport().installEventFilter(self)
+        view.installEventFilter(self)           # Escape on the canvas ends a tool
 
     def set_tool(self, tool: Tool):
         if tool != self.tool:
@@ -55,6 +56,10 @@ class LiveTools(QObject):
     # --- events ---------------------------------------------------------------------------------------------
     def eventFilter(self, watched, event) -> bool:
         kind = event.type()
+        if kind == QEvent.Type.KeyPress and event.key() == Qt.Key.Key_Escape and self.tool != Tool.NONE:
+            self.set_tool(Tool.NONE)
+            self.statusMessage.emit("Back to Select")
+            return True
         if kind not in (QEvent.Type.MouseButtonPress, QEvent.Type.MouseMove, QEvent.Type.MouseButtonRelease,
                         QEvent.Type.MouseButtonDblClick):
             return False

@@ -11,18 +11,33 @@ from PySide6.QtWidgets import QLabel, QMainWindow
 from robpath.errors import RobpathError
 from robpath.gui.canvas import EditorScene, EditorView
 from robpath.gui.controller import EditorController
-from robpath.gui.dialogs import FileDialogs, MessageBox, UnsavedChanges
+from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
 from robpath.gui.live_menus import LiveActions
 from robpath.gui.live_tools import LiveTools
-from robpath.gui.menus import EditorActions
+from robpath.gui.menus import EditorActions, tool_text
 from robpath.gui.properties import PropertyPanel
 from robpath.gui.simulation_controller import SimulationController
+from robpath.gui.toolbar import MainToolBar
 from robpath.model.scenario import Scenario
 
 RECENT_KEY = "recentFiles"
 RECENT_LIMIT = 10
 APP_NAME = "RobPath"
+
+
+def plural(count: int, word: str) -> str:
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
+def recent_label(path: str) -> str:
+    """An Open Recent entry: the file's name and its folder (two files of one name in two folders differ)."""
+    p = Path(path)
+    folder = str(p.parent)
+    home = str(Path.home())
+    if folder == home or folder.startswith(home + "/"):
+        folder = "~" + folder[len(home):]
+    return f"{p.name}  —  {folder}"
 
 
 class MainWindow(QMainWindow):
@@ -51,16 +66,17 @@ class MainWindow(QMainWindow):
         self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
-        self._sim_label = QLabel()
-        self._sim_label.setObjectName("simulationLabel")
-        self.statusBar().addPermanentWidget(self._sim_label)
-        self._cursor_label = QLabel()
-        self._cursor_label.setObjectName("cursorLabel")
+        self.toolbar = MainToolBar(self)
+        self.addToolBar(self.toolbar)
+        self.view.spaceTapped.connect(self.live_actions.start_or_pause)
+        self._mode_label = self._status_label("modeLabel")
+        self._sim_label = self._status_label("simulationLabel")
+        self._counts_label = self._status_label("countsLabel")
+        self._cursor_label = self._status_label("cursorLabel")
         self._cursor_label.setMinimumWidth(150)
-        self._counts_label = QLabel()
-        self._counts_label.setObjectName("countsLabel")
-        self.statusBar().addPermanentWidget(self._counts_label)
-        self.statusBar().addPermanentWidget(self._cursor_label)
+        self.scene.modeChanged.connect(self._show_tool)
+        self.live_tools.toolChanged.connect(self._show_tool)
+        self._show_tool()
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)
         self.scene.statusMessage.connect(self.show_status)
@@ -74,12 +90,34 @@ class MainWindow(QMainWindow):
         self.resize(1280, 800)
         self._update_title()
 
+    def _status_label(self, name: str) -> QLabel:
+        """A permanent status-bar readout, set off from its neighbours by a rule."""
+        label = QLabel()
+        label.setObjectName(name)
+        label.setStyleSheet("QLabel { padding: 0 6px; border-left: 1px solid palette(mid); }")
+        self.statusBar().addPermanentWidget(label)
+        return label
+
     # --- file commands ----------------------------------------------------------------------------------------
     def new_scenario(self):
-        if self.maybe_save():
-            self.simulation.discard()
-            self.document.reset(Scenario())
-            self.view.fit_world()
+        if not self.maybe_save():
+            return
+        world = NewWorldDialog.ask(self, self.document.scenario.world)
+        if world is None:
+            return
+        self.simulation.discard()
+        self.document.reset(Scenario(world=world))
+        self.view.fit_world()
+
+    def revert(self):
+        """Throw the unsaved changes away and read the file again (asks first)."""
+        path = self.document.path
+        if path is None:
+            self.show_status("Nothing to revert to: the scenario has never been saved")
+            return
+        if self.document.dirty and not Confirm.ask(self, f"Discard the changes and read {path.name} again?"):
+            return
+        self.open_scenario(path)
 
     def open_dialog(self):
         if not self.maybe_save():
@@ -91,12 +129,15 @@ class MainWindow(QMainWindow):
 
     def open_scenario(self, path: str | Path) -> bool:
         """Load ``path`` into the window; a bad file is reported and the current document stays as it was."""
+        from robpath.io import load_scenario
+
         try:
-            self.simulation.discard()
-            self.document.load(path)
+            scenario = load_scenario(path)
         except (RobpathError, OSError) as err:
             MessageBox.show_error(self, str(err) if isinstance(err, RobpathError) else f"{path}: {err.strerror}")
-            return False
+            return False             # nothing but a successful open touches the document or the run
+        self.simulation.discard()
+        self.document.reset(scenario, path)
         self._remember(path)
         self.scene.clear_selection()
         self.view.auto_fit = True
@@ -162,7 +203,7 @@ class MainWindow(QMainWindow):
         menu.clear()
         files = self.recent_files()
         for i, path in enumerate(files):
-            action = menu.addAction(f"&{i + 1} {Path(path).name}")
+            action = menu.addAction(f"&{i + 1} " + recent_label(path).replace("&", "&&"))
             action.setObjectName(f"recentFileAction{i + 1}")
             action.setData(path)
             action.setToolTip(path)
@@ -201,10 +242,20 @@ class MainWindow(QMainWindow):
         self.setWindowModified(self.document.dirty)
         s = self.document.scenario
         robots = len(self.scene.robots_item.pos_xy)
-        self._counts_label.setText(f"{len(s.obstacles)} obstacles · {robots} robots · {len(s.targets)} targets")
+        self._counts_label.setText(f"{plural(len(s.obstacles), 'obstacle')} · {plural(robots, 'robot')} · "
+                                   f"{plural(len(s.targets), 'target')}")
 
     def _show_simulation(self):
         self._sim_label.setText(self.simulation.status_text())
+
+    def _show_tool(self, *_):
+        """The tool in use, always in view: its toolbar button is checked, its name and hint are here."""
+        self._mode_label.setText(tool_text(self.scene.mode, self.live_tools.tool))
+
+    def show_properties(self):
+        """View ▸ Properties: bring the panel back (also after it was closed or floated away)."""
+        self.properties.show()
+        self.properties.raise_()
 
     def _show_cursor(self, x: float, y: float):
         self._cursor_label.setText(f"x {x:8.2f} m   y {y:8.2f} m")

@@ -9,15 +9,23 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QEvent, Qt, Signal
 from PySide6.QtWidgets import (
-    QDialog, QDoubleSpinBox, QFormLayout, QGridLayout, QHBoxLayout, QLabel, QLineEdit, QPushButton, QVBoxLayout,
+    QAbstractSpinBox, QApplication, QDialog, QDoubleSpinBox, QFormLayout, QGridLayout, QHBoxLayout, QLabel,
+    QLineEdit, QPlainTextEdit, QPushButton, QTextEdit, QVBoxLayout,
 )
 
 GOAL_TOLERANCE = 0.15     # [m] a go-to robot stops this close to its point
 TURN_GAIN = 3.0           # [1/s] ω = gain · heading error, within the robot's turn-rate limit
 DEFAULT_SPEED = 0.6       # [m/s] of the arrow keys and buttons
 DEFAULT_TURN = 60.0       # [deg/s]
+ARROWS = (Qt.Key.Key_Up, Qt.Key.Key_Down, Qt.Key.Key_Left, Qt.Key.Key_Right)
+TEXT_FIELDS = (QLineEdit, QAbstractSpinBox, QTextEdit, QPlainTextEdit)    # where the arrows edit text
+
+
+def typing_in_text_field() -> bool:
+    """True while the keyboard focus is in a field the user types into (the arrows and Space belong to it)."""
+    return isinstance(QApplication.focusWidget(), TEXT_FIELDS)
 
 
 class ManualDriver:
@@ -131,6 +139,8 @@ class RobotBehaviourDialog(QDialog):
         layout.addWidget(release)
         self.status = QLabel("No robot chosen", objectName="manualStatusLabel")
         layout.addWidget(self.status)
+        simulation.rebuilt.connect(self._forget_robot)       # Start Again, an edit of the robots: a new engine
+        simulation.discarded.connect(self._forget_robot)     # New, Open: no engine
 
     # --- choosing -------------------------------------------------------------------------------------------
     def choose(self, robot: int) -> bool:
@@ -148,7 +158,25 @@ class RobotBehaviourDialog(QDialog):
         self.goal_y.setValue(float(sim.pos[robot, 1]))
         self.simulation.drive(self.robot, 0.0, 0.0)
         self.status.setText(f"Driving {sim.ids[robot]}: arrows or the buttons; Release hands it back")
+        # From now on the arrows drive it wherever the focus is in the window or this dialog (but in a text
+        # field): the id field gives the focus up, and the application's keys are watched.
+        if isinstance(self.focusWidget(), TEXT_FIELDS):
+            self.setFocus()
+        QApplication.instance().installEventFilter(self)
         return True
+
+    def _forget_robot(self):
+        """The simulation was rebuilt or dropped: its hand commands are gone, and so is the chosen robot."""
+        if self.robot >= 0:
+            self.robot = -1
+            self._v = self._omega = 0.0
+            self.status.setText("No robot chosen: the simulation started again; choose one to drive")
+        self._stop_watching_keys()
+
+    def _stop_watching_keys(self):
+        app = QApplication.instance()
+        if app is not None:
+            app.removeEventFilter(self)
 
     def choose_id(self, robot_id: str) -> bool:
         sim = self.simulation.ensure_simulation()
@@ -195,24 +223,42 @@ class RobotBehaviourDialog(QDialog):
             self.simulation.release(self.robot)
             self.status.setText("Released: the technique drives it again")
         self.robot = -1
+        self._stop_watching_keys()
 
-    def keyPressEvent(self, event):
-        actions = {Qt.Key.Key_Up: self.forward, Qt.Key.Key_Down: self.back, Qt.Key.Key_Left: self.left,
-                   Qt.Key.Key_Right: self.right, Qt.Key.Key_Space: self.stop}
-        action = actions.get(Qt.Key(event.key()))
-        if action is None:
-            super().keyPressEvent(event)
-            return
-        action()
-        event.accept()
-
-    def keyReleaseEvent(self, event):
-        if event.key() in (Qt.Key.Key_Left, Qt.Key.Key_Right) and not event.isAutoRepeat():
+    def eventFilter(self, watched, event) -> bool:
+        """The arrows drive the chosen robot from any widget of the main window or of this dialog."""
+        kind = event.type()
+        if kind not in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) or self.robot < 0 \
+                or event.key() not in ARROWS or event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier:
+            return False
+        window = watched.window() if hasattr(watched, "window") else None
+        if window is None or window not in (self, self.parent()) or typing_in_text_field():
+            return False
+        if kind == QEvent.Type.KeyPress:
+            self._press_arrow(event.key())
+        elif not event.isAutoRepeat() and event.key() in (Qt.Key.Key_Left, Qt.Key.Key_Right):
             self._omega = 0.0        # turning lasts while the key is held; speed stays until Stop
             self._send()
+        return True
+
+    def _press_arrow(self, key):
+        {Qt.Key.Key_Up: self.forward, Qt.Key.Key_Down: self.back, Qt.Key.Key_Left: self.left,
+         Qt.Key.Key_Right: self.right}[Qt.Key(key)]()
+
+    def event(self, event):
+        # Space is the window's Start/Pause; in this dialog it stops the robot, so the dialog takes the key
+        if event.type() == QEvent.Type.ShortcutOverride and event.key() == Qt.Key.Key_Space \
+                and not isinstance(self.focusWidget(), TEXT_FIELDS):
+            event.accept()
+            return True
+        return super().event(event)
+
+    def keyPressEvent(self, event):
+        if event.key() == Qt.Key.Key_Space:      # in this dialog Space stops the robot (in the window it runs)
+            self.stop()
             event.accept()
             return
-        super().keyReleaseEvent(event)
+        super().keyPressEvent(event)
 
     def done(self, result):
         self.release()

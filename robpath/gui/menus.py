@@ -8,6 +8,7 @@ from __future__ import annotations
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
 from robpath.gui.canvas import Mode
+from robpath.gui.live_tools import Tool
 from robpath.gui.shortcuts import SHORTCUTS
 
 OBSTACLE_ACTIONS = (          # (object name, text, mode)
@@ -19,6 +20,33 @@ OBSTACLE_ACTIONS = (          # (object name, text, mode)
     ("drawUAction", "&U Shape", Mode.U),
     ("drawLAction", "&L Shape", Mode.L),
 )
+
+
+# what each tool is called and how it is used, for the status bar's mode label
+MODE_HINTS = {
+    Mode.SELECT: ("Select", "click to select, drag to move, drag on empty canvas for a band"),
+    Mode.RECT: ("Rectangle", "drag out the rectangle; Esc cancels"),
+    Mode.CIRCLE: ("Circle", "drag from the centre to the rim; Esc cancels"),
+    Mode.POINT: ("Point", "click to place"),
+    Mode.POLYGON: ("Polygon", "click the vertices; double-click or Enter to finish"),
+    Mode.WALL: ("Wall", "click the points; double-click or Enter to finish"),
+    Mode.U: ("U shape", "drag out the U; Esc cancels"),
+    Mode.L: ("L shape", "drag out the L; Esc cancels"),
+    Mode.ROBOT: ("Robot", "click to place one robot"),
+    Mode.ROBOT_AREA: ("Robots in area", "drag the area, then choose how many"),
+    Mode.TARGET: ("Target", "click to place a target"),
+}
+TOOL_HINTS = {
+    Tool.DRAG_OBSTACLE: ("Drag Obs", "drag any obstacle, also while running; Esc or V ends it"),
+    Tool.DELETE_OBSTACLE: ("Obs Delete", "click an obstacle to delete it; Esc or V ends it"),
+    Tool.PICK_ROBOT: ("Pick robot", "click the robot to drive; Esc or V ends it"),
+}
+
+
+def tool_text(mode: Mode, tool: Tool) -> str:
+    """The status bar's mode label: a live tool when one is on, else the editor's mode, with its hint."""
+    name, hint = TOOL_HINTS.get(tool) or MODE_HINTS[mode]
+    return f"{name}: {hint}"
 
 
 def make_action(parent, name: str, text: str, slot=None, checkable: bool = False, tip: str = "",
@@ -77,6 +105,7 @@ class EditorActions:
         self._action("openAction", "&Open...", w.open_dialog, tip="Open a scenario file")
         self._action("saveAction", "&Save", w.save)
         self._action("saveAsAction", "Save &As...", w.save_as)
+        self._action("revertAction", "Re&vert", w.revert, tip="Discard the unsaved changes and read the file again")
         self._action("quitAction", "&Quit", w.close)
         undo = w.undo_stack.createUndoAction(w, "&Undo")
         undo.setObjectName("undoAction")
@@ -88,17 +117,19 @@ class EditorActions:
         self._action("deleteAction", "&Delete", w.controller.delete_selection, tip="Delete the selection")
         self._action("selectAllAction", "Select &All", w.scene.select_all)
         self._mode_action("selectModeAction", "&Select / Move", Mode.SELECT,
-                          tip="Click or drag a band to select; drag to move").setChecked(True)
+                          tip=f"Select: {MODE_HINTS[Mode.SELECT][1]}").setChecked(True)
         self._action("fitWorldAction", "&Fit World", w.view.fit_world)
         self._action("zoomInAction", "Zoom &In", w.zoom_in)
         self._action("zoomOutAction", "Zoom &Out", w.zoom_out)
         self._action("showGridAction", "Show &Grid", w.view.set_grid_visible, checkable=True).setChecked(True)
         self._action("snapToGridAction", "S&nap to Grid", w.set_snap, checkable=True)
+        properties = w.properties.toggleViewAction()       # checked while shown; brings a closed panel back
+        properties.setObjectName("showPropertiesAction")
+        properties.setText("&Properties")
+        properties.setStatusTip("Show or hide the Properties panel")
+        self.by_name["showPropertiesAction"] = properties
         for name, text, mode in OBSTACLE_ACTIONS:
-            hint = {Mode.POLYGON: "click the vertices; double-click or Enter to finish",
-                    Mode.WALL: "click the points; Enter or double-click to finish",
-                    Mode.POINT: "click to place"}.get(mode, "drag out the shape")
-            self._mode_action(name, text, mode, tip=f"Draw a {mode.value} obstacle: {hint}; Esc cancels")
+            self._mode_action(name, text, mode, tip=f"Draw a {mode.value} obstacle: {MODE_HINTS[mode][1]}")
         self._mode_action("placeRobotAction", "Place &One Robot", Mode.ROBOT, tip="Click to place a robot")
         self._mode_action("placeRobotsInAreaAction", "Place Robots in &Area...", Mode.ROBOT_AREA,
                           tip="Drag the area, then choose how many robots")
@@ -121,12 +152,12 @@ class EditorActions:
         self.recent_menu = file_menu.addMenu("Open &Recent")
         self.recent_menu.setObjectName("recentMenu")
         self.recent_menu.aboutToShow.connect(self.window.populate_recent_menu)
-        for name in ("-", "saveAction", "saveAsAction", "-", "quitAction"):
+        for name in ("-", "saveAction", "saveAsAction", "revertAction", "-", "quitAction"):
             file_menu.addSeparator() if name == "-" else file_menu.addAction(self.by_name[name])
         self._menu("&Edit", "editMenu", ["undoAction", "redoAction", "-", "deleteAction", "selectAllAction", "-",
                                          "selectModeAction"])
         self._menu("&View", "viewMenu", ["fitWorldAction", "zoomInAction", "zoomOutAction", "-", "showGridAction",
-                                         "snapToGridAction"])
+                                         "snapToGridAction", "showPropertiesAction"])
         self._menu("&Obstacle", "obstacleMenu", [name for name, _, _ in OBSTACLE_ACTIONS])
         self._menu("&Number of Robots", "robotsMenu", ["placeRobotAction", "placeRobotsInAreaAction"])
         self._menu("&Target", "targetMenu", ["placeTargetAction", "assignTargetAction"])

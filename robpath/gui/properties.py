@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Callable
 
-from PySide6.QtCore import Signal
+from PySide6.QtCore import QSize, Signal
 from PySide6.QtWidgets import (
     QCheckBox, QComboBox, QDockWidget, QDoubleSpinBox, QFormLayout, QLabel, QLineEdit, QSpinBox, QWidget,
 )
@@ -40,6 +40,7 @@ class FieldSpec:
     decimals: int = 3
     suffix: str = ""
     choices: tuple = ()
+    tip: str = ""            # what the number means; the tooltip adds its unit (from the suffix)
 
 
 def _coord(attr: str, i: int, label: str, **kw) -> FieldSpec:
@@ -64,33 +65,43 @@ def _first_vertex(i: int, label: str) -> FieldSpec:
     return FieldSpec(f"points.0.{i}", label, lambda e: e.points[0][i], set_, suffix=" m")
 
 
-_CENTRE = [_coord("center", 0, "Centre x", suffix=" m"), _coord("center", 1, "Centre y", suffix=" m")]
-_SIZE = [_coord("size", 0, "Width", minimum=1e-3, suffix=" m"), _coord("size", 1, "Height", minimum=1e-3,
-                                                                       suffix=" m")]
-_ANGLE = _attr("angle", "Angle", minimum=-360, maximum=360, decimals=1, suffix="°")
-_THICK = _attr("thickness", "Thickness", minimum=1e-3, suffix=" m")
-_POSITION = [_coord("position", 0, "x", suffix=" m"), _coord("position", 1, "y", suffix=" m")]
+_CENTRE = [_coord("center", 0, "Centre x", suffix=" m", tip="x of the shape's centre"),
+           _coord("center", 1, "Centre y", suffix=" m", tip="y of the shape's centre")]
+_SIZE = [_coord("size", 0, "Width", minimum=1e-3, suffix=" m", tip="Width along the shape's own x axis"),
+         _coord("size", 1, "Height", minimum=1e-3, suffix=" m", tip="Height along the shape's own y axis")]
+_ANGLE = _attr("angle", "Angle", minimum=-360, maximum=360, decimals=1, suffix="°",
+               tip="Rotation about the centre, counter-clockwise")
+_THICK = _attr("thickness", "Thickness", minimum=1e-3, suffix=" m", tip="Thickness of the bars")
+_POSITION = [_coord("position", 0, "x", suffix=" m", tip="x of the centre"),
+             _coord("position", 1, "y", suffix=" m", tip="y of the centre")]
 _ROBOT_COMMON = [
-    _attr("heading", "Heading", minimum=-360, maximum=360, decimals=1, suffix="°"),
-    _attr("max_speed", "Max speed", kind="optional", minimum=0, maximum=1e3, suffix=" m/s"),
-    _attr("radius", "Radius", kind="optional", minimum=0, maximum=1e3, suffix=" m"),
-    _attr("target", "Target", kind="target"),
+    _attr("heading", "Heading", minimum=-360, maximum=360, decimals=1, suffix="°",
+          tip="Initial heading, counter-clockwise from +x"),
+    _attr("max_speed", "Max speed", kind="optional", minimum=0, maximum=1e3, suffix=" m/s",
+          tip="Top speed; \"default\" takes the scenario's robot max speed"),
+    _attr("radius", "Radius", kind="optional", minimum=0, maximum=1e3, suffix=" m",
+          tip="Body radius; \"default\" takes the scenario's robot radius"),
+    _attr("target", "Target", kind="target", tip="The target it is sent to, or the nearest one at the start"),
 ]
 
 FIELDS: dict[type, list[FieldSpec]] = {
     RectObstacle: _CENTRE + _SIZE + [_ANGLE],
-    CircleObstacle: _CENTRE + [_attr("radius", "Radius", minimum=1e-3, suffix=" m")],
+    CircleObstacle: _CENTRE + [_attr("radius", "Radius", minimum=1e-3, suffix=" m", tip="Radius of the circle")],
     PointObstacle: _POSITION,
     PolygonObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y")],
-    WallObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y"), _THICK],
+    WallObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y"),
+                   replace(_THICK, tip="Thickness of the wall")],
     UObstacle: _CENTRE + _SIZE + [_THICK, _ANGLE],
     LObstacle: _CENTRE + _SIZE + [_THICK, _ANGLE],
-    Target: _POSITION + [_attr("radius", "Radius", minimum=1e-3, suffix=" m")],
+    Target: _POSITION + [_attr("radius", "Radius", minimum=1e-3, suffix=" m",
+                               tip="Radius of the region a robot must reach; the arrived robots park in it")],
     RobotSpec: _POSITION + _ROBOT_COMMON,
-    RobotGroup: [_attr("kind", "Layout", kind="choice", choices=GROUP_KINDS),
-                 _attr("count", "Count", kind="int", minimum=1, maximum=1_000_000)]
-                + [_coord("area", i, label, suffix=" m") for i, label in enumerate(("Area x0", "Area y0", "Area x1",
-                                                                                    "Area y1"))]
+    RobotGroup: [_attr("kind", "Layout", kind="choice", choices=GROUP_KINDS, tip="Grid or random placement"),
+                 _attr("count", "Count", kind="int", minimum=1, maximum=1_000_000,
+                       tip="Number of robots placed in the area")]
+                + [_coord("area", i, label, suffix=" m", tip=f"{edge} of the area the robots are placed in")
+                   for i, (label, edge) in enumerate((("Area x0", "Left edge"), ("Area y0", "Bottom edge"),
+                                                      ("Area x1", "Right edge"), ("Area y1", "Top edge")))]
                 + _ROBOT_COMMON,
 }
 
@@ -106,13 +117,33 @@ def _defaults(attr, label, **kw):
 
 
 SCENARIO_FIELDS = [
-    FieldSpec("name", "Name", lambda s: s.name, lambda s, v: s.with_(name=v), kind="text"),
-    _world("width", "World width", minimum=0.1, suffix=" m"),
-    _world("height", "World height", minimum=0.1, suffix=" m"),
-    _world("walls", "Border is a wall", kind="bool"),
-    _defaults("radius", "Robot radius", minimum=0, maximum=1e3, suffix=" m"),
-    _defaults("max_speed", "Robot max speed", minimum=0, maximum=1e3, suffix=" m/s"),
+    FieldSpec("name", "Name", lambda s: s.name, lambda s, v: s.with_(name=v), kind="text",
+              tip="The scenario's name, shown in the title bar"),
+    _world("width", "World width", minimum=0.1, suffix=" m", tip="Width of the world, from x = 0"),
+    _world("height", "World height", minimum=0.1, suffix=" m", tip="Height of the world, from y = 0"),
+    _world("walls", "Border is a wall", kind="bool", tip="Whether the robots are repelled by the world's border"),
+    _defaults("radius", "Robot radius", minimum=0, maximum=1e3, suffix=" m",
+              tip="Radius of every robot that does not set its own"),
+    _defaults("max_speed", "Robot max speed", minimum=0, maximum=1e3, suffix=" m/s",
+              tip="Top speed of every robot that does not set its own"),
 ]
+
+UNIT_NAMES = {" m": "metres", " m/s": "metres per second", "°": "degrees"}
+EDITOR_WIDTH = 170           # [px] every field's width: the panel is as wide for every selection (no relayout)
+
+
+def tooltip(spec: FieldSpec) -> str:
+    """The field's tooltip: what it means and, for a number, its unit."""
+    unit = UNIT_NAMES.get(spec.suffix)
+    return f"{spec.tip or spec.label} [{unit}]" if unit else (spec.tip or spec.label)
+
+
+class _FormBody(QWidget):
+    """The panel's body: as wide as its fixed minimum whatever form it holds, so a selection never resizes the
+    dock (which would move the canvas under the cursor)."""
+
+    def sizeHint(self) -> QSize:
+        return QSize(self.minimumWidth(), super().sizeHint().height())
 
 
 class PropertyPanel(QDockWidget):
@@ -129,13 +160,21 @@ class PropertyPanel(QDockWidget):
         self._signature = None       # what the form was built for; a different one rebuilds it
         self._fields: list[FieldSpec] = []
         self._editors: list[QWidget] = []
-        self._body = QWidget()
+        self._body = _FormBody()
         self._body.setObjectName("propertiesBody")
         self._form = QFormLayout(self._body)
+        self._form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
+        self._body.setMinimumWidth(self._widest_label() + EDITOR_WIDTH
+                                   + 3 * max(self._form.horizontalSpacing(), 6) + 24)
         self.setWidget(self._body)
         document.changed.connect(self.refresh)
         scene.selectionKeysChanged.connect(self.refresh)
         self.refresh()
+
+    def _widest_label(self) -> int:
+        metrics = self.fontMetrics()
+        specs = SCENARIO_FIELDS + [spec for fields in FIELDS.values() for spec in fields]
+        return max(metrics.horizontalAdvance(spec.label) for spec in specs)
 
     def editor(self, name: str) -> QWidget:
         """The editor widget of field ``name`` in the current form (for scripts and tests)."""
@@ -178,11 +217,14 @@ class PropertyPanel(QDockWidget):
         self._form.addRow(heading)
         for index, spec in enumerate(fields):
             widget = self._make_editor(spec)
+            widget.setMinimumWidth(EDITOR_WIDTH)
+            widget.setToolTip(tooltip(spec))
             widget.setObjectName(f"property_{spec.name}")
             widget.setProperty("fieldIndex", index)
             self._fields.append(spec)
             self._editors.append(widget)
             self._form.addRow(spec.label, widget)
+            self._form.labelForField(widget).setToolTip(widget.toolTip())
 
     def _title(self, signature) -> str:
         key, cls = signature[0], signature[1]
@@ -242,7 +284,7 @@ class PropertyPanel(QDockWidget):
                     if widget.text() != current:
                         widget.setText(current)
                         widget.setCursorPosition(0)     # a long name too wide for the panel shows its start
-                        widget.setToolTip(current)
+                        widget.setToolTip(f"{tooltip(spec)}:\n{current}")    # and all of it here
                 elif isinstance(widget, QCheckBox):
                     widget.setChecked(bool(current))
                 elif isinstance(widget, QComboBox):

@@ -37,6 +37,7 @@ SHORTCUTS: dict[str, str] = {
     "placeTargetAction": "T",
     "assignTargetAction": "Ctrl+T",
     # Run
+    "startPauseAction": "Space",       # held with a drag on the canvas, it pans instead (the view tells them apart)
     "startAction": "F5",
     "pauseAction": "F6",
     "stepAction": "F10",
@@ -57,7 +58,6 @@ SHORTCUTS: dict[str, str] = {
 }
 
 CANVAS_KEYS: dict[str, str] = {
-    "pan": "Space",             # hold and drag
     "cancelDrawing": "Esc",
     "finishDrawing": "Return",
     "removeLastPoint": "Backspace",

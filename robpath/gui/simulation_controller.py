@@ -45,13 +45,15 @@ class SimulationController(QObject):
     """Owns the Simulation of ``document`` and the timer that runs it on ``view``'s scene.
 
     Signals: ``stepped(step_count)`` after every tick that stepped; ``stateChanged(running)`` on Start/Pause;
-    ``rebuilt()`` when a new Simulation was built; ``finished()`` when every robot has arrived (the run pauses);
+    ``rebuilt()`` when a new Simulation was built; ``discarded()`` when it was dropped (New, Open);
+    ``finished()`` when every robot has arrived (the run pauses);
     ``statusChanged()`` when the readouts (``status_text``) changed; ``statusMessage(text)`` for the status bar.
     """
 
     stepped = Signal(int)
     stateChanged = Signal(bool)
     rebuilt = Signal()
+    discarded = Signal()
     finished = Signal()
     statusChanged = Signal()
     statusMessage = Signal(str)
@@ -87,9 +89,8 @@ class SimulationController(QObject):
         self.overlay.setVisible(False)
         scene.addItem(self.trails)
         scene.addItem(self.overlay)
-        self.legend = Legend(view)
-        self.legend.hide()
-        view.set_corner_overlay(self.legend)
+        self.legend = Legend(view)             # floats over the canvas: it never changes the world's fit
+        self.legend.setVisible(self.legend_on)
         self._apply_palette()
         view.viewport().installEventFilter(self)
         view.zoomChanged.connect(self.trails.set_density)
@@ -134,6 +135,7 @@ class SimulationController(QObject):
         self._set_live(False)
         self.trails.clear()
         self.statusChanged.emit()
+        self.discarded.emit()
 
     def set_stepper(self, stepper):
         """Use another way of advancing the engine (``stepper.advance(sim) -> events``; ``stepper.stop()`` on
@@ -282,6 +284,8 @@ class SimulationController(QObject):
     # --- the document -----------------------------------------------------------------------------------------
     def on_document_changed(self):
         after = self.document.scenario
+        if not self.live:
+            self._apply_palette()             # the editor's key names the targets
         if self.sim is None or self._synced is None:
             self._refresh_overlay()
             return
@@ -323,8 +327,7 @@ class SimulationController(QObject):
         if colouring not in COLOURINGS:
             raise ValueError(f"expected a colouring, one of {', '.join(COLOURINGS)}; got {colouring!r}")
         self.colouring = colouring
-        self._apply_palette()
-        self.trails.clear()
+        self._apply_palette()          # the trails drawn so far keep their colours: recolouring erases nothing
         self._frame()
 
     def set_trails(self, on: bool):
@@ -334,9 +337,9 @@ class SimulationController(QObject):
             self.trails.clear()
 
     def set_legend(self, on: bool):
-        """Show the key to the robot colours in the canvas corner while live (a fitted view leaves room for it)."""
+        """Show the key to the robot colours in the canvas corner (over the canvas; the view does not move)."""
         self.legend_on = bool(on)
-        self.legend.setVisible(self.live and self.legend_on)
+        self.legend.setVisible(self.legend_on)
 
     def set_overlay(self, on: bool):
         self.overlay_on = bool(on)
@@ -373,7 +376,6 @@ class SimulationController(QObject):
             return
         self.live = live
         self._apply_palette()
-        self.legend.setVisible(live and self.legend_on)
         if not live:
             self.scene.robots_item.set_palette(DEFAULT_PALETTE)
             self.editor.refresh()             # the document's robots, where the file puts them
@@ -392,6 +394,10 @@ class SimulationController(QObject):
             if self.colouring == "connection":
                 shown = shown[:-2]
             self.legend.show_palette(LEGEND_TITLES[self.colouring], *zip(*shown))
+        else:
+            # before a run the editor colours the robots by target (see EditorScene.show_scenario)
+            ids = [t.id for t in self.document.scenario.targets][:len(DEFAULT_PALETTE) - 1]
+            self.legend.show_palette("Target", DEFAULT_PALETTE[:1 + len(ids)], ["nearest at start"] + ids)
 
     def _colours(self) -> np.ndarray:
         target_colours = None

@@ -39,6 +39,9 @@ class DialogLog:
         self.infos: list[str] = []
         self.parameters = None              # what the Parameters dialog answers (FieldParams or None)
         self.record_path: str | None = None
+        self.new_world = "proposed"          # File ▸ New answers the proposed world, or this World, or None
+        self.confirm_answer = True
+        self.confirmed: list[str] = []       # what Confirm.ask asked
 
 
 @pytest.fixture
@@ -70,6 +73,15 @@ def dialog_log(monkeypatch):
     def ask_record_path(cls, parent, *args):
         return log.record_path
 
+    def ask_new_world(cls, parent, world):
+        return world if log.new_world == "proposed" else log.new_world
+
+    def ask_confirm(cls, parent, text):
+        log.confirmed.append(text)
+        return log.confirm_answer
+
+    monkeypatch.setattr(dialogs.NewWorldDialog, "ask", classmethod(ask_new_world))
+    monkeypatch.setattr(dialogs.Confirm, "ask", classmethod(ask_confirm))
     monkeypatch.setattr(dialogs.MessageBox, "show_error", classmethod(show_error))
     monkeypatch.setattr(dialogs.UnsavedChanges, "ask", classmethod(ask_unsaved))
     monkeypatch.setattr(dialogs.PlaceRobotsDialog, "ask", classmethod(ask_placement))

@@ -157,7 +157,7 @@ def test_a_long_scenario_name_shows_its_start_and_all_of_it_as_a_tooltip(window,
     name = window.properties.editor("name")
     assert name.text() == long_name
     assert name.cursorPosition() == 0
-    assert name.toolTip() == long_name
+    assert name.toolTip().endswith("\n" + long_name)
 
 
 def test_undo_back_to_the_start_and_redo_to_the_end(window, ui, dialog_log):

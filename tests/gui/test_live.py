@@ -125,25 +125,18 @@ def _world_on_screen(view):
     return top_left.x(), top_left.y(), bottom_right.x(), bottom_right.y()
 
 
-def test_a_fitted_world_is_not_covered_by_the_legend(window, ui):
-    # a world of the viewport's shape fills it but for the fit margin: its top-left corner would lie under the legend
+def test_the_legend_floats_over_the_canvas_and_never_moves_the_view(window, ui):
     view = window.view
-    aspect = view.viewport().height() / view.viewport().width()
-    ctl = opened(window, replace(yard(), world=World(30.0, 30.0 * aspect, True)))
-    full_width = _world_on_screen(view)[2] - _world_on_screen(view)[0]
-    ui.trigger("stepAction")
-    assert ctl.legend.isVisible()
-    left, top, right, bottom = _world_on_screen(view)
-    legend = view.viewport().mapFrom(view, ctl.legend.geometry().topRight())
-    assert left > legend.x() and right <= view.viewport().width()
-    assert top >= 0 and bottom <= view.viewport().height()
-    ui.trigger("showLegendAction")                 # off: the world takes the whole width again
-    left, _, right, _ = _world_on_screen(view)
-    assert right - left == pytest.approx(full_width, abs=1)
-    view.zoom_by(1.5)                              # zoomed by hand, the view no longer follows the legend
-    width = _world_on_screen(view)[2] - _world_on_screen(view)[0]
-    ui.trigger("showLegendAction")
-    assert _world_on_screen(view)[2] - _world_on_screen(view)[0] == pytest.approx(width, abs=1)
+    ctl = opened(window, yard())
+    assert ctl.legend.isVisible()                  # ticked: drawn before a run too, naming the targets
+    assert "goal" in ctl.legend.text()
+    before = view.transform(), view.mapToScene(0, 0)
+    ui.trigger("startAction")
+    ui.trigger("pauseAction")
+    ui.trigger("showLegendAction")                 # off
+    ui.trigger("showLegendAction")                 # on
+    assert not ctl.legend.isHidden()
+    assert (view.transform(), view.mapToScene(0, 0)) == before
 
 
 # --- Manual Command menu ----------------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ from robpath.errors import RobpathError
 
 DEFAULT_SCENARIO = "default.yaml"
 MAX_TICK_WAIT_MS = 600_000     # a batch run (--steps) gives up after this long
+WINDOW_FRAME_ALLOWANCE = 40    # [px] room left for the window manager's title bar
 
 
 def default_scenario_path() -> Path:
@@ -72,6 +73,10 @@ def run_gui(args) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     window = MainWindow(scenario, path if path else None)
     window.resize(1280, 800)
+    if not batch:
+        # a window with its title bar taller than the screen hides its status bar: fit the screen's free area
+        free = app.primaryScreen().availableGeometry()
+        window.resize(min(1280, free.width()), min(800, free.height() - WINDOW_FRAME_ALLOWANCE))
     window.show()
     window.view.fit_world()
     simulation = window.simulation

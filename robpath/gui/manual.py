@@ -101,6 +101,7 @@ class RobotBehaviourDialog(QDialog):
         self.id_edit.setPlaceholderText("robot id")
         self.id_edit.returnPressed.connect(self._on_id_entered)
         pick = QPushButton("Pick on canvas", objectName="manualPickButton")
+        pick.setAutoDefault(False)           # Enter in the id field chooses by id; it does not press this
         pick.clicked.connect(self.pickRequested)
         row.addWidget(self.id_edit)
         row.addWidget(pick)
@@ -120,6 +121,7 @@ class RobotBehaviourDialog(QDialog):
                                        ("manualBackButton", "Back ↓", 2, 1, self.back)):
             button = QPushButton(text, objectName=name)
             button.setFocusPolicy(Qt.FocusPolicy.NoFocus)     # the arrow keys stay with the dialog
+            button.setAutoDefault(False)
             button.clicked.connect(slot)
             pad.addWidget(button, r, c)
         layout.addLayout(pad)
@@ -127,6 +129,7 @@ class RobotBehaviourDialog(QDialog):
         self.goal_x = QDoubleSpinBox(objectName="manualGoalXSpin", minimum=-1e6, maximum=1e6, decimals=2)
         self.goal_y = QDoubleSpinBox(objectName="manualGoalYSpin", minimum=-1e6, maximum=1e6, decimals=2)
         go = QPushButton("Go to point", objectName="manualGoButton")
+        go.setAutoDefault(False)
         go.clicked.connect(self.go)
         goto.addWidget(QLabel("x"))
         goto.addWidget(self.goal_x)
@@ -135,6 +138,7 @@ class RobotBehaviourDialog(QDialog):
         goto.addWidget(go)
         layout.addLayout(goto)
         release = QPushButton("Release (back to the technique)", objectName="manualReleaseButton")
+        release.setAutoDefault(False)
         release.clicked.connect(self.release)
         layout.addWidget(release)
         self.status = QLabel("No robot chosen", objectName="manualStatusLabel")

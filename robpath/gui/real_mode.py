@@ -14,7 +14,7 @@ from PySide6.QtCore import QObject, Qt, QTimer
 from PySide6.QtWidgets import QLabel
 
 from robpath.errors import HardwareError, RobpathError, ScenarioError
-from robpath.gui.dialogs import MessageBox
+from robpath.gui.dialogs import Confirm, MessageBox
 from robpath.gui.simulation_controller import SimulatedStepper
 from robpath.hardware.realmode import WAIT_FOR_ROBOTS, LinkState
 
@@ -133,6 +133,11 @@ class RealMode(QObject):
             config = HardwareConfig.from_mapping(scenario.hardware)
         except ScenarioError as err:
             return self._refuse(f"The scenario's hardware section is not valid: {err}")
+        if ctl.sim is not None and ctl.sim.step_count > 0 and not Confirm.ask(
+                self.window, f"Real robots start from where they really are, so the run (now at step "
+                             f"{ctl.sim.step_count}) goes back to step 0. Drive the real robots?"):
+            self.actions.show_simulation_mode()
+            return False
         ctl.start_again()                 # a fresh engine: real robots start wherever they really are
         sim = ctl.sim
         if sim is None:

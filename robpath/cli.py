@@ -22,7 +22,23 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(f"robpath: error: {message}") from None
 
 
+NO_DISPLAY_MESSAGE = ("robpath: no display found (neither DISPLAY nor WAYLAND_DISPLAY is set): run it on a desktop, "
+                      "or take a picture with 'QT_QPA_PLATFORM=offscreen robpath gui SCENARIO --steps N --screenshot "
+                      "FILE.png', or run headless with 'robpath run SCENARIO'")
+
+
+def _no_display() -> bool:
+    """True on Linux (and other X11 systems) when Qt would find no display: it would abort with a misleading line
+    about libxcb-cursor0. A chosen platform (QT_QPA_PLATFORM, e.g. offscreen) is Qt's business."""
+    if sys.platform in ("win32", "darwin") or os.environ.get("QT_QPA_PLATFORM"):
+        return False
+    return not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 def _cmd_gui(args) -> int:
+    if _no_display():
+        print(NO_DISPLAY_MESSAGE, file=sys.stderr)
+        return EXIT_BAD_INPUT
     from robpath.gui.app import run_gui     # Qt is imported only for this command
 
     return run_gui(args)
@@ -31,15 +47,19 @@ def _cmd_gui(args) -> int:
 def _cmd_validate(args) -> int:
     from robpath.io import load_scenario
 
+    from robpath.io.advice import file_warnings
+
     known = _technique_names()
     failed = False
     for path in args.scenarios:
         try:
-            load_scenario(path, known_techniques=known)
+            scenario = load_scenario(path, known_techniques=known)
         except RobpathError as err:
             failed = True
             print(str(err), file=sys.stderr)
         else:
+            for warning in file_warnings(path, scenario):      # valid all the same: exit 0
+                print(warning, file=sys.stderr)
             print(f"{path}: ok")
     return EXIT_BAD_INPUT if failed else EXIT_OK
 
@@ -249,7 +269,9 @@ def _technique_names():
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="robpath", description="Navigate many mobile robots with potential fields.")
+    parser = _Parser(prog="robpath", description="Navigate many mobile robots with potential fields. "
+                                                 "Plain 'robpath', without a command, opens the editor "
+                                                 "(like 'robpath gui').")
     parser.add_argument("--version", action="version", version=f"robpath {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
 

@@ -114,6 +114,7 @@ def run_gui(args) -> int:
         if not window.grab().save(str(screenshot)):
             window.close()
             raise RobpathError(f"--screenshot: could not write {screenshot}")
+        print(f"robpath: wrote the screenshot {screenshot}", file=sys.stderr)
     window.document.undo_stack.setClean()
     window.close()
     window.deleteLater()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from PySide6.QtCore import QObject, Signal
 
@@ -11,6 +13,7 @@ from robpath.gui.canvas import EditorScene
 from robpath.gui.dialogs import AssignTargetDialog, MessageBox, PlaceRobotsDialog
 from robpath.gui.document import ScenarioDocument
 from robpath.model.entities import RobotGroup, RobotSpec
+from robpath.model.parking import rim_room_radius
 from robpath.model.placement import expand_robots
 from robpath.model.shapes import clear_discs, obstacle_region
 
@@ -95,12 +98,25 @@ class EditorController(QObject):
         if not (0 <= x <= w.width and 0 <= y <= w.height):
             self.statusMessage.emit("A target must be inside the world")
             return
-        self.document.push(edits.add_target(self.document.scenario, x, y), "Place target")
+        s = self.document.scenario
+        after = edits.add_target(s, x, y)
+        new = after.targets[-1]
+        try:
+            robots = expand_robots(after)
+        except ScenarioError:
+            robots = ()
+        sent = [r.radius for r in robots if r.target == new.id]
+        needed = math.ceil(rim_room_radius(sent) * 10) / 10       # [m] rounded up to a tenth
+        if needed > new.radius:
+            after = edits.add_target(s, x, y, radius=needed)         # sized for the robots it will draw
+        if self.document.push(after, "Place target") and needed > new.radius:
+            self.statusMessage.emit(f"Target {new.id} sized for the {len(sent)} robots it draws: radius {needed:g} m")
 
-    def move(self, keys, dx: float, dy: float):
+    def move(self, keys, dx: float, dy: float) -> bool:
+        """Move the entries ``keys`` by (dx, dy) [m] as one undo step; False if the move was refused."""
         n = len(keys)
-        self.document.push(edits.move(self.document.scenario, keys, dx, dy),
-                           f"Move {n} item{'s' if n != 1 else ''}")
+        return self.document.push(edits.move(self.document.scenario, keys, dx, dy),
+                                  f"Move {n} item{'s' if n != 1 else ''}")
 
     # --- edits from actions -----------------------------------------------------------------------------------
     def delete_selection(self):

@@ -15,10 +15,11 @@ class ScenarioDocument(QObject):
     """Holds the Scenario being edited. Every change goes through ``push`` (an undo command).
 
     Signals: ``changed`` after every change of the scenario value, ``pathChanged`` when the file changes,
-    ``dirtyChanged(bool)`` when the modified state flips.
+    ``dirtyChanged(bool)`` when the modified state flips, ``refused(message)`` when an edit was refused.
     """
 
     changed = Signal()
+    refused = Signal(str)
     pathChanged = Signal()
     dirtyChanged = Signal(bool)
 
@@ -42,7 +43,19 @@ class ScenarioDocument(QObject):
         return not self.undo_stack.isClean()
 
     def push(self, after: Scenario, text: str, merge_key=None) -> bool:
-        """Record the edit ``scenario → after`` as one undo step; returns False (nothing recorded) if unchanged."""
+        """Record the edit ``scenario → after`` as one undo step; returns False (nothing recorded) if unchanged or
+        if ``after`` is something the file format refuses (``refused`` then carries the loader's message).
+
+        The document holds what its file will hold: ``after`` as written (numbers rounded to a micrometre) and
+        checked by the loader, so that the editor accepts exactly what the file format accepts."""
+        from robpath.errors import ScenarioError
+        from robpath.io import as_written
+
+        try:
+            after = as_written(after)
+        except ScenarioError as err:
+            self.refused.emit(str(err))
+            return False
         if after == self._scenario:
             return False
         self.undo_stack.push(ScenarioCommand(self, self._scenario, after, text, merge_key))

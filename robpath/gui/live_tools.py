@@ -113,10 +113,8 @@ class LiveTools(QObject):
         self._dragged = None
         offset = p - self._from
         item.setPos(0.0, 0.0)
-        if offset.x() != 0.0 or offset.y() != 0.0:
-            self.editor.move([item.key], offset.x(), offset.y())
-        else:
-            self.simulation.preview_obstacle_offset(item.key[1], 0.0, 0.0)
+        if not ((offset.x() or offset.y()) and self.editor.move([item.key], offset.x(), offset.y())):
+            self.simulation.preview_obstacle_offset(item.key[1], 0.0, 0.0)     # not moved: the engine's goes back
 
     def _cancel_drag(self):
         if self._dragged is not None:

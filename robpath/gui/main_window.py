@@ -74,6 +74,13 @@ class MainWindow(QMainWindow):
         self._counts_label = self._status_label("countsLabel")
         self._cursor_label = self._status_label("cursorLabel")
         self._cursor_label.setMinimumWidth(150)
+        self._warning_label = QLabel()           # the scenario's warnings (robpath validate's), when it has any
+        self._warning_label.setObjectName("warningLabel")
+        self._warning_label.setStyleSheet("QLabel { color: #9a5b00; padding: 0 6px; }")
+        self.statusBar().insertPermanentWidget(0, self._warning_label)
+        self._warnings: list[str] = []
+        self.document.changed.connect(self._show_warnings)
+        self._show_warnings()
         self.scene.modeChanged.connect(self._show_tool)
         self.live_tools.toolChanged.connect(self._show_tool)
         self._show_tool()
@@ -84,6 +91,7 @@ class MainWindow(QMainWindow):
         self.simulation.statusChanged.connect(self._show_simulation)
         self.live_tools.statusMessage.connect(self.show_status)
         self.view.cursorMoved.connect(self._show_cursor)
+        self.document.refused.connect(self._show_refusal)
         self.document.pathChanged.connect(self._update_title)
         self.document.dirtyChanged.connect(self._update_title)
         self.document.changed.connect(self._update_title)
@@ -226,6 +234,10 @@ class MainWindow(QMainWindow):
     def set_snap(self, enabled: bool):
         self.scene.snap_enabled = bool(enabled)
 
+    def _show_refusal(self, text: str):
+        """An edit the file format refuses was not made: say why, in the loader's words."""
+        MessageBox.show_error(self, f"Not done: {text}")
+
     def show_status(self, text: str):
         self.statusBar().showMessage(text, 5000)
 
@@ -247,6 +259,17 @@ class MainWindow(QMainWindow):
 
     def _show_simulation(self):
         self._sim_label.setText(self.simulation.status_text())
+
+    def _show_warnings(self):
+        from robpath.io.advice import scenario_warnings
+
+        warnings = scenario_warnings(self.document.scenario, self.controller.expanded_robots()[0])
+        self._warning_label.setVisible(bool(warnings))
+        self._warning_label.setText(f"⚠ {len(warnings)} warning{'s' if len(warnings) != 1 else ''}")
+        self._warning_label.setToolTip("\n".join(warnings))
+        if warnings and warnings != self._warnings:
+            self.show_status(warnings[0])         # a new warning is said once; the label keeps it in view
+        self._warnings = warnings
 
     def _show_tool(self, *_):
         """The tool in use, always in view: its toolbar button is checked, its name and hint are here."""

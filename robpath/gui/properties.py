@@ -313,7 +313,9 @@ class PropertyPanel(QDockWidget):
                 self.statusMessage.emit(str(err))
                 self.refresh()
                 return
-        self.document.push(after, f"Edit {spec.label.lower()}", merge_key=(self._key, spec.name))
+        if not self.document.push(after, f"Edit {spec.label.lower()}", merge_key=(self._key, spec.name)):
+            self._load(self.document.scenario if self._key is None else
+                       edits.entry(self.document.scenario, self._key))     # refused or unchanged: show what is
 
     def _read(self, spec: FieldSpec, widget):
         if isinstance(widget, QDoubleSpinBox):

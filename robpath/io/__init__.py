@@ -16,11 +16,12 @@ from collections.abc import Iterable
 from robpath.errors import RobpathError, ScenarioError
 from robpath.io.atomic import atomic_write_text
 from robpath.io.checks import check_scenario
-from robpath.io.scenario_file import dump_scenario, scenario_from_data, scenario_to_dict
+from robpath.io.scenario_file import dump_scenario, rounded, scenario_from_data, scenario_to_dict
 from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast, gc_paused
 from robpath.model import Scenario
 
-__all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario"]
+__all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario",
+           "as_written"]
 
 
 def parse_scenario(text: str, filename: str = "<string>", known_techniques: Iterable[str] | None = None) -> Scenario:
@@ -50,6 +51,17 @@ def _parse(text: str, filename: str, known_techniques: tuple[str, ...] | None, *
     scenario = scenario_from_data(data, src)
     check_scenario(scenario, src, known_techniques)
     return scenario
+
+
+def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None) -> Scenario:
+    """A scenario made in memory (an editor's) as its file should hold it: its numbers rounded as a person would
+    type them (to a micrometre), then read and checked by the loader; saving and loading it gives it back. Raises the loader's ScenarioError for anything a
+    file could not hold, naming the path (``field.rho0: expected a number > 0, got 0``) without file or line.
+    """
+    src = Source("", LineMap())
+    written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)
+    check_scenario(written, src, known_techniques)
+    return written
 
 
 def load_scenario(path: str | os.PathLike, known_techniques: Iterable[str] | None = None) -> Scenario:

@@ -8,6 +8,7 @@ floats at full precision, so that reading the text back gives an equal Scenario.
 from __future__ import annotations
 
 import functools
+import math
 from typing import Any
 
 import yaml
@@ -229,6 +230,26 @@ def scenario_from_data(data: Any, src: Source) -> Scenario:
         raise src.error("", "missing required key 'version'; add 'version: 1' at the top")
     VERSION_KEY.kind.read(data["version"], "version", src)
     return Scenario(**read_keys(data, "", src, TOP_LEVEL_KEYS, "a scenario"))
+
+
+WRITTEN_DECIMALS = 6          # what a person would type: metres to a micrometre
+WRITTEN_DIGITS = 6            # numbers below a thousandth keep this many significant digits instead
+
+
+def rounded(value: Any) -> Any:
+    """Plain data with every float rounded as a person would type it (``48.19712345678901`` → ``48.197123``).
+
+    The editor keeps its scenario rounded so (``as_written``); ``dump_scenario`` itself writes every float as it is,
+    so that any scenario survives a save and a load unchanged."""
+    if isinstance(value, float):
+        if not math.isfinite(value) or value == 0.0:
+            return value
+        return round(value, WRITTEN_DECIMALS) if abs(value) >= 1e-3 else float(f"{value:.{WRITTEN_DIGITS}g}")
+    if isinstance(value, dict):
+        return {k: rounded(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [rounded(v) for v in value]
+    return value
 
 
 def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:

@@ -111,9 +111,21 @@ class TrailsItem(QGraphicsItem):
             self._allocate(pixels_per_metre)
             if self._density != old_density and old.any():
                 h, w = self._pixels.shape
-                rows = np.minimum((np.arange(h) * old_density / self._density).astype(np.intp), old.shape[0] - 1)
-                cols = np.minimum((np.arange(w) * old_density / self._density).astype(np.intp), old.shape[1] - 1)
-                self._pixels[:] = old[rows[:, None], cols[None, :]]
+                if self._density > old_density:
+                    # zoomed in: interpolate, or every trail pixel drawn so far would become a block of pixels
+                    source = QImage(old.data, old.shape[1], old.shape[0], 4 * old.shape[1],
+                                    QImage.Format.Format_ARGB32_Premultiplied)
+                    scaled = source.scaled(w, h, Qt.AspectRatioMode.IgnoreAspectRatio,
+                                           Qt.TransformationMode.SmoothTransformation)
+                    scaled = scaled.convertToFormat(QImage.Format.Format_ARGB32_Premultiplied)
+                    rows = np.frombuffer(scaled.constBits(), np.uint32).reshape(h, scaled.bytesPerLine() // 4)
+                    self._pixels[:] = rows[:, :w]
+                else:
+                    rows = np.minimum((np.arange(h) * old_density / self._density).astype(np.intp),
+                                      old.shape[0] - 1)
+                    cols = np.minimum((np.arange(w) * old_density / self._density).astype(np.intp),
+                                      old.shape[1] - 1)
+                    self._pixels[:] = old[rows[:, None], cols[None, :]]
 
     def _allocate(self, pixels_per_metre: float):
         width, height = self._rect.width(), self._rect.height()
@@ -183,10 +195,11 @@ class TrailsItem(QGraphicsItem):
         on_screen = painter.worldTransform().mapRect(self._rect)
         painter.save()
         painter.resetTransform()          # y up in the scene, rows down in the image: draw in device pixels
-        painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, False)
         if abs(on_screen.width() - self._image.width()) < 1.0 and abs(on_screen.height() - self._image.height()) < 1.0:
             painter.drawImage(on_screen.topLeft().toPoint(), self._image)     # a plain blit
         else:
+            # zoomed in past the image's largest density: interpolated lines, not blocks of pixels
+            painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, on_screen.width() > self._image.width())
             painter.drawImage(on_screen, self._image)
         painter.restore()
 

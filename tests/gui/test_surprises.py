@@ -204,3 +204,161 @@ def test_enter_in_the_id_field_does_not_also_press_pick_on_canvas(window, ui):
     QTest.keyClick(dialog.id_edit, Qt.Key.Key_Return)
     assert dialog.robot == 1 and window.live_tools.tool == Tool.NONE
     dialog.close()
+
+
+# --- 9: a target too small for its robots --------------------------------------------------------------------------
+def crowd(target_radius: float) -> Scenario:
+    from robpath.model.entities import RobotGroup
+
+    return Scenario(name="crowd", world=World(40.0, 30.0, True),
+                    robots=(RobotGroup(kind="grid", count=31, area=(2.0, 2.0, 14.0, 28.0)),),
+                    targets=(Target(id="t1", position=(34.0, 15.0), radius=target_radius),))
+
+
+def test_the_editor_warns_when_a_target_has_no_room_for_its_robots(window, ui):
+    opened(window, crowd(1.0))
+    label = window.findChild(QLabel, "warningLabel")
+    assert not label.isHidden() and "1 warning" in label.text()
+    assert "targets[0].radius: warning:" in label.toolTip() and "31 are sent to it" in label.toolTip()
+    ui.click((34.0, 15.0))                                     # select t1, make it roomy in the Properties panel
+    box = window.properties.editor("radius")
+    box.selectAll()
+    QTest.keyClicks(box, "6")
+    QTest.keyClick(box, Qt.Key.Key_Return)
+    assert window.document.scenario.targets[0].radius == 6.0
+    assert label.isHidden()
+
+
+def test_a_clicked_target_is_sized_for_the_robots_it_draws(window, ui):
+    from robpath.io.advice import scenario_warnings
+
+    opened(window, crowd(1.0).with_(targets=()))
+    ui.trigger("placeTargetAction")
+    ui.click((34.0, 15.0))
+    (target,) = window.document.scenario.targets
+    assert target.radius > 4.0                                 # 31 robots of 0.25 m: about 4.2 m of rim
+    assert scenario_warnings(window.document.scenario) == []
+    assert window.findChild(QLabel, "warningLabel").isHidden()
+
+
+# --- 11: the editor accepts only what the file format accepts, with the loader's message -----------------------------
+def test_a_self_intersecting_polygon_is_refused_with_the_loaders_message(window, ui, dialog_log, tmp_path):
+    from robpath.errors import ScenarioError
+    from robpath.io import load_scenario, save_scenario
+    from robpath.model.obstacles import PolygonObstacle
+
+    opened(window)
+    ui.trigger("drawPolygonAction")
+    for xy in ((10.0, 5.0), (20.0, 15.0), (20.0, 5.0), (10.0, 15.0)):       # a bow tie
+        ui.click(xy)
+    ui.key(Qt.Key.Key_Return)
+    assert len(window.document.scenario.obstacles) == 1 and window.undo_stack.count() == 0
+    bow_tie = PolygonObstacle(id="o2", points=((10.0, 5.0), (20.0, 15.0), (20.0, 5.0), (10.0, 15.0)))
+    path = tmp_path / "bow_tie.yaml"
+    save_scenario(yard().with_(obstacles=yard().obstacles + (bow_tie,)), path)
+    try:
+        load_scenario(path)
+    except ScenarioError as err:
+        loader_says = err.format().split(": ", 1)[1]           # the same words, without file and line
+    said = loader_says.split(" near (")[0]                     # the clicked corners are a pixel off (15, 10)
+    assert len(dialog_log.errors) == 1 and dialog_log.errors[0].startswith(f"Not done: {said} near (")
+    assert said.startswith("obstacles[1].points: expected a simple polygon")
+    ui.trigger("stepAction")                                   # and the window goes on working
+    assert window.simulation.sim.step_count == 1
+
+
+def test_the_parameters_dialog_cannot_set_rho0_to_zero(window, ui, dialog_log):
+    from dataclasses import replace
+
+    ctl = opened(window)
+    dialog_log.parameters = replace(window.document.scenario.field, rho0=0.0)
+    ui.trigger("parametersAction")
+    assert window.document.scenario.field.rho0 > 0 and window.undo_stack.count() == 0
+    assert len(dialog_log.errors) == 1 and "field.rho0" in dialog_log.errors[0]
+    ui.trigger("stepAction")                                   # no ZeroDivisionError on the next step
+    assert ctl.sim.step_count == 1
+
+
+def test_a_robot_radius_of_1000_m_typed_in_the_panel_is_refused_and_the_field_shows_the_radius(window, ui,
+                                                                                             dialog_log):
+    opened(window)
+    box = window.properties.editor("robot_defaults.radius")
+    box.setFocus()
+    box.selectAll()
+    QTest.keyClicks(box, "1000")
+    QTest.keyClick(box, Qt.Key.Key_Return)
+    assert window.document.scenario.robot_defaults.radius == 0.25
+    assert box.value() == 0.25
+    assert len(dialog_log.errors) == 1 and "robots[0].position" in dialog_log.errors[0]
+
+
+# --- 12: the smaller ones -------------------------------------------------------------------------------------------
+def test_counts_are_singular_for_one(window):
+    opened(window, yard().with_(robots=yard().robots[:1]))
+    assert window.findChild(QLabel, "countsLabel").text() == "1 obstacle · 1 robot · 1 target"
+
+
+def test_the_status_readouts_are_set_apart(window):
+    opened(window)
+    for name in ("modeLabel", "simulationLabel", "countsLabel", "cursorLabel"):
+        assert "border-left" in window.findChild(QLabel, name).styleSheet(), name
+
+
+def test_a_drawn_shape_is_saved_as_a_person_would_type_it(window, ui, tmp_path):
+    opened(window)
+    ui.trigger("drawCircleAction")
+    ui.drag((15.0, 15.0), (17.3, 15.0))
+    path = tmp_path / "drawn.yaml"
+    window.save_as(path)
+    text = path.read_text()
+    numbers = [w.strip("[],{}") for w in text.split() if any(c.isdigit() for c in w)]
+    decimals = [len(n.split(".")[1]) for n in numbers if "." in n and n.replace(".", "").replace("-", "").isdigit()]
+    assert decimals and max(decimals) <= 6
+    from robpath.io import load_scenario
+
+    assert load_scenario(path) == window.document.scenario   # what is saved is what the window holds
+
+
+def test_open_recent_shows_the_folder(window, tmp_path):
+    from robpath.io import save_scenario
+
+    for folder in ("one", "two"):
+        (tmp_path / folder).mkdir()
+        save_scenario(yard(), tmp_path / folder / "same.yaml")
+        assert window.open_scenario(tmp_path / folder / "same.yaml")
+    window.populate_recent_menu()
+    texts = [a.text() for a in window.actions.recent_menu.actions()]
+    assert len(texts) == 2 and texts[0] != texts[1]
+    assert str(tmp_path / "two") in texts[0] or "two" in texts[0]
+
+
+def test_the_name_field_is_wide_enough_for_a_usual_name(window):
+    opened(window, yard().with_(name="Escape from dead ends"))
+    name = window.properties.editor("name")
+    settle()
+    assert name.width() >= name.fontMetrics().horizontalAdvance("Escape from dead ends") + 8
+
+
+def test_zoomed_in_trails_are_lines_not_blocks(window, ui, qtbot):
+    from robpath.gui.live_layers import TRAIL_ALPHA
+
+    ctl = opened(window)
+    ctl.steps_per_tick = 8
+    ui.trigger("startAction")
+    qtbot.waitUntil(lambda: ctl.sim.step_count >= 40, timeout=WAIT_MS)
+    ui.trigger("pauseAction")
+    alpha = lambda: np.unique(ctl.trails._pixels >> 24)            # noqa: E731
+    assert set(alpha()) <= {0, TRAIL_ALPHA}
+    window.view.zoom_by(3.0)
+    partial = [a for a in alpha() if 0 < a < TRAIL_ALPHA]
+    assert partial                                                  # interpolated edges, not 3 × 3 blocks
+
+
+def test_a_screenshot_says_where_it_was_written(tmp_path, monkeypatch, capsys):
+    from argparse import Namespace
+
+    from robpath.gui import app
+
+    shot = tmp_path / "shot.png"
+    assert app.run_gui(Namespace(scenario=None, run=False, steps=1, screenshot=str(shot), record=None)) == 0
+    assert shot.is_file() and str(shot) in capsys.readouterr().err

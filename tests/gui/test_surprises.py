@@ -96,11 +96,13 @@ def test_after_choosing_by_id_the_arrows_drive_at_once_wherever_the_focus_is(win
     ctl = opened(window)
     dialog = window.live_actions.show_manual_dialog()
     dialog.activateWindow()
-    dialog.id_edit.setFocus()
+    qtbot.mouseClick(dialog.id_edit, Qt.MouseButton.LeftButton)
+    qtbot.waitUntil(lambda: QApplication.focusWidget() is dialog.id_edit)
     QTest.keyClicks(dialog.id_edit, "r1")
     QTest.keyClick(dialog.id_edit, Qt.Key.Key_Return)
     assert dialog.robot == 0
-    focus = QApplication.focusWidget() or dialog
+    focus = QApplication.focusWidget()
+    assert focus is not None and focus is not dialog.id_edit   # Enter gave the focus up: no text to type now
     QTest.keyPress(focus, Qt.Key.Key_Left)                     # held: it turns
     assert ctl.sim.manual[0] and ctl.sim.manual_command[0, 1] > 0
     QTest.keyRelease(focus, Qt.Key.Key_Left)
@@ -109,11 +111,12 @@ def test_after_choosing_by_id_the_arrows_drive_at_once_wherever_the_focus_is(win
     assert ctl.sim.manual_command[0, 0] > 0
     QTest.keyClick(window.view, Qt.Key.Key_Down)
     assert ctl.sim.manual_command[0, 0] < 0
-    dialog.id_edit.setFocus()                                  # typing in a text field: the arrows edit the text
-    if QApplication.focusWidget() is dialog.id_edit:
-        dialog.id_edit.setCursorPosition(2)
-        QTest.keyClick(dialog.id_edit, Qt.Key.Key_Left)
-        assert dialog.id_edit.cursorPosition() == 1 and ctl.sim.manual_command[0, 1] == 0
+    dialog.activateWindow()                                    # typing in a text field: the arrows edit the text
+    qtbot.mouseClick(dialog.id_edit, Qt.MouseButton.LeftButton)
+    qtbot.waitUntil(lambda: QApplication.focusWidget() is dialog.id_edit)
+    dialog.id_edit.setCursorPosition(2)
+    QTest.keyClick(dialog.id_edit, Qt.Key.Key_Left)
+    assert dialog.id_edit.cursorPosition() == 1 and ctl.sim.manual_command[0, 1] == 0
     dialog.close()
     QTest.keyClick(window.view, Qt.Key.Key_Up)                 # released: the arrows are the view's again
     assert not ctl.sim.manual.any()

@@ -74,6 +74,7 @@ class MainWindow(QMainWindow):
         self._counts_label = self._status_label("countsLabel")
         self._cursor_label = self._status_label("cursorLabel")
         self._cursor_label.setMinimumWidth(150)
+        self.statusBar().messageChanged.connect(self._make_room_for_message)
         self._warning_label = QLabel()           # the scenario's warnings (robpath validate's), when it has any
         self._warning_label.setObjectName("warningLabel")
         self._warning_label.setStyleSheet("QLabel { color: #9a5b00; padding: 0 6px; }")
@@ -81,6 +82,7 @@ class MainWindow(QMainWindow):
         self._warnings: list[str] = []
         self.document.changed.connect(self._show_warnings)
         self._show_warnings()
+        self._show_simulation()
         self.scene.modeChanged.connect(self._show_tool)
         self.live_tools.toolChanged.connect(self._show_tool)
         self._show_tool()
@@ -102,7 +104,8 @@ class MainWindow(QMainWindow):
         """A permanent status-bar readout, set off from its neighbours by a rule."""
         label = QLabel()
         label.setObjectName(name)
-        label.setStyleSheet("QLabel { padding: 0 6px; border-left: 1px solid palette(mid); }")
+        label.setStyleSheet("QLabel { padding: 0 6px; border-style: solid; border-color: #a0a5ad; "
+                            "border-width: 0 0 0 1px; }")
         self.statusBar().addPermanentWidget(label)
         return label
 
@@ -233,6 +236,11 @@ class MainWindow(QMainWindow):
 
     def set_snap(self, enabled: bool):
         self.scene.snap_enabled = bool(enabled)
+
+    def _make_room_for_message(self, text: str):
+        """While a message shows, the counts and the cursor readouts step aside so that it can be read whole."""
+        for label in (self._counts_label, self._cursor_label):
+            label.setVisible(not text)
 
     def _show_refusal(self, text: str):
         """An edit the file format refuses was not made: say why, in the loader's words."""

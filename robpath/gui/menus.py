@@ -24,22 +24,22 @@ OBSTACLE_ACTIONS = (          # (object name, text, mode)
 
 # what each tool is called and how it is used, for the status bar's mode label
 MODE_HINTS = {
-    Mode.SELECT: ("Select", "click to select, drag to move, drag on empty canvas for a band"),
-    Mode.RECT: ("Rectangle", "drag out the rectangle; Esc cancels"),
-    Mode.CIRCLE: ("Circle", "drag from the centre to the rim; Esc cancels"),
+    Mode.SELECT: ("Select", "click; drag to move"),
+    Mode.RECT: ("Rectangle", "drag it out"),
+    Mode.CIRCLE: ("Circle", "drag from the centre"),
     Mode.POINT: ("Point", "click to place"),
     Mode.POLYGON: ("Polygon", "click the vertices; double-click or Enter to finish"),
     Mode.WALL: ("Wall", "click the points; double-click or Enter to finish"),
-    Mode.U: ("U shape", "drag out the U; Esc cancels"),
-    Mode.L: ("L shape", "drag out the L; Esc cancels"),
-    Mode.ROBOT: ("Robot", "click to place one robot"),
-    Mode.ROBOT_AREA: ("Robots in area", "drag the area, then choose how many"),
-    Mode.TARGET: ("Target", "click to place a target"),
+    Mode.U: ("U shape", "drag it out"),
+    Mode.L: ("L shape", "drag it out"),
+    Mode.ROBOT: ("Robot", "click to place"),
+    Mode.ROBOT_AREA: ("Robots in area", "drag the area"),
+    Mode.TARGET: ("Target", "click to place"),
 }
 TOOL_HINTS = {
-    Tool.DRAG_OBSTACLE: ("Drag Obs", "drag any obstacle, also while running; Esc or V ends it"),
-    Tool.DELETE_OBSTACLE: ("Obs Delete", "click an obstacle to delete it; Esc or V ends it"),
-    Tool.PICK_ROBOT: ("Pick robot", "click the robot to drive; Esc or V ends it"),
+    Tool.DRAG_OBSTACLE: ("Drag Obs", "drag an obstacle; Esc ends"),
+    Tool.DELETE_OBSTACLE: ("Obs Delete", "click an obstacle; Esc ends"),
+    Tool.PICK_ROBOT: ("Pick robot", "click the robot to drive; Esc ends"),
 }
 
 
@@ -129,7 +129,7 @@ class EditorActions:
         properties.setStatusTip("Show or hide the Properties panel")
         self.by_name["showPropertiesAction"] = properties
         for name, text, mode in OBSTACLE_ACTIONS:
-            self._mode_action(name, text, mode, tip=f"Draw a {mode.value} obstacle: {MODE_HINTS[mode][1]}")
+            self._mode_action(name, text, mode, tip=f"Draw a {mode.value} obstacle: {MODE_HINTS[mode][1]}; Esc cancels")
         self._mode_action("placeRobotAction", "Place &One Robot", Mode.ROBOT, tip="Click to place a robot")
         self._mode_action("placeRobotsInAreaAction", "Place Robots in &Area...", Mode.ROBOT_AREA,
                           tip="Drag the area, then choose how many robots")

@@ -157,7 +157,7 @@ class RealMode(QObject):
         self.label.show()
         self.idle.start()
         self._poll_idle()
-        self.window.show_status(f"Real robots on {self._where()}: press Start to drive them")
+        self.window.show_status(f"Real robots on {self._where()}: Start drives them")
         return True
 
     def leave(self, message: bool = True):

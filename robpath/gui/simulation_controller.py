@@ -463,6 +463,6 @@ class SimulationController(QObject):
         arrived = f"arrived {int(np.count_nonzero(sim.arrived))}/{reachable if reachable else sim.n_robots}"
         clock = f"step {sim.step_count} · t {sim.time:.2f} s"
         if not self.running:
-            return f"paused · {clock} · {arrived} · {self.steps_per_tick} step/frame"
+            return f"paused · {clock} · {arrived}"           # the speed is on the toolbar
         return (f"running · {clock} · {self.real_time_factor():.1f}× real time · {arrived} · "
                 f"{self.frames_per_second():.0f} fps")

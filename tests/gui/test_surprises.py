@@ -296,6 +296,14 @@ def test_a_robot_radius_of_1000_m_typed_in_the_panel_is_refused_and_the_field_sh
 
 
 # --- 12: the smaller ones -------------------------------------------------------------------------------------------
+def test_a_status_message_is_given_room_to_be_read_whole(window):
+    opened(window)
+    window.show_status("Real robots on UDP 127.0.0.1:47800: Start drives them")
+    assert window.findChild(QLabel, "countsLabel").isHidden()
+    window.statusBar().clearMessage()
+    assert not window.findChild(QLabel, "countsLabel").isHidden()
+
+
 def test_counts_are_singular_for_one(window):
     opened(window, yard().with_(robots=yard().robots[:1]))
     assert window.findChild(QLabel, "countsLabel").text() == "1 obstacle · 1 robot · 1 target"
@@ -304,7 +312,10 @@ def test_counts_are_singular_for_one(window):
 def test_the_status_readouts_are_set_apart(window):
     opened(window)
     for name in ("modeLabel", "simulationLabel", "countsLabel", "cursorLabel"):
-        assert "border-left" in window.findChild(QLabel, name).styleSheet(), name
+        label = window.findChild(QLabel, name)
+        label.setText("readout")
+        image = label.grab().toImage()
+        assert image.pixelColor(0, image.height() // 2).name() == "#a0a5ad", name     # a rule on its left
 
 
 def test_a_drawn_shape_is_saved_as_a_person_would_type_it(window, ui, tmp_path):

@@ -18,8 +18,8 @@ targets:
 
 
 def robpath(*args, env=None, timeout=120):
-    return subprocess.run([sys.executable, "-m", "robpath", *args], capture_output=True, text=True, env=env,
-                          timeout=timeout)
+    return subprocess.run([sys.executable, "-m", "robpath", *args], check=False, capture_output=True, text=True,
+                          env=env, timeout=timeout)
 
 
 @pytest.mark.skipif(sys.platform in ("win32", "darwin"), reason="X11/Wayland displays only")

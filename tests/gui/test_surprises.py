@@ -361,10 +361,12 @@ def test_zoomed_in_trails_are_lines_not_blocks(window, ui, qtbot):
     ui.trigger("startAction")
     qtbot.waitUntil(lambda: ctl.sim.step_count >= 40, timeout=WAIT_MS)
     ui.trigger("pauseAction")
-    alpha = lambda: np.unique(ctl.trails._pixels >> 24)            # noqa: E731
-    assert set(alpha()) <= {0, TRAIL_ALPHA}
+    def alphas():
+        return np.unique(ctl.trails._pixels >> 24)
+
+    assert set(alphas()) <= {0, TRAIL_ALPHA}
     window.view.zoom_by(3.0)
-    partial = [a for a in alpha() if 0 < a < TRAIL_ALPHA]
+    partial = [a for a in alphas() if 0 < a < TRAIL_ALPHA]
     assert partial                                                  # interpolated edges, not 3 × 3 blocks
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import enum
 
 from PySide6.QtCore import QEvent, QObject, QPointF, Qt, Signal
+from PySide6.QtWidgets import QApplication
 
 from robpath.gui.edits import OBSTACLE
 from robpath.gui.items import ObstacleItem, TargetItem
@@ -42,6 +43,8 @@ class LiveTools(QObject):
         self.tool = Tool.NONE
         self._dragged: ObstacleItem | None = None
         self._from = QPointF()
+        self._press_px = QPointF()           # [viewport px] where the drag's press was
+        self._dragging = False               # the cursor has left the press by the drag distance
         view.viewport().installEventFilter(self)
         view.installEventFilter(self)           # Escape on the canvas ends a tool
 
@@ -64,6 +67,14 @@ class LiveTools(QObject):
                         QEvent.Type.MouseButtonDblClick):
             return False
         p = self.view.mapToScene(event.position().toPoint())
+        if kind == QEvent.Type.MouseButtonPress:
+            self._press_px, self._dragging = QPointF(event.position()), False
+        elif kind == QEvent.Type.MouseMove and not self._dragging:
+            # as in Select mode, a click is not a drag: nothing moves before the platform's drag distance
+            self._dragging = (event.position() - self._press_px).manhattanLength() >= \
+                QApplication.startDragDistance()
+            if not self._dragging:
+                return self._dragged is not None
         if kind == QEvent.Type.MouseButtonPress and event.button() == Qt.MouseButton.RightButton:
             if self._empty_at(p):
                 self.refreshRequested.emit()
@@ -111,7 +122,7 @@ class LiveTools(QObject):
         if item is None:
             return
         self._dragged = None
-        offset = p - self._from
+        offset = p - self._from if self._dragging else QPointF()
         item.setPos(0.0, 0.0)
         if not ((offset.x() or offset.y()) and self.editor.move([item.key], offset.x(), offset.y())):
             self.simulation.preview_obstacle_offset(item.key[1], 0.0, 0.0)     # not moved: the engine's goes back

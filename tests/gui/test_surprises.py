@@ -378,3 +378,12 @@ def test_a_screenshot_says_where_it_was_written(tmp_path, monkeypatch, capsys):
     shot = tmp_path / "shot.png"
     assert app.run_gui(Namespace(scenario=None, run=False, steps=1, screenshot=str(shot), record=None)) == 0
     assert shot.is_file() and str(shot) in capsys.readouterr().err
+
+
+def test_a_click_with_drag_obs_does_not_move_the_obstacle(window, ui):
+    opened(window)
+    ui.trigger("dragObsAction")
+    press_nudge_release(ui, (30.0, 21.0), QApplication.startDragDistance() - 1)
+    assert window.document.scenario.obstacles[0].center == (30.0, 20.0) and window.undo_stack.count() == 0
+    press_nudge_release(ui, (30.0, 21.0), QApplication.startDragDistance() + 20)
+    assert window.document.scenario.obstacles[0].center[0] > 30.0 and window.undo_stack.count() == 1

@@ -9,7 +9,7 @@ from __future__ import annotations
 from importlib.resources import files
 
 from PySide6.QtCore import QSize
-from PySide6.QtGui import QIcon
+from PySide6.QtGui import QIcon, QKeySequence
 from PySide6.QtWidgets import QLabel, QStyle, QToolBar
 
 
@@ -73,6 +73,9 @@ class MainToolBar(QToolBar):
             elif name in SVG_ICONS:
                 action.setIcon(svg_icon(SVG_ICONS[name]))
             self.addAction(action)
+            key = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
+            text = action.text().replace("&", "").rstrip(".")
+            action.setToolTip(f"{text} ({key})" if key else text)
         self._play = style.standardIcon(PLAY_ICON)
         self._pause = style.standardIcon(PAUSE_ICON)
         self.simulation.stateChanged.connect(self._show_running)

@@ -55,6 +55,7 @@ def test_the_toolbar_holds_the_menus_own_actions_with_icons(window):
         assert on_bar[name] is in_menus[name], name            # the same QAction object, not a copy
         assert not on_bar[name].icon().isNull(), name
     assert bar.findChild(QLabel, "speedLabel").text() == "1 step/frame, every 15 ms"
+    assert in_menus["startPauseAction"].toolTip() == "Start / Pause (Space)"
 
 
 def test_the_speed_is_shown_and_follows_faster_and_slower(window, qtbot):

@@ -106,11 +106,8 @@ class LiveActions:
         self.simulation.set_colouring(kind)
 
     def start_or_pause(self):
-        """Space: start a paused run, pause a running one (not while typing in a text field)."""
-        from robpath.gui.manual import typing_in_text_field
-
-        if typing_in_text_field():
-            return
+        """Space: start a paused run, pause a running one. A text field with the focus keeps its Space (Qt gives
+        it the key before any shortcut), so typing a name never starts a run."""
         (self.simulation.pause if self.simulation.running else self.simulation.start)()
 
     def _show_running(self, running: bool):

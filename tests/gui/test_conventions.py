@@ -84,6 +84,10 @@ def test_space_starts_and_pauses_but_not_while_typing(window, ui, qtbot):
     qtbot.waitUntil(lambda: QApplication.focusWidget() is name)
     QTest.keyClick(name, Qt.Key.Key_Space)
     assert not ctl.running and name.text().endswith(" ")
+    qtbot.mouseClick(button(window, "startPauseAction"), Qt.MouseButton.LeftButton)   # the button still works
+    assert ctl.running
+    qtbot.mouseClick(button(window, "startPauseAction"), Qt.MouseButton.LeftButton)
+    assert not ctl.running
 
 
 def test_space_held_while_dragging_pans_and_does_not_start(window, ui):

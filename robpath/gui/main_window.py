@@ -69,23 +69,7 @@ class MainWindow(QMainWindow):
         self.toolbar = MainToolBar(self)
         self.addToolBar(self.toolbar)
         self.view.spaceTapped.connect(self.live_actions.start_or_pause)
-        self._mode_label = self._status_label("modeLabel")
-        self._sim_label = self._status_label("simulationLabel")
-        self._counts_label = self._status_label("countsLabel")
-        self._cursor_label = self._status_label("cursorLabel")
-        self._cursor_label.setMinimumWidth(150)
-        self.statusBar().messageChanged.connect(self._make_room_for_message)
-        self._warning_label = QLabel()           # the scenario's warnings (robpath validate's), when it has any
-        self._warning_label.setObjectName("warningLabel")
-        self._warning_label.setStyleSheet("QLabel { color: #9a5b00; padding: 0 6px; }")
-        self.statusBar().insertPermanentWidget(0, self._warning_label)
-        self._warnings: list[str] = []
-        self.document.changed.connect(self._show_warnings)
-        self._show_warnings()
-        self._show_simulation()
-        self.scene.modeChanged.connect(self._show_tool)
-        self.live_tools.toolChanged.connect(self._show_tool)
-        self._show_tool()
+        self._make_status_bar()
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)
         self.scene.statusMessage.connect(self.show_status)
@@ -99,6 +83,26 @@ class MainWindow(QMainWindow):
         self.document.changed.connect(self._update_title)
         self.resize(1280, 800)
         self._update_title()
+
+    def _make_status_bar(self):
+        """The readouts, left to right: warnings, the tool, the run, the counts, the cursor."""
+        self._mode_label = self._status_label("modeLabel")
+        self._sim_label = self._status_label("simulationLabel")
+        self._counts_label = self._status_label("countsLabel")
+        self._cursor_label = self._status_label("cursorLabel")
+        self._cursor_label.setMinimumWidth(150)
+        self.statusBar().messageChanged.connect(self._make_room_for_message)
+        self._warning_label = QLabel()           # the scenario's warnings (robpath validate's), when it has any
+        self._warning_label.setObjectName("warningLabel")
+        self._warning_label.setStyleSheet("QLabel { color: #9a5b00; padding: 0 6px; }")
+        self.statusBar().insertPermanentWidget(0, self._warning_label)
+        self._warnings: list[str] = []
+        self.document.changed.connect(self._show_warnings)
+        self.scene.modeChanged.connect(self._show_tool)
+        self.live_tools.toolChanged.connect(self._show_tool)
+        self._show_warnings()
+        self._show_simulation()
+        self._show_tool()
 
     def _status_label(self, name: str) -> QLabel:
         """A permanent status-bar readout, set off from its neighbours by a rule."""

@@ -110,6 +110,8 @@ def run_gui(args) -> int:
     simulation.finished.disconnect(loop.quit)
     app.processEvents()
     window.live_actions.stop_recording()
+    if record:
+        print(f"robpath: wrote the recording {record}", file=sys.stderr)
     if screenshot:
         if not window.grab().save(str(screenshot)):
             window.close()

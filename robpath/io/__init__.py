@@ -55,8 +55,10 @@ def _parse(text: str, filename: str, known_techniques: tuple[str, ...] | None, *
 
 def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None) -> Scenario:
     """A scenario made in memory (an editor's) as its file should hold it: its numbers rounded as a person would
-    type them (to a micrometre), then read and checked by the loader; saving and loading it gives it back. Raises the loader's ScenarioError for anything a
-    file could not hold, naming the path (``field.rho0: expected a number > 0, got 0``) without file or line.
+    type them (to a micrometre), then read and checked by the loader; saving and loading it gives it back.
+
+    Raises the loader's ScenarioError for anything a file could not hold, naming the path
+    (``field.rho0: expected a number > 0, got 0``) without file or line.
     """
     src = Source("", LineMap())
     written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)

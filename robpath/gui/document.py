@@ -52,7 +52,7 @@ class ScenarioDocument(QObject):
         from robpath.io import as_written
 
         try:
-            after = as_written(after)
+            after = as_written(after, checked=self._scenario)
         except ScenarioError as err:
             self.refused.emit(str(err))
             return False

@@ -53,16 +53,28 @@ def _parse(text: str, filename: str, known_techniques: tuple[str, ...] | None, *
     return scenario
 
 
-def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None) -> Scenario:
+def _checked_parts(scenario: Scenario) -> tuple:
+    """What the semantic checks read (``check_scenario`` without known techniques)."""
+    return (scenario.robots, scenario.obstacles, scenario.targets, scenario.world, scenario.robot_defaults,
+            scenario.sim)
+
+
+def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None,
+               checked: Scenario | None = None) -> Scenario:
     """A scenario made in memory (an editor's) as its file should hold it: its numbers rounded as a person would
     type them (to a micrometre), then read and checked by the loader; saving and loading it gives it back.
 
     Raises the loader's ScenarioError for anything a file could not hold, naming the path
     (``field.rho0: expected a number > 0, got 0``) without file or line.
+
+    checked : a scenario that passed these checks before (the editor's previous state); when ``scenario`` differs
+    from it only in what the semantic checks do not read (name, field parameters, ...), they are not run again,
+    which spares the placement of every robot group on each such edit.
     """
     src = Source("", LineMap())
     written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)
-    check_scenario(written, src, known_techniques)
+    if known_techniques is not None or checked is None or _checked_parts(written) != _checked_parts(checked):
+        check_scenario(written, src, known_techniques)
     return written
 
 

@@ -39,3 +39,14 @@ def test_what_the_loader_refuses_is_refused_with_its_words():
     with pytest.raises(ScenarioError) as err:
         as_written(s)
     assert str(err.value).startswith("robots[0].position: expected a position inside the world")
+
+
+def test_the_semantic_checks_run_again_only_when_what_they_read_changed():
+    good = as_written(Scenario(world=World(20.0, 10.0, True), robots=(RobotSpec(id="r1", position=(2.0, 5.0)),)))
+    renamed = as_written(good.with_(name="renamed"), checked=good)
+    assert renamed.name == "renamed"
+    outside = good.with_(robots=(RobotSpec(id="r1", position=(30.0, 5.0)),))
+    with pytest.raises(ScenarioError):
+        as_written(outside, checked=good)
+    with pytest.raises(ScenarioError):                       # the types and ranges are read every time
+        as_written(good.with_(world=World(-1.0, 10.0, True)), checked=good)

@@ -1,7 +1,7 @@
 """The main toolbar: the menus' own QActions (the same objects, with their object names) with icons, and the speed.
 
 File and run commands take the style's standard icons; the editor's tools take the SVG icons shipped in
-``robpath.assets`` (``tool-*.svg``). The toolbar only shows actions; the menus own them.
+``robpath.gui.icons`` (``tool-*.svg``). The toolbar only shows actions; the menus own them.
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ LAYOUT = ("newAction", "openAction", "saveAction", "-",
           "startPauseAction", "stepAction", "startAgainAction", "-", "slowerAction", "speed", "fasterAction")
 
 def svg_icon(name: str) -> QIcon:
-    return QIcon(str(files("robpath.assets") / f"tool-{name}.svg"))
+    return QIcon(str(files("robpath.gui.icons") / f"tool-{name}.svg"))
 
 
 class MainToolBar(QToolBar):

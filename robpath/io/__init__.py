@@ -92,9 +92,28 @@ def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None
     Raises the loader's ScenarioError for anything a file could not hold, naming the path
     (``field.rho0: expected a number > 0, got 0``) without file or line.
 
-    checked : a scenario that passed these checks before (the editor's previous state); when ``scenario`` differs
-    from it only in what the semantic checks do not read (name, field parameters, ...), they are not run again,
-    which spares the placement of every robot group on each such edit.
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario as the editor holds it.
+    known_techniques : iterable of str, optional
+        Technique names to accept; by default the checks do not look at the technique.
+    checked : Scenario, optional
+        A scenario that passed these checks before (the editor's previous state); when ``scenario`` differs
+        from it only in what the semantic checks do not read (name, field parameters, ...), they are not run
+        again, which spares the placement of every robot group on each such edit.
+
+    Returns
+    -------
+    Scenario
+        The scenario as a file would give it back.
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> s = parse_scenario("{version: 1, world: {width: 10, height: 5}}")
+    >>> as_written(replace(s, name="a" * 3)).name
+    'aaa'
     """
     src = Source("", LineMap())
     written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)

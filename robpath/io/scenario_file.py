@@ -264,7 +264,24 @@ def rounded(value: Any) -> Any:
     """Plain data with every float rounded as a person would type it (``48.19712345678901`` → ``48.197123``).
 
     The editor keeps its scenario rounded so (``as_written``); ``dump_scenario`` itself writes every float as it is,
-    so that any scenario survives a save and a load unchanged."""
+    so that any scenario survives a save and a load unchanged.
+
+    Parameters
+    ----------
+    value : Any
+        Plain data: dicts, lists, tuples (written back as lists), floats and anything else, which is kept.
+
+    Returns
+    -------
+    Any
+        The same structure with floats of magnitude ≥ 1e-3 rounded to a micrometre and smaller ones to their
+        leading significant digits; zero, infinities and NaN unchanged.
+
+    Examples
+    --------
+    >>> rounded({"center": [48.19712345678901, 3.0], "n": 2})
+    {'center': [48.197123, 3.0], 'n': 2}
+    """
     if isinstance(value, float):
         if not math.isfinite(value) or value == 0.0:
             return value

@@ -1,0 +1,1 @@
+"""The toolbar's SVG icons (package data loaded by ``robpath.gui.toolbar``)."""

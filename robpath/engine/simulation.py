@@ -2,7 +2,8 @@
 
 One step: move the moving obstacles → sense (obstacles and robots within each robot's sensor range) →
 the Petri net decides who must stand still → forces → the technique's steering vector → heading-angle
-steering with the speed law and the half-clearance cap → integrate → arrivals and metrics.
+steering with the speed law, then the half-gap cap on the motion toward each contact → integrate → arrivals
+and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
 """
 
@@ -28,7 +29,7 @@ from robpath.model.shapes import bounding_box
 
 SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots slow where the field flattens
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
-CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move away
+CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
 STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
@@ -246,8 +247,13 @@ class Simulation:
     def step(self) -> list[Event]:
         """Advance one Δt; returns the events of this step."""
         moved = self.motion.advance(self.dt)
+        if moved:
+            self._obstacle_velocity = np.zeros((self.geometry.n_obstacles, 2))
+        else:
+            self._obstacle_velocity = None
         for k, dx, dy in moved:
             self.geometry.translate(k, dx, dy)
+            self._obstacle_velocity[k] = (dx / self.dt, dy / self.dt)
         if moved:      # the index keeps the edges it found near each robot: find them again
             self.index = ObstacleIndex(self.geometry, self.index.reach)
             self.technique.obstacles_changed(self)
@@ -274,7 +280,6 @@ class Simulation:
         steer_by = self.technique.steer_force(self, ctx)
         speed_cap = np.minimum(self.max_speed, SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
         speed_cap = np.minimum(speed_cap, sensed.rho_g / self.dt)
-        speed_cap = np.minimum(speed_cap, self._clearance_cap(sensed.clearance))
         cos_h, sin_h = self.heading_unit
         speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap,
                                                  limit_unit=self._turn_limit_unit)
@@ -286,33 +291,48 @@ class Simulation:
             m = self.manual & self.enabled
             limit = self.max_turn_rate[m]
             omega[m] = np.clip(self.manual_command[m, 1], -limit, limit)
-            want = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
-            cap = self._clearance_cap(sensed.clearance[m])
-            speed[m] = np.clip(want, -cap, cap)
+            speed[m] = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
             turned = self.heading[m] + omega[m] * self.dt
             new_cos[m], new_sin[m] = np.cos(turned), np.sin(turned)
-        speed = self._stop_into_contacts(speed, omega, sensed)
+        speed = self._directional_cap(speed, new_cos, new_sin, sensed)
         self._ctx = ctx
         self._planned_heading_unit = (new_cos, new_sin)
         return speed, omega
 
-    def _stop_into_contacts(self, speed: np.ndarray, omega: np.ndarray, sensed: "_Sensed") -> np.ndarray:
-        """Zero the speed of a robot in contact (gap ≤ CONTACT_FLOOR) whose motion would close that contact."""
+    def _directional_cap(self, speed: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray,
+                         sensed: "_Sensed") -> np.ndarray:
+        """The hard safety cap, per contact and along the motion: for every sensed obstacle and robot, with n the
+        unit normal pointing away from it and c the gap, the closing speed v·(−n) ≤ ½·(c − floor)/Δt (less what
+        a moving obstacle closes itself). Motion along or away from a contact is never held back, so a robot at
+        the floor can still leave it, and one touching a neighbour is still capped toward all the others.
+
+        speed (N,) [m/s] signed (a hand-driven robot may reverse); cos_h, sin_h (N,) the heading it will move
+        along. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
+        and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
+        """
         obs = sensed.obstacles
-        o_touch = sensed.obstacle_clearance <= CONTACT_FLOOR
-        r_touch = sensed.robot_clearance <= CONTACT_FLOOR
-        if not (o_touch.any() or r_touch.any()):
+        sensed_obs = np.flatnonzero(sensed.obstacle_clearance <= self.safety_range.take(obs.robot))
+        o_robot = obs.robot.take(sensed_obs)
+        o_normal = obs.normal.take(sensed_obs, axis=0)
+        o_allow = SAFETY_FRACTION * (sensed.obstacle_clearance.take(sensed_obs) - CONTACT_FLOOR) / self.dt
+        moving = getattr(self, "_obstacle_velocity", None)
+        if moving is not None and len(o_robot):
+            # a moving obstacle closes the gap by its own normal speed: leave that much of it to the obstacle
+            u = moving.take(obs.obstacle.take(sensed_obs), axis=0)
+            o_allow = o_allow - np.maximum(u[:, 0] * o_normal[:, 0] + u[:, 1] * o_normal[:, 1], 0.0)
+        i, j = sensed.pairs
+        r_allow = SAFETY_FRACTION * (sensed.robot_clearance - CONTACT_FLOOR) / self.dt
+        robot = np.concatenate([o_robot, i, j])
+        normal = np.concatenate([o_normal, sensed.robot_unit, -sensed.robot_unit])
+        allow = np.maximum(np.concatenate([o_allow, r_allow, r_allow]), 0.0)
+        # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
+        closing = -speed.take(robot) * (cos_h.take(robot) * normal[:, 0] + sin_h.take(robot) * normal[:, 1])
+        over = np.flatnonzero(closing > allow)
+        if len(over) == 0:
             return speed
-        i, j = sensed.pairs[:, r_touch]
-        unit = sensed.robot_unit[r_touch]
-        robot = np.concatenate([obs.robot[o_touch], i, j])
-        away = np.concatenate([obs.normal[o_touch], unit, -unit])
-        heading = self.heading[robot] + omega[robot] * self.dt
-        direction = np.sign(speed[robot])[:, None] * np.column_stack([np.cos(heading), np.sin(heading)])
-        closing = np.einsum("ij,ij->i", direction, away) < 0
-        speed = speed.copy()
-        speed[robot[closing]] = 0.0
-        return speed
+        factor = np.ones(self.n_robots)
+        np.minimum.at(factor, robot.take(over), allow.take(over) / closing.take(over))
+        return speed * factor
 
     def advance(self, speed: np.ndarray, omega: np.ndarray,
                 heading_unit: tuple[np.ndarray, np.ndarray] | None = None) -> list[Event]:
@@ -420,10 +440,6 @@ class Simulation:
             self._events.append(event)
         else:
             self.events.append(event)
-
-    def _clearance_cap(self, clearance: np.ndarray) -> np.ndarray:
-        """v ≤ ½·(c_min − floor)/Δt; a robot in contact is not capped here (it may only move away from it)."""
-        return np.where(clearance > CONTACT_FLOOR, SAFETY_FRACTION * (clearance - CONTACT_FLOOR) / self.dt, np.inf)
 
     @property
     def robot_tree(self) -> cKDTree:

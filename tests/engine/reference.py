@@ -334,24 +334,27 @@ def sensed_force(world: RefWorld, i: int) -> tuple[float, float]:
     return (fx, fy)
 
 
-def min_clearance(world: RefWorld, i: int) -> float:
-    """c_min: the smallest clearance from robot i to any obstacle or other robot."""
+def contacts(world: RefWorld, i: int) -> list[tuple[tuple[float, float], float]]:
+    """(unit normal away from it, gap) of every obstacle and every other robot, as robot i sees them."""
     me = world.robots[i]
-    c = math.inf
+    out = []
     for ob in world.obstacles:
-        c = min(c, nearest(me.pos, ob).distance - me.radius)
+        near = nearest(me.pos, ob)
+        out.append((near.normal, near.distance - me.radius))
     for j, other in enumerate(world.robots):
         if j != i:
-            c = min(c, robot_clearance(me.pos, me.radius, other.pos, other.radius))
-    return c
+            d = (me.pos[0] - other.pos[0], me.pos[1] - other.pos[1])
+            out.append((_unit(*d), robot_clearance(me.pos, me.radius, other.pos, other.radius)))
+    return out
 
 
 CONTACT_FLOOR = 1e-6   # [m]
 
 
-def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float, rho_g: float, c_min: float,
-              dt: float, speed_gain: float = 1.0) -> tuple[tuple[float, float], float, float]:
-    """§1.8 for one robot: (new position, new heading, speed)."""
+def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float, rho_g: float,
+              near: list[tuple[tuple[float, float], float]], dt: float, speed_gain: float = 1.0
+              ) -> tuple[tuple[float, float], float, float]:
+    """§1.8 for one robot: (new position, new heading, speed). ``near``: (normal away, gap) of every contact."""
     fx, fy = force
     f_fr = fx * math.cos(heading) + fy * math.sin(heading)
     f_lr = -fx * math.sin(heading) + fy * math.cos(heading)
@@ -360,11 +363,14 @@ def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float
     turn = min(max(want, -limit), limit)
     new_heading = wrap(heading + turn)
     residual = want - turn
-    if c_min <= CONTACT_FLOOR:
-        raise ValueError("collision state: the reference does not step a robot in contact (§1.5)")
-    # §1.5's half-clearance cap, measured above the engine's documented contact floor of 1 µm
-    cap = 0.5 * (c_min - CONTACT_FLOOR) / dt
-    v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt, cap) * max(0.0, math.cos(residual))
+    v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt) * max(0.0, math.cos(residual))
+    # the half-gap cap along the motion: closing speed toward each contact ≤ ½(gap − floor)/Δt
+    h = (math.cos(new_heading), math.sin(new_heading))
+    for (nx, ny), gap in near:
+        toward = -(h[0] * nx + h[1] * ny)
+        allow = max(0.5 * (gap - CONTACT_FLOOR) / dt, 0.0)
+        if v * toward > allow:
+            v = allow / toward
     new_pos = (pos[0] + v * dt * math.cos(new_heading), pos[1] + v * dt * math.sin(new_heading))
     return new_pos, new_heading, v
 
@@ -379,7 +385,7 @@ def step(world: RefWorld) -> list[tuple[tuple[float, float], float, float]]:
         force = sensed_force(world, i)
         rho_g = math.hypot(me.goal[0] - me.pos[0], me.goal[1] - me.pos[1])
         out.append(steer_one(me.pos, me.heading, force, me.max_speed, me.max_turn_rate, rho_g,
-                             min_clearance(world, i), world.dt))
+                             contacts(world, i), world.dt))
     return out
 
 

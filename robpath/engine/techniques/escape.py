@@ -174,7 +174,8 @@ class ModifiedEscape(Technique):
         on_obstacle = obstacle >= 0
         self.followed_bounds[idx[on_obstacle]] = self._bounds[obstacle[on_obstacle]]
         speed = np.maximum(sim.max_speed[idx] * sim.dt, TINY)
-        perimeter = np.where(on_obstacle, self._perimeter[np.maximum(obstacle, 0)], 0.0)
+        perimeter = np.zeros(len(idx))          # a standing robot as the wall has no perimeter (and there may
+        perimeter[on_obstacle] = self._perimeter[obstacle[on_obstacle]]     # be no obstacle at all)
         steps = CYCLE_PERIMETERS * perimeter / speed
         self.cycle_limit[idx] = np.maximum(CYCLE_MIN_STEPS, np.ceil(steps)).astype(np.int64)
         self.left_hit[idx] = False

@@ -1,0 +1,81 @@
+"""The four defects found on the way to crowds, each pinned by a test that failed before its fix."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from robpath.engine.simulation import Simulation
+from robpath.io import load_scenario
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+
+
+def test_escape_layer_without_any_obstacle_does_not_crash():
+    """Defect 4: no walls, no obstacles: a robot stuck among robots started wall following on an empty
+    perimeter table (IndexError at step 162 of this ring)."""
+    sc = load_scenario(SCENARIOS / "conflict_ring.yaml")
+    sc = sc.with_(world=replace(sc.world, walls=False))
+    sim = Simulation(sc)
+    assert sim.geometry.n_obstacles == 0
+    for _ in range(400):
+        sim.step()
+    assert sim.metrics.robot_robot == 0
+
+
+def _three_in_a_row(gap_behind: float, gap_ahead: float, target=(20.0, 10.0)) -> Simulation:
+    """Robot "a" at (10, 10) facing +x, robot "b" parked behind it and robot "c" parked ahead of it, at the
+    given rim gaps [m]; "a" heads for ``target``, the others are already home. Net off."""
+    from robpath.model import ConflictParams, RobotSpec, Scenario, Target, World
+
+    r = 0.25
+    bx = 10.0 - 2 * r - gap_behind
+    cx = 10.0 + 2 * r + gap_ahead
+    robots = (RobotSpec("a", (10.0, 10.0), heading=0.0, target="ta"),
+              RobotSpec("b", (bx, 10.0), target="tb"), RobotSpec("c", (cx, 10.0), target="tc"))
+    targets = (Target("ta", target, 0.1), Target("tb", (bx, 10.0), 0.1), Target("tc", (cx, 10.0), 0.1))
+    sc = Scenario(world=World(30.0, 20.0, walls=False), conflicts=ConflictParams(enabled=False),
+                  robots=robots, targets=targets)
+    return Simulation(sc)
+
+
+def test_a_robot_in_contact_is_still_capped_toward_its_other_neighbours():
+    """Defect 1: at a gap at or below the contact floor behind it, a robot had no speed cap at all and could
+    drive at full speed into a neighbour less than a step ahead."""
+    from robpath.engine.simulation import CONTACT_FLOOR
+
+    sim = _three_in_a_row(gap_behind=0.0, gap_ahead=0.02)
+    sim.drive(0, 1.0, 0.0)              # full speed ahead: 0.05 m a step, the gap ahead is 0.02 m
+    for _ in range(5):
+        sim.step()
+        gap_ahead = sim.pos[2, 0] - sim.pos[0, 0] - 0.5
+        assert gap_ahead >= CONTACT_FLOOR * (1 - 1e-9)
+    assert sim.metrics.robot_robot == 0
+    assert sim.pos[0, 0] > 10.0         # it did close most of the gap
+
+
+def test_a_robot_just_above_the_contact_floor_moves_away_at_full_speed():
+    """Defect 2: the cap ignored the direction of motion, so a gap 1e-15 m above the floor held the robot at
+    about 1e-14 m/s even when it drove away from the contact."""
+    from robpath.engine.simulation import CONTACT_FLOOR
+
+    sim = _three_in_a_row(gap_behind=CONTACT_FLOOR + 4e-15, gap_ahead=8.0, target=(14.0, 10.0))
+    sensed = sim._sense()
+    assert CONTACT_FLOOR < sensed.clearance[0] < CONTACT_FLOOR + 1e-13
+    for _ in range(20):
+        sim.step()
+    assert sim.pos[0, 0] - 10.0 > 0.5          # a metre a second for a second, less the start
+    assert sim.metrics.robot_robot == 0
+
+
+def test_swarm_world_has_no_collision():
+    """Defect 3: in swarm.yaml a robot wall following in the top-right corner, squeezed by the moving block,
+    sat at or below the contact floor of the block, had no cap, and drove 0.059 m into the world's right wall
+    with 0.008 m of clearance (step 3,802)."""
+    sim = Simulation(load_scenario(SCENARIOS / "swarm.yaml"))
+    for _ in range(3900):
+        sim.step()
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+    assert sim.metrics.min_obstacle_clearance >= -1e-9

@@ -127,6 +127,8 @@ class ConflictSettings:
     progress_window : W [steps] of no progress of a winner before T4' swaps the pair
     max_swaps : S_max, the most swaps of one record
     min_dwell : steps a robot stays in P5 before T5/T6 may fire (damps detect/resolve livelock)
+    give_way : True: a loser in P4 and a waiter in P6 give way instead of standing still: they may move, but
+      never toward the robots they wait for (the waits-for edges); False: they stand still (the paper)
     """
 
     priority: str = "closer-to-target"
@@ -139,6 +141,7 @@ class ConflictSettings:
     progress_window: int = 60
     max_swaps: int = 2
     min_dwell: int = 3
+    give_way: bool = True
 
     def __post_init__(self) -> None:
         if self.priority not in PRIORITY_RULES:
@@ -163,7 +166,7 @@ class ConflictSettings:
         ``params.enabled`` is not part of the settings: when it is False the Simulation does not run the net.
         """
         return cls(priority=params.priority, horizon=float(params.horizon), margin=params.margin,
-                   rho0=float(robot_rho0))
+                   rho0=float(robot_rho0), give_way=bool(params.give_way))
 
 
 class PairGeometry(NamedTuple):
@@ -354,6 +357,7 @@ class ConflictNet:
         self.counters = {name: 0 for name in _COUNTER_NAMES}
         self.started = False
         self.last_step: int | None = None
+        self.last_pos: np.ndarray | None = None
 
     @property
     def n_records(self) -> int:
@@ -372,6 +376,13 @@ class ConflictNet:
 
     def static_obstacles(self) -> np.ndarray:
         """(N,) bool: robots the others should treat as static discs; the same set as :meth:`hold`."""
+        return self.hold()
+
+    def standing(self) -> np.ndarray:
+        """(N,) bool: robots that stand still this step: the held ones, or with ``give_way`` only those in P1
+        (the others held give way along :meth:`waits_for_edges` instead)."""
+        if self.settings.give_way:
+            return self.place == _P1
         return self.hold()
 
     # ------------------------------------------------------------------ update
@@ -402,6 +413,7 @@ class ConflictNet:
                 f"shape ({n},), got {pos.shape}, {vel.shape}, {radius.shape}, {np.shape(rho_g)}, "
                 f"{arrived.shape}, {stuck_steps.shape}")
         self.last_step = step
+        self.last_pos = pos.copy()          # where the robots stood when the marking was decided
         place = self.place
         fired = self.fired
         fired.fill(-1)
@@ -585,6 +597,14 @@ class ConflictNet:
         dst = np.concatenate((self.rec_winner, w_of, l_of))
         return np.stack((src, dst))
 
+    def closing_speeds(self, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
+        """(E,) [m/s] along each waits-for edge src → dst, src's velocity toward dst: v_src · unit(p_dst − p_src),
+        at the positions pos (N, 2) [m] the marking was decided at; vel (N, 2) [m/s]."""
+        src, dst = self.waits_for_edges()
+        d = pos[dst] - pos[src]
+        dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
+        return (vel[src, 0] * d[:, 0] + vel[src, 1] * d[:, 1]) / dist
+
     def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
                          check_overlap: bool = True) -> list[str]:
         """Descriptions of the violated invariants of §4.6 (empty when all hold).
@@ -636,13 +656,19 @@ class ConflictNet:
             problems.append(f"priority: unswapped records whose winner has the lower priority: "
                             f"{np.flatnonzero(fresh)[~ok][:10]}")
 
-        # Static.
-        held = self.hold()
+        # Static: what stands still does; with give_way, who gives way never closes on whom it waits for.
+        held = self.standing()
         speed = np.hypot(vel[:, 0], vel[:, 1])
         moving_held = held & ~(speed <= STATIC_SPEED_TOL)
         if moving_held.any():
             problems.append(f"static: held robots moved: {np.flatnonzero(moving_held)[:10]} "
                             f"(places {place[moving_held][:10]}, speeds {speed[moving_held][:10]})")
+        if s.give_way:
+            closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel)
+            if np.any(closing > STATIC_SPEED_TOL):
+                src = self.waits_for_edges()[0]
+                problems.append(f"give way: robots moved toward the robot they wait for: "
+                                f"{src[closing > STATIC_SPEED_TOL][:10]} (closing {closing[closing > 0][:10]})")
 
         # Safety between robots.
         if check_overlap and n > 1:

@@ -82,3 +82,17 @@ def repulsive_force(clearance: np.ndarray, normal: np.ndarray, rho0: float, alph
     safe_rho_g = np.maximum(rho_g, TINY)       # ρ_g^(n−1) diverges at the goal for n < 1; F2 := 0 there
     pull = np.where(rho_g > TINY, 0.5 * n * alpha * k * k * safe_rho_g ** (n - 1) / length_scale ** n, 0.0)
     return scale_rows(push, normal) + scale_rows(pull, goal_unit)
+
+
+def vortex_force(force: np.ndarray, normal: np.ndarray, weight: float) -> np.ndarray:
+    """The rotational (vortex) part of a robot–robot repulsion: its push along the normal, turned by +90° and
+    scaled by ``weight``. force, normal : (P, 2), normal the unit vector away from the other robot.
+
+    For a robot heading at the other (motion along −n) +90° of n is its right-hand side, and the other robot's
+    normal is −n, so both veer to their own right: every pair passes on the same side and a crowd circulates
+    like a roundabout instead of meeting head-on. The term is perpendicular to the line of centres, so it does
+    no work against the repulsion and adds no equilibrium on that line.
+    """
+    push = force[:, 0] * normal[:, 0] + force[:, 1] * normal[:, 1]
+    push = np.maximum(push, 0.0) * weight
+    return np.column_stack([-push * normal[:, 1], push * normal[:, 0]])

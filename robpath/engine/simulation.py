@@ -31,6 +31,7 @@ SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots sl
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
+VORTEX_WEIGHT = 4.0       # rotational part of the robot–robot repulsion over its push (fields.vortex_force)
 STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
 
@@ -274,8 +275,12 @@ class Simulation:
             hold = self.conflicts.hold()
         else:
             hold = self.arrived.copy()
+        self._held = hold & ~self.arrived            # waiting in the net (standing or giving way)
+        self._give_way = None
+        if self.conflicts is not None and self.conflicts.settings.give_way:
+            hold = self.conflicts.standing()
+            self._give_way = self.conflicts.waits_for_edges()
         active = ~hold & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
-        self._held = hold & ~self.arrived
         ctx = self._context(sensed, active, self._held)
         steer_by = self.technique.steer_force(self, ctx)
         speed_cap = np.minimum(self.max_speed, SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
@@ -325,6 +330,14 @@ class Simulation:
         robot = np.concatenate([o_robot, i, j])
         normal = np.concatenate([o_normal, sensed.robot_unit, -sensed.robot_unit])
         allow = np.maximum(np.concatenate([o_allow, r_allow, r_allow]), 0.0)
+        edges = getattr(self, "_give_way", None)
+        if edges is not None and edges.shape[1]:
+            # giving way (Petri net): no closing at all on a robot waited for
+            src, dst = edges
+            d = self.pos.take(src, axis=0) - self.pos.take(dst, axis=0)
+            robot = np.concatenate([robot, src])
+            normal = np.concatenate([normal, unit_rows(d, length(d[:, 0], d[:, 1]))])
+            allow = np.concatenate([allow, np.zeros(len(src))])
         # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
         closing = -speed.take(robot) * (cos_h.take(robot) * normal[:, 0] + sin_h.take(robot) * normal[:, 1])
         over = np.flatnonzero(closing > allow)
@@ -553,6 +566,8 @@ class Simulation:
             rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
                                          rho_g=rho_g.take(a_seen), goal_unit=goal_unit.take(a_seen, axis=0),
                                          n=n_exp, length_scale=f.length_scale)
+            if VORTEX_WEIGHT:
+                rep = rep + fields.vortex_force(rep, away, VORTEX_WEIGHT)
             force += _scatter_sum(a_seen, rep, n)
         else:
             unit_ij = np.empty((0, 2))

@@ -518,6 +518,7 @@ CONFLICT_KEYS = (
     Key("priority", Choice(PRIORITY_RULES)),
     Key("horizon", POSITIVE),
     Key("margin", Nullable(NON_NEGATIVE), write="always"),
+    Key("give_way", BOOLEAN),
 )
 ROBOT_PARAM_KEYS = (
     Key("radius", NON_NEGATIVE),

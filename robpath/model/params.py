@@ -63,12 +63,15 @@ class ConflictParams:
     priority : one of PRIORITY_RULES
     horizon : look-ahead of the predicted closest approach [s]
     margin : extra safety distance [m]; None means one robot radius
+    give_way : True: a Task 4 loser and a Task 6 waiter give way (they never move toward the robots they wait
+      for, but may step aside); False: they stand still, as in the paper
     """
 
     enabled: bool = True
     priority: str = "closer-to-target"
     horizon: float = 2.0
     margin: float | None = None
+    give_way: bool = True
 
 
 @dataclass(frozen=True)

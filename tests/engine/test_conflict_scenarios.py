@@ -37,6 +37,7 @@ class Run:
     violations: list[tuple[int, list[str]]] = field(default_factory=list)
     loser_steps: int = 0                 # robot-steps spent as a loser in Task 4
     loser_max_speed: float = 0.0         # the largest |v| (speed and velocity vector) of such a robot [m/s]
+    max_closing: float = -np.inf         # the fastest a loser or waiter moved toward whom it waits for [m/s]
     waiter_steps: int = 0                # robot-steps spent in Task 6
     last_arrival_step: int = -1
 
@@ -70,6 +71,9 @@ def run(sc: Scenario, max_steps: int | None = None) -> Run:
             out.loser_max_speed = max(out.loser_max_speed, float(np.max(np.abs(sim.speed[loser]))),
                                       float(np.max(np.abs(sim.vel[loser]))))
         out.waiter_steps += int(np.count_nonzero(net.place == P6))
+        closing = net.closing_speeds(net.last_pos, sim.vel)
+        if len(closing):
+            out.max_closing = max(out.max_closing, float(closing.max()))
     sim.measure()
     if sim.arrived.any():
         out.last_arrival_step = int(sim.arrival_step[sim.arrived].max())
@@ -101,17 +105,29 @@ def test_net_on_invariants_hold_every_step_and_everyone_arrives_safely(name):
     assert sim.metrics.robot_obstacle == 0
     assert sim.metrics.min_robot_clearance > 0.0
     assert sim.conflicts.counters["negotiated"] >= 1, "the robots never came into conflict"
-    # every held loser stood exactly still, not merely below the invariant's tolerance
+    # every loser and waiter gave way: never a step toward whom it waits for (the cap makes it exactly 0)
+    assert r.max_closing <= 1e-12
+
+
+@pytest.mark.parametrize("name", ["conflict_head_on", "conflict_three_way"])
+def test_without_give_way_losers_stand_exactly_still_as_in_the_paper(name):
+    """``give_way: false`` is the paper's Task 4: the loser has v = ω = 0 for as long as it is in Task 4."""
+    sc = scenario(name)
+    r = run(sc.with_(conflicts=replace(sc.conflicts, give_way=False)))
+    assert r.violations == [], r.violations[:3]
+    assert r.loser_steps > 0
     assert r.loser_max_speed == 0.0
+    assert r.sim.all_arrived
 
 
-def test_head_on_negotiates_exactly_once_and_the_loser_stands_still():
-    """S1 (the paper's Figs. 12–13): one T3 firing; the loser has speed exactly 0 for as long as it is in Task 4."""
+def test_head_on_negotiates_at_most_twice_and_the_loser_gives_way():
+    """S1 (the paper's Figs. 12–13): one T3 firing as they meet, and at most one more as they pass side by side
+    (the rotational repulsion makes them pass close); the loser never moves toward the winner in Task 4."""
     r = bundled_run("conflict_head_on", True)
     net = r.sim.conflicts
-    assert net.counters["negotiated"] == 1
+    assert 1 <= net.counters["negotiated"] <= 2
     assert r.loser_steps > 0, "no robot was ever a loser in Task 4"
-    assert r.loser_max_speed == 0.0
+    assert r.max_closing <= 1e-12
     assert net.counters["timeouts"] == 0 and net.counters["swaps"] == 0
     assert r.sim.all_arrived
 
@@ -165,7 +181,7 @@ def test_thousand_random_robots_keep_the_invariants_every_step():
     assert sim.n_robots == 1000 and np.all(sim.target_index >= 0)
     assert sim.step_count == 150
     assert r.violations == [], f"first violations (step, problems): {r.violations[:3]}"
-    assert r.loser_max_speed == 0.0
+    assert r.max_closing <= 1e-12
     c = sim.conflicts.counters
     assert c["negotiated"] > 100 and c["waits"] > 10, c       # the net really was exercised
     assert sim.metrics.robot_robot == 0

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import Phase, given, settings, strategies as st
@@ -477,9 +479,18 @@ def test_check_invariants_reports_violations():
     net = b.net
     b.vel[1:] = 0.0
     assert net.check_invariants(b.pos, b.vel, b.radius) == []
+    src, dst = net.waits_for_edges()
+    assert 1 in src.tolist(), "robot 1 should wait for someone"
+    toward = b.pos[dst[src.tolist().index(1)]] - b.pos[1]
+    toward /= np.hypot(*toward)
     moving = b.vel.copy()
-    moving[1] = [0.1, 0.0]
+    moving[1] = 0.1 * toward            # giving way: moving toward whom it waits for is the violation
+    assert any(p.startswith("give way") for p in net.check_invariants(b.pos, moving, b.radius))
+    moving[1] = -0.1 * toward
+    assert net.check_invariants(b.pos, moving, b.radius) == []
+    net.settings = replace(net.settings, give_way=False)    # the paper: any motion of a held robot
     assert any(p.startswith("static") for p in net.check_invariants(b.pos, moving, b.radius))
+    net.settings = replace(net.settings, give_way=True)
     overlapping = b.pos.copy()
     overlapping[2] = overlapping[1] + [0.1, 0.0]
     assert any(p.startswith("safety") for p in net.check_invariants(overlapping, b.vel, b.radius))

@@ -134,10 +134,12 @@ class ModifiedEscape(Technique):
         self.idle = np.where(progressed, 0, self.idle + act)
         gained = ctx.rho_g < self.best_distance - GAIN_MARGIN
         self.best_distance = np.where(gained, ctx.rho_g, self.best_distance)
-        self.no_gain = np.where(gained, 0, self.no_gain + act)
+        # a robot the net makes wait or give way is waiting in traffic, not stuck: its counts restart
+        waiting = ctx.held
+        self.no_gain = np.where(gained | waiting, 0, self.no_gain + act)
         cos_h, sin_h = sim.heading_unit
         against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
-        self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
+        self.misaligned = np.where(against & (ctx.stuck_steps > 0) & ~waiting, self.misaligned + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
         return descending & ((self.idle >= STUCK_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)

@@ -1,0 +1,76 @@
+"""Crowds in whole runs with the defaults a user gets (modified-escape, Petri net on, give way): every robot home,
+no contact, the waits-for graph acyclic after every step, and no wait longer than the stated bound."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robpath.engine.conflicts import Place
+from robpath.engine.crowdbench import circle_world, doorway_world, measure
+from robpath.engine.simulation import Simulation
+
+P4 = int(Place.TASK4_NEGOTIATING)
+P6 = int(Place.TASK6_WAITING)
+
+
+def run_checked(scenario):
+    """Step to the end, checking the net's invariants (acyclic waits-for graph, bounded waiting, give way,
+    safety) after every step; returns the simulation, the recorded positions and the longest unbroken wait."""
+    sim = Simulation(scenario)
+    net = sim.conflicts
+    assert net is not None and net.settings.give_way
+    track = [sim.pos.copy()]
+    waited = np.zeros(sim.n_robots, np.int64)
+    longest = 0
+    for _ in range(scenario.sim.max_steps):
+        sim.step()
+        track.append(sim.pos.copy())
+        problems = net.check_invariants(sim.pos, sim.vel, sim.radius)
+        assert problems == [], f"step {sim.step_count}: {problems}"
+        waiting = ((net.place == P4) & ~net.winner) | (net.place == P6)
+        waited = np.where(waiting, waited + 1, 0)
+        longest = max(longest, int(waited.max()))
+        if sim.all_arrived:
+            break
+    return sim, np.array(track), longest
+
+
+def wait_bound(net) -> int:
+    """The stated bound [steps] on one unbroken wait: a record lives at most t_neg + 1 steps and a Task 6 wait at
+    most t_wait + 1 (T4 and T8 fire on age); after either the robot moves freely for min_dwell steps or more."""
+    return max(net.settings.t_neg, net.settings.t_wait) + 1
+
+
+@pytest.mark.parametrize("world", [circle_world(40), doorway_world(6)], ids=lambda w: w.name)
+def test_crowd_gets_every_robot_home_without_a_contact(world):
+    sim, track, longest = run_checked(world.scenario)
+    assert sim.all_arrived, f"{int(sim.arrived.sum())}/{sim.n_robots} home"
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+    m = measure(track, sim.target_pos[sim.target_index], sim.radius, sim.dt, sim.target_radius[sim.target_index],
+                sim.index)
+    assert m["arrived"] == sim.n_robots and m["contacts"] == 0 and m["deepest_overlap_m"] == 0.0
+    assert longest <= wait_bound(sim.conflicts)
+    assert sim.conflicts.counters["negotiated"] > 0, "the crowd never engaged the net"
+
+
+def test_circle_swap_is_about_as_fast_as_straight_lines_allow():
+    """40 robots on a 64 m circle: the straight swap takes 32 s at 2 m/s; the crowd, passing on the right, is
+    home within 2.5 times that (about 71 s measured) and the mean path within 1.6 times the straight line."""
+    sim, track, _ = run_checked(circle_world(40).scenario)
+    m = measure(track, sim.target_pos[sim.target_index], sim.radius, sim.dt, sim.target_radius[sim.target_index])
+    straight = np.hypot(*(sim.target_pos[sim.target_index] - track[0]).T).max() / 2.0
+    assert m["last_arrival_s"] <= 2.5 * straight
+    assert m["path_ratio_mean"] <= 1.6
+
+
+def test_measure_counts_contact_episodes_and_the_deepest_overlap():
+    """Hand-worked: two discs of radius 1 overlap by 0.5 m in frames 1-2 and by 0.2 m in frame 4: two episodes."""
+    x = [3.0, 1.5, 1.6, 3.0, 1.8]
+    track = np.array([[[0.0, 0.0], [xi, 0.0]] for xi in x])
+    goal = np.array([[0.0, 0.0], [1.8, 0.0]])
+    m = measure(track, goal, np.ones(2), 0.5, np.full(2, 0.1))
+    assert m["robot_contacts"] == 2 and m["deepest_overlap_m"] == pytest.approx(0.5)
+    assert m["arrived"] == 2 and m["last_arrival_s"] == pytest.approx(2.0)
+    # robot 1 walked 1.5 + 0.1 + 1.4 + 1.2 = 4.2 m for a 1.2 m straight line
+    assert m["path_ratio_max"] == pytest.approx(4.2 / 1.2, abs=1e-3)

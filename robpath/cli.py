@@ -155,6 +155,8 @@ def _cmd_bench(args) -> int:
     for flag, value in (("--steps", args.steps), ("--frames", args.frames)):
         if value < 1:
             raise RobpathError(f"{flag}: expected a positive number, got {value}")
+    if args.crowds is not None:
+        return _bench_crowds(args)
     if args.orca:
         require_pyrvo()         # fail before the RobPath runs, not after them
     results = [bench_engine(n, args.steps, technique=args.technique, conflicts=not args.no_conflicts)
@@ -210,6 +212,29 @@ def _cmd_bench(args) -> int:
 
 
 LIVE_WINDOW_SIZE = "1280×800"
+
+
+def _bench_crowds(args) -> int:
+    """``robpath bench --crowds [NAMES]``: the crowd worlds, RobPath and (with pyrvo installed) ORCA."""
+    import json
+    import sys
+
+    from robpath.engine.crowdbench import crowd_table, crowd_worlds, run_crowds
+
+    names = None if args.crowds == "all" else [x.strip() for x in args.crowds.split(",") if x.strip()]
+    known = [w.name for w in crowd_worlds(full=True)]
+    unknown = [x for x in names or [] if x not in known]
+    if unknown:
+        raise RobpathError(f"--crowds: unknown world '{unknown[0]}'; known: {', '.join(known)}")
+    try:
+        import pyrvo  # noqa: F401
+        orca = True
+    except ImportError:
+        orca = False
+        print("ORCA left out: it needs the pyrvo package (pip install robpath[orca])", file=sys.stderr)
+    rows = run_crowds(names, orca=orca)
+    print(json.dumps(rows, indent=2) if args.json else crowd_table(rows))
+    return EXIT_OK
 
 
 def _bench_load(sizes: list[int]) -> list[dict]:
@@ -297,6 +322,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gui", action="store_true",
                    help="also measure the live window's frames per second (engine and painting), offscreen")
     p.add_argument("--frames", type=int, default=30, help="timed frames per size with --gui")
+    p.add_argument("--crowds", nargs="?", const="all", default=None, metavar="WORLDS",
+                   help="instead: the crowd worlds (circle swaps, blocks, doorway, random swaps), RobPath beside "
+                        "ORCA, measured from recorded positions; optionally a comma-separated list of world names")
     p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")

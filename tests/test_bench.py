@@ -103,3 +103,17 @@ def test_cli_bench_orca_json():
     assert [o["agents"] for o in out["orca"]] == [r["robots"] for r in out["engine"]] == [200]
     for o in out["orca"]:
         assert o["ratio_vs_do_step"] > 0 and o["ratio_vs_do_step_and_python"] > 0
+
+
+def test_cli_bench_crowds_runs_a_world_beside_orca_and_refuses_unknown_names():
+    pytest.importorskip("pyrvo")
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--crowds", "circle-50", "--json"],
+                         capture_output=True, text=True, cwd=REPO, timeout=600)
+    assert run.returncode == 0, run.stderr
+    rows = json.loads(run.stdout)
+    assert [(r["world"], r["engine"]) for r in rows] == [("circle-50", "robpath"), ("circle-50", "orca")]
+    ours = rows[0]
+    assert ours["arrived"] == ours["robots"] == 50 and ours["contacts"] == 0
+    bad = subprocess.run([sys.executable, "-m", "robpath", "bench", "--crowds", "circle-7"],
+                         capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert bad.returncode == 2 and "unknown world 'circle-7'" in bad.stderr and "Traceback" not in bad.stderr

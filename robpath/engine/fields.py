@@ -84,9 +84,10 @@ def repulsive_force(clearance: np.ndarray, normal: np.ndarray, rho0: float, alph
     return scale_rows(push, normal) + scale_rows(pull, goal_unit)
 
 
-def vortex_force(force: np.ndarray, normal: np.ndarray, weight: float) -> np.ndarray:
-    """The rotational (vortex) part of a robot–robot repulsion: its push along the normal, turned by +90° and
-    scaled by ``weight``. force, normal : (P, 2), normal the unit vector away from the other robot.
+def vortex_force(force: np.ndarray, normal: np.ndarray, weight) -> np.ndarray:
+    """The rotational (vortex) part of a robot–robot repulsion: its push along the normal (max(F·n, 0)), turned
+    by +90° and scaled by ``weight`` (scalar or (P,)). force, normal : (P, 2), normal the unit vector away from
+    the other robot.
 
     For a robot heading at the other (motion along −n) +90° of n is its right-hand side, and the other robot's
     normal is −n, so both veer to their own right: every pair passes on the same side and a crowd circulates

@@ -31,7 +31,6 @@ SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots sl
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
-VORTEX_WEIGHT = 4.0       # rotational part of the robot–robot repulsion over its push (fields.vortex_force)
 STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
 
@@ -566,8 +565,10 @@ class Simulation:
             rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
                                          rho_g=rho_g.take(a_seen), goal_unit=goal_unit.take(a_seen, axis=0),
                                          n=n_exp, length_scale=f.length_scale)
-            if VORTEX_WEIGHT:
-                rep = rep + fields.vortex_force(rep, away, VORTEX_WEIGHT)
+            if f.robot_vortex:
+                # round each other, not round a robot already home: circling a parked robot only orbits it
+                other = np.concatenate([j, i]).take(seen)
+                rep = rep + fields.vortex_force(rep, away, f.robot_vortex * ~self.arrived.take(other))
             force += _scatter_sum(a_seen, rep, n)
         else:
             unit_ij = np.empty((0, 2))

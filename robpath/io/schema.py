@@ -507,6 +507,7 @@ FIELD_KEYS = (
     Key("length_scale", POSITIVE),
     Key("robot_alpha", NON_NEGATIVE),
     Key("robot_rho0", POSITIVE),
+    Key("robot_vortex", NON_NEGATIVE),
 )
 SIM_KEYS = (
     Key("dt", POSITIVE),

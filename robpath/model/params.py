@@ -32,6 +32,8 @@ class FieldParams:
     length_scale : L_g [m]
     robot_alpha : repulsive gain between robots
     robot_rho0 : influence distance between robots [m], rim to rim
+    robot_vortex : weight of the rotational part of the robot–robot repulsion (its push turned 90° to the
+      right of a robot heading at the other), so that robots pass on the same side; 0 gives the paper's field
     """
 
     delta: float = 1.0
@@ -42,6 +44,7 @@ class FieldParams:
     length_scale: float = 1.0
     robot_alpha: float = 1.0
     robot_rho0: float = 1.0
+    robot_vortex: float = 4.0
 
 
 @dataclass(frozen=True)

@@ -152,11 +152,12 @@ class Field:
     robot_alpha: float = 1.0
     robot_rho0: float = 1.0
     technique: str = "modified"
+    robot_vortex: float = 0.0
 
     @classmethod
     def of(cls, params, technique: str) -> "Field":
         return cls(params.delta, params.m, params.alpha, params.rho0, params.n, params.length_scale,
-                   params.robot_alpha, params.robot_rho0, technique)
+                   params.robot_alpha, params.robot_rho0, technique, params.robot_vortex)
 
 
 def k_value(rho: float, rho0: float) -> float:
@@ -331,6 +332,10 @@ def sensed_force(world: RefWorld, i: int) -> tuple[float, float]:
         if robot_clearance(me.pos, me.radius, other.pos, other.radius) <= min(fld.robot_rho0, me.sensor_range):
             gx, gy = robot_force(me.pos, me.radius, me.goal, other.pos, other.radius, fld)
             fx, fy = fx + gx, fy + gy
+            if other.goal is None or not arrived(other):    # the rotational part: not round a robot home
+                nx, ny = _unit(me.pos[0] - other.pos[0], me.pos[1] - other.pos[1])
+                push = max(gx * nx + gy * ny, 0.0) * fld.robot_vortex
+                fx, fy = fx - push * ny, fy + push * nx
     return (fx, fy)
 
 

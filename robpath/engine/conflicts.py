@@ -43,6 +43,12 @@ REL_SPEED_EPS = 1e-18
 #: Speed [m/s] a held robot may show and still count as static (design invariant 4).
 STATIC_SPEED_TOL = 1e-12
 
+#: The net's timeouts in seconds (design §4.3: 200, 200 and 60 steps of 0.05 s), counted in steps of the run's Δt.
+REFERENCE_DT = 0.05
+T_NEG_S = 200 * REFERENCE_DT       # a pair record times out after this long (T4)
+T_WAIT_S = 200 * REFERENCE_DT      # a Task 6 wait ends after this long (T8)
+PROGRESS_S = 60 * REFERENCE_DT     # W: a winner without progress this long swaps with its loser (T4')
+
 #: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (design invariant 5).
 OVERLAP_TOL = 1e-9
 
@@ -160,13 +166,19 @@ class ConflictSettings:
         _positive_int(self.min_dwell, "min_dwell", 0)
 
     @classmethod
-    def from_params(cls, params: ConflictParams, robot_rho0: float) -> ConflictSettings:
-        """Settings from the scenario's ``conflicts:`` block and ``field.robot_rho0`` [m].
+    def from_params(cls, params: ConflictParams, robot_rho0: float, dt: float = REFERENCE_DT) -> ConflictSettings:
+        """Settings from the scenario's ``conflicts:`` block, ``field.robot_rho0`` [m] and the step dt [s].
 
+        The timeouts and the progress window are fixed in seconds (T_NEG_S, T_WAIT_S, PROGRESS_S) and counted
+        in steps of dt, so a wait lasts as long whatever the step: at dt = 0.05 s they are 200, 200 and 60 steps.
         ``params.enabled`` is not part of the settings: when it is False the Simulation does not run the net.
         """
+        def steps(seconds: float) -> int:
+            return max(1, int(round(seconds / float(dt))))
+
         return cls(priority=params.priority, horizon=float(params.horizon), margin=params.margin,
-                   rho0=float(robot_rho0), give_way=bool(params.give_way))
+                   rho0=float(robot_rho0), give_way=bool(params.give_way), t_neg=steps(T_NEG_S),
+                   t_wait=steps(T_WAIT_S), progress_window=steps(PROGRESS_S))
 
 
 class PairGeometry(NamedTuple):

@@ -113,7 +113,7 @@ class Simulation:
         self.conflicts = None
         if self.scenario.conflicts.enabled:
             from robpath.engine.conflicts import ConflictNet, ConflictSettings
-            settings = ConflictSettings.from_params(self.scenario.conflicts, self.scenario.field.robot_rho0)
+            settings = ConflictSettings.from_params(self.scenario.conflicts, self.scenario.field.robot_rho0, self.dt)
             self.conflicts = ConflictNet(n, settings)
             self.conflicts.start()
         self.technique.bind(self)

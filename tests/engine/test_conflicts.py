@@ -644,3 +644,12 @@ def test_scenario_1000_random_robots_keep_every_invariant():
     assert sim.run(300) == []  # check_invariants after every step
     c = sim.net.counters
     assert c["negotiated"] > 100 and c["waits"] > 100 and c["resolved"] > 0  # the run exercised the net
+
+
+def test_settings_count_the_timeouts_in_steps_of_the_run():
+    """T_neg, T_wait and W are 10 s, 10 s and 3 s whatever the step: 200/200/60 steps of 0.05 s, 40/40/12 of 0.25 s."""
+    at_005 = ConflictSettings.from_params(ConflictParams(), 1.0, 0.05)
+    assert (at_005.t_neg, at_005.t_wait, at_005.progress_window) == (200, 200, 60)
+    assert at_005 == ConflictSettings.from_params(ConflictParams(), 1.0)
+    at_025 = ConflictSettings.from_params(ConflictParams(), 1.0, 0.25)
+    assert (at_025.t_neg, at_025.t_wait, at_025.progress_window) == (40, 40, 12)

@@ -45,7 +45,7 @@ def plot_trajectories(world, path: str, orca: bool = True) -> None:
         ax.set_ylabel("y [m]")
     fig.suptitle(world.summary)
     fig.tight_layout()
-    atomic_write(path, lambda f: fig.savefig(f, format=path.rsplit(".", 1)[-1], dpi=110), binary=True)
+    atomic_write(path, lambda f: fig.savefig(f, format=path.rsplit(".", 1)[-1], dpi=80), binary=True)
 
 
 def main() -> None:

@@ -6,6 +6,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from hypothesis import given, settings, strategies as st
 
 from robpath.engine.simulation import Simulation
 from robpath.io import load_scenario
@@ -79,3 +80,36 @@ def test_swarm_world_has_no_collision():
         sim.step()
     assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
     assert sim.metrics.min_obstacle_clearance >= -1e-9
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000))
+def test_the_directional_cap_keeps_every_gap_above_the_floor(seed):
+    """Any crowd packed tight round a wall, driven by hand at random (full speed, any heading, either way), or by the
+    field: after every step no two robots and no robot and wall are closer than the contact floor."""
+    from robpath.engine.simulation import CONTACT_FLOOR
+    from robpath.model import ConflictParams, RectObstacle, RobotSpec, Scenario, Target, World
+
+    rng = np.random.default_rng(seed)
+    r = 0.25
+    pos = []
+    while len(pos) < 12:                          # rejection sampling: gaps from 0 to a few cm
+        p = rng.uniform([3.0, 3.0], [6.0, 6.0])
+        if all(np.hypot(*(p - q)) >= 2 * r for q in pos) and abs(p[0] - 4.5) >= 0.25 + r:
+            pos.append(p)
+    robots = tuple(RobotSpec(f"r{k}", tuple(map(float, p)), heading=float(rng.uniform(-180, 180)), target=f"t{k}")
+                   for k, p in enumerate(pos))
+    targets = tuple(Target(f"t{k}", tuple(map(float, rng.uniform(1, 9, 2))), 0.1) for k in range(len(pos)))
+    wall = RectObstacle(id="w", center=(4.5, 4.5), size=(0.5, 3.0))
+    sc = Scenario(world=World(10.0, 10.0, walls=True), conflicts=ConflictParams(enabled=bool(seed % 2)),
+                  robots=robots, targets=targets, obstacles=(wall,))
+    sim = Simulation(sc)
+    manual = rng.random(len(pos)) < 0.5
+    for _ in range(15):
+        for k in np.flatnonzero(manual):
+            sim.drive(int(k), float(rng.choice([-1.0, 1.0])), float(rng.uniform(-120, 120)))
+        sim.step()
+        sim.measure()
+    assert sim.metrics.min_robot_clearance >= CONTACT_FLOOR * (1 - 1e-6)
+    assert sim.metrics.min_obstacle_clearance >= CONTACT_FLOOR * (1 - 1e-6)
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -2,7 +2,7 @@
 
 Every bundled ``scenarios/conflict_*.yaml`` runs with the net on, and the net's invariants are checked after
 every single step; then each runs again with ``conflicts.enabled: false``, where only safety is required (the
-half-clearance speed cap guarantees it) and the arrivals are recorded, not required.
+half-gap speed cap, per contact and along the motion, guarantees it) and the arrivals are recorded, not required.
 """
 
 from __future__ import annotations
@@ -159,7 +159,7 @@ def test_corridor_swap_does_not_wait_forever(record_property):
 # --------------------------------------------------------------------------- net off
 @pytest.mark.parametrize("name", params(NAMES))
 def test_net_off_is_still_collision_free(name, record_property):
-    """Without the net only the half-clearance cap keeps robots apart; arrivals may differ and are recorded."""
+    """Without the net only the half-gap cap keeps robots apart; arrivals may differ and are recorded."""
     r = bundled_run(name, False)
     sim = r.sim
     assert sim.conflicts is None

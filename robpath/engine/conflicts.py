@@ -44,6 +44,12 @@ REL_SPEED_EPS = 1e-18
 #: Speed [m/s] a held robot may show and still count as static (``docs/model.md`` §5.5, invariant 4).
 STATIC_SPEED_TOL = 1e-12
 
+#: The net's timeouts in seconds (``docs/model.md`` §5: 200, 200 and 60 steps of 0.05 s), counted in steps of the run's Δt.
+REFERENCE_DT = 0.05
+T_NEG_S = 200 * REFERENCE_DT       # a pair record times out after this long (T4)
+T_WAIT_S = 200 * REFERENCE_DT      # a Task 6 wait ends after this long (T8)
+PROGRESS_S = 60 * REFERENCE_DT     # W: a winner without progress this long swaps with its loser (T4')
+
 #: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (``docs/model.md`` §5.5, invariant 5).
 OVERLAP_TOL = 1e-9
 
@@ -128,6 +134,8 @@ class ConflictSettings:
     progress_window : W [steps] of no progress of a winner before T4' swaps the pair
     max_swaps : S_max, the most swaps of one record
     min_dwell : steps a robot stays in P5 before T5/T6 may fire (damps detect/resolve livelock)
+    give_way : True: a loser in P4 and a waiter in P6 give way instead of standing still: they may move, but
+      never toward the robots they wait for (the waits-for edges); False: they stand still (the paper)
     """
 
     priority: str = "closer-to-target"
@@ -140,6 +148,7 @@ class ConflictSettings:
     progress_window: int = PROGRESS_WINDOW
     max_swaps: int = 2
     min_dwell: int = 3
+    give_way: bool = True
 
     def __post_init__(self) -> None:
         if self.priority not in PRIORITY_RULES:
@@ -158,13 +167,19 @@ class ConflictSettings:
         _positive_int(self.min_dwell, "min_dwell", 0)
 
     @classmethod
-    def from_params(cls, params: ConflictParams, robot_rho0: float) -> ConflictSettings:
-        """Settings from the scenario's ``conflicts:`` block and ``field.robot_rho0`` [m].
+    def from_params(cls, params: ConflictParams, robot_rho0: float, dt: float = REFERENCE_DT) -> ConflictSettings:
+        """Settings from the scenario's ``conflicts:`` block, ``field.robot_rho0`` [m] and the step dt [s].
 
+        The timeouts and the progress window are fixed in seconds (T_NEG_S, T_WAIT_S, PROGRESS_S) and counted
+        in steps of dt, so a wait lasts as long whatever the step: at dt = 0.05 s they are 200, 200 and 60 steps.
         ``params.enabled`` is not part of the settings: when it is False the Simulation does not run the net.
         """
+        def steps(seconds: float) -> int:
+            return max(1, int(round(seconds / float(dt))))
+
         return cls(priority=params.priority, horizon=float(params.horizon), margin=params.margin,
-                   rho0=float(robot_rho0))
+                   rho0=float(robot_rho0), give_way=bool(params.give_way), t_neg=steps(T_NEG_S),
+                   t_wait=steps(T_WAIT_S), progress_window=steps(PROGRESS_S))
 
 
 class PairGeometry(NamedTuple):
@@ -355,6 +370,7 @@ class ConflictNet:
         self.counters = {name: 0 for name in _COUNTER_NAMES}
         self.started = False
         self.last_step: int | None = None
+        self.last_pos: np.ndarray | None = None
 
     @property
     def n_records(self) -> int:
@@ -370,6 +386,13 @@ class ConflictNet:
         """(N,) bool: robots that must not move this step (P1, P6, and the losers in P4)."""
         place = self.place
         return (place == _P1) | (place == _P6) | ((place == _P4) & ~self.winner)
+
+    def standing(self) -> np.ndarray:
+        """(N,) bool: robots that stand still this step: the held ones, or with ``give_way`` only those in P1
+        (the others held give way along :meth:`waits_for_edges` instead)."""
+        if self.settings.give_way:
+            return self.place == _P1
+        return self.hold()
 
     # ------------------------------------------------------------------ update
     def update(self, step: int, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, rho_g: np.ndarray,
@@ -399,6 +422,7 @@ class ConflictNet:
                 f"shape ({n},), got {pos.shape}, {vel.shape}, {radius.shape}, {np.shape(rho_g)}, "
                 f"{arrived.shape}, {stuck_steps.shape}")
         self.last_step = step
+        self.last_pos = pos.copy()          # where the robots stood when the marking was decided
         place = self.place
         fired = self.fired
         fired.fill(-1)
@@ -582,6 +606,14 @@ class ConflictNet:
         dst = np.concatenate((self.rec_winner, w_of, l_of))
         return np.stack((src, dst))
 
+    def closing_speeds(self, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
+        """(E,) [m/s] along each waits-for edge src → dst, src's velocity toward dst: v_src · unit(p_dst − p_src),
+        at the positions pos (N, 2) [m] the marking was decided at; vel (N, 2) [m/s]."""
+        src, dst = self.waits_for_edges()
+        d = pos[dst] - pos[src]
+        dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
+        return (vel[src, 0] * d[:, 0] + vel[src, 1] * d[:, 1]) / dist
+
     def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
                          check_overlap: bool = True) -> list[str]:
         """Descriptions of the violated invariants of ``docs/model.md`` §5.5 (empty when all hold).
@@ -633,13 +665,19 @@ class ConflictNet:
             problems.append(f"priority: unswapped records whose winner has the lower priority: "
                             f"{np.flatnonzero(fresh)[~ok][:10]}")
 
-        # Static.
-        held = self.hold()
+        # Static: what stands still does; with give_way, who gives way never closes on whom it waits for.
+        held = self.standing()
         speed = np.hypot(vel[:, 0], vel[:, 1])
         moving_held = held & ~(speed <= STATIC_SPEED_TOL)
         if moving_held.any():
             problems.append(f"static: held robots moved: {np.flatnonzero(moving_held)[:10]} "
                             f"(places {place[moving_held][:10]}, speeds {speed[moving_held][:10]})")
+        if s.give_way:
+            closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel)
+            if np.any(closing > STATIC_SPEED_TOL):
+                src = self.waits_for_edges()[0]
+                problems.append(f"give way: robots moved toward the robot they wait for: "
+                                f"{src[closing > STATIC_SPEED_TOL][:10]} (closing {closing[closing > 0][:10]})")
 
         # Safety between robots.
         if check_overlap and n > 1:

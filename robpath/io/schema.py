@@ -507,6 +507,7 @@ FIELD_KEYS = (
     Key("length_scale", POSITIVE),
     Key("robot_alpha", NON_NEGATIVE),
     Key("robot_rho0", POSITIVE),
+    Key("robot_vortex", NON_NEGATIVE),
 )
 SIM_KEYS = (
     Key("dt", POSITIVE),
@@ -518,6 +519,7 @@ CONFLICT_KEYS = (
     Key("priority", Choice(PRIORITY_RULES)),
     Key("horizon", POSITIVE),
     Key("margin", Nullable(NON_NEGATIVE), write="always"),
+    Key("give_way", BOOLEAN),
 )
 ROBOT_PARAM_KEYS = (
     Key("radius", NON_NEGATIVE),

@@ -32,6 +32,8 @@ class FieldParams:
     length_scale : L_g [m]
     robot_alpha : repulsive gain between robots
     robot_rho0 : influence distance between robots [m], rim to rim
+    robot_vortex : weight of the rotational part of the robot–robot repulsion (its push turned 90° to the
+      right of a robot heading at the other), so that robots pass on the same side; 0 gives the paper's field
     """
 
     delta: float = 1.0
@@ -42,6 +44,7 @@ class FieldParams:
     length_scale: float = 1.0
     robot_alpha: float = 1.0
     robot_rho0: float = 1.0
+    robot_vortex: float = 4.0
 
 
 @dataclass(frozen=True)
@@ -63,12 +66,15 @@ class ConflictParams:
     priority : one of PRIORITY_RULES
     horizon : look-ahead of the predicted closest approach [s]
     margin : extra safety distance [m]; None means one robot radius
+    give_way : True: a Task 4 loser and a Task 6 waiter give way (they never move toward the robots they wait
+      for, but may step aside); False: they stand still, as in the paper
     """
 
     enabled: bool = True
     priority: str = "closer-to-target"
     horizon: float = 2.0
     margin: float | None = None
+    give_way: bool = True
 
 
 @dataclass(frozen=True)

@@ -134,10 +134,12 @@ class ModifiedEscape(Technique):
         self.idle = np.where(progressed, 0, self.idle + act)
         gained = ctx.rho_g < self.best_distance - GAIN_MARGIN
         self.best_distance = np.where(gained, ctx.rho_g, self.best_distance)
-        self.no_gain = np.where(gained, 0, self.no_gain + act)
+        # a robot the net makes wait or give way is waiting in traffic, not stuck: its counts restart
+        waiting = ctx.held
+        self.no_gain = np.where(gained | waiting, 0, self.no_gain + act)
         cos_h, sin_h = sim.heading_unit
         against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
-        self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
+        self.misaligned = np.where(against & (ctx.stuck_steps > 0) & ~waiting, self.misaligned + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
         return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
@@ -174,7 +176,8 @@ class ModifiedEscape(Technique):
         on_obstacle = obstacle >= 0
         self.followed_bounds[idx[on_obstacle]] = self._bounds[obstacle[on_obstacle]]
         speed = np.maximum(sim.max_speed[idx] * sim.dt, TINY)
-        perimeter = np.where(on_obstacle, self._perimeter[np.maximum(obstacle, 0)], 0.0)
+        perimeter = np.zeros(len(idx))          # a standing robot as the wall has no perimeter (and there may
+        perimeter[on_obstacle] = self._perimeter[obstacle[on_obstacle]]     # be no obstacle at all)
         steps = CYCLE_PERIMETERS * perimeter / speed
         self.cycle_limit[idx] = np.maximum(CYCLE_MIN_STEPS, np.ceil(steps)).astype(np.int64)
         self.left_hit[idx] = False

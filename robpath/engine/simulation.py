@@ -551,18 +551,36 @@ class Simulation:
             seen = np.flatnonzero(a_clear <= np.minimum(f.robot_rho0, self.sensor_range.take(a)))
             a_seen = a.take(seen)
             away = np.concatenate([unit_ij, -unit_ij]).take(seen, axis=0)
+            other = np.concatenate([j, i]).take(seen)
             rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
-                                         rho_g=rho_g.take(a_seen), goal_unit=goal_unit.take(a_seen, axis=0),
-                                         n=n_exp, length_scale=f.length_scale)
+                                         rho_g=self._goal_distance_past(a_seen, other, rho_g),
+                                         goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
+                                         length_scale=f.length_scale)
             if f.robot_vortex:
                 # round each other, not round a robot already home: circling a parked robot only orbits it
-                other = np.concatenate([j, i]).take(seen)
                 rep = rep + fields.vortex_force(rep, away, f.robot_vortex * ~self.arrived.take(other))
             force += _scatter_sum(a_seen, rep, n)
         else:
             unit_ij = np.empty((0, 2))
         force[no_target] = 0.0
         return _Sensed(force, attractive, to_goal, rho_g, obs, obs_clear, clearance, pairs, rr_clear, unit_ij)
+
+    def _goal_distance_past(self, robot: np.ndarray, other: np.ndarray, rho_g: np.ndarray) -> np.ndarray:
+        """(P,) [m] the goal distance ρ_g that scales the modified repulsion of ``other`` on ``robot``.
+
+        A robot parked on the robot's own target is part of that target's region: a robot is home once it
+        enters the region, so what matters is its distance to the region, ρ_g − R, not to the centre. Without
+        this, the factor (ρ_g/L_g)^n of a 9 m target magnifies the push of the robots parked on its rim about
+        eighty-fold, and the robots still coming cannot slip into the gaps between them. Safety does not rest
+        on the repulsion: the directional cap keeps every gap above the contact floor.
+        """
+        rho = rho_g.take(robot)
+        k = self.target_index.take(robot)
+        own = self.arrived.take(other) & (k >= 0) & (self.target_index.take(other) == k)
+        if not own.any() or len(self.target_radius) == 0:
+            return rho
+        past = np.maximum(rho - self.target_radius.take(np.maximum(k, 0)), 0.0)
+        return np.where(own, past, rho)
 
     def _context(self, sensed: "_Sensed", active: np.ndarray, held: np.ndarray) -> StepContext:
         n = self.n_robots

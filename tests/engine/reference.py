@@ -267,9 +267,11 @@ def robot_potential(qi, ri, goal_i, qj, rj, fld: Field) -> float:
     return u_rep(robot_clearance(qi, ri, qj, rj), fld.robot_alpha, fld.robot_rho0, rho_g, n, fld.length_scale)
 
 
-def robot_force(qi, ri, goal_i, qj, rj, fld: Field) -> tuple[float, float]:
-    """The repulsive force of robot j on robot i."""
+def robot_force(qi, ri, goal_i, qj, rj, fld: Field, goal_radius: float = 0.0) -> tuple[float, float]:
+    """The repulsive force of robot j on robot i; with ``goal_radius`` R (robot j parked on robot i's own
+    target), the modified form scales by the distance to the target's region, max(ρ_g − R, 0)."""
     rho_g, goal_unit = _goal_terms(qi, goal_i)
+    rho_g = max(rho_g - goal_radius, 0.0)
     n = fld.n if fld.technique == "modified" else None
     normal = _unit(qi[0] - qj[0], qi[1] - qj[1])
     return f_rep(robot_clearance(qi, ri, qj, rj), normal, fld.robot_alpha, fld.robot_rho0, goal_unit, rho_g, n,
@@ -330,7 +332,9 @@ def sensed_force(world: RefWorld, i: int) -> tuple[float, float]:
         if j == i:
             continue
         if robot_clearance(me.pos, me.radius, other.pos, other.radius) <= min(fld.robot_rho0, me.sensor_range):
-            gx, gy = robot_force(me.pos, me.radius, me.goal, other.pos, other.radius, fld)
+            own = other.goal == me.goal and other.goal_radius == me.goal_radius and arrived(other)
+            gx, gy = robot_force(me.pos, me.radius, me.goal, other.pos, other.radius, fld,
+                                 me.goal_radius if own else 0.0)
             fx, fy = fx + gx, fy + gy
             if other.goal is None or not arrived(other):    # the rotational part: not round a robot home
                 nx, ny = _unit(me.pos[0] - other.pos[0], me.pos[1] - other.pos[1])

@@ -6,10 +6,12 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from robpath.engine.simulation import Simulation
 from robpath.io import load_scenario
+from robpath.model import RobotSpec
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -112,4 +114,36 @@ def test_the_directional_cap_keeps_every_gap_above_the_floor(seed):
         sim.measure()
     assert sim.metrics.min_robot_clearance >= CONTACT_FLOOR * (1 - 1e-6)
     assert sim.metrics.min_obstacle_clearance >= CONTACT_FLOOR * (1 - 1e-6)
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+
+
+# The rim of swarm.yaml's t-low (centre (110, 15), radius 9 m) as 80 robots of 0.2 m left it when one robot was
+# still out: their bearings [deg] from the centre, at 8.97 m. Most gaps between them are narrower than a robot
+# (0.4 m); about a dozen are 0.45 to 0.68 m wide.
+_T_LOW_RIM = (
+    -173.8, -170.4, -167.2, -164.0, -160.9, -157.6, -154.4, -151.0, -147.8, -141.9, -138.7, -135.5, -130.4,
+    -124.0, -119.1, -116.0, -112.7, -107.8, -104.7, -101.4, -96.4, -91.5, -86.6, -81.7, -76.8, -73.7, -70.3,
+    -66.8, -63.1, -58.2, -53.3, -50.1, -46.9, -42.0, -37.0, -32.1, -28.7, -25.4, -20.5, -15.6, -10.7, -3.8, -0.7,
+    2.5, 8.9, 12.9, 17.0, 21.9, 26.8, 31.7, 36.6, 41.6, 46.5, 51.4, 56.3, 61.2, 66.1, 71.1, 76.0, 80.9, 85.8,
+    90.7, 95.6, 100.6, 105.5, 110.4, 115.3, 120.3, 125.2, 130.1, 135.0, 139.9, 144.9, 149.8, 154.7, 161.2, 164.4,
+    167.6, 173.7, 179.8)
+
+
+@pytest.mark.parametrize("start", [(95.0, 15.0), (119.5, 3.0), (119.5, 28.0), (106.0, 1.0)])
+def test_a_late_robot_slips_into_its_targets_parked_rim(start):
+    """swarm.yaml got 199 of 200 robots home (it had got 200): the last robot for t-low reached the rim of robots
+    parked there again and again but never got in. The factor (ρ_g/L_g)² of the modified repulsion made the push of
+    the parked robots about eighty times stronger than far from a point goal, and wall following along them held
+    it 0.3 m off and took it away round the other targets. One robot, from four sides, must get in."""
+    sc = load_scenario(SCENARIOS / "swarm.yaml")
+    rim = np.radians(_T_LOW_RIM)
+    parked = [RobotSpec(f"p{k}", (110.0 + 8.97 * float(np.cos(a)), 15.0 + 8.97 * float(np.sin(a))), target="t-low")
+              for k, a in enumerate(rim)]
+    late = RobotSpec("late", start, target="t-low")
+    sim = Simulation(sc.with_(robots=tuple(parked) + (late,), obstacles=()))
+    for _ in range(1500):                               # 75 s; it used to circle for the whole 2,000 s run
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -9,7 +9,8 @@ Every robot is in one of three modes, kept as arrays over robots:
   term that holds the rim clearance at ½·ρ0, so it neither touches the wall nor loses it. The direction is the
   tangent closer to the target bearing; a seeded coin decides when both are about as close. It leaves
   (Bug2-like) once it is closer to the target than at the hit point by a margin *and* the target lies on the
-  free side of the wall (to_goal · n > 0), and descends again.
+  free side of the wall (to_goal · n > 0), and descends again. Along robots parked on its own target it keeps
+  closer, is pulled toward the target, and keeps going round until a gap between them lets it in.
 * **random walk** — after K failed follow cycles (a cycle fails when it lasts longer than a time proportional to
   the followed obstacle's perimeter, or comes back to its hit point), the robot drives in random headings for a
   duration that doubles on every walk, then descends again.
@@ -41,6 +42,9 @@ MISALIGNED_WINDOW = 30       # [steps] heading against the force (cos e ≤ 0) w
 CLEARANCE_SHARE = 0.5        # hold the rim clearance at this share of ρ0 while following a wall
 ROBOT_CLEARANCE = 0.3        # [m] the clearance held along standing robots: small, so a robot slips into the
                              # gaps of a crowd parked round a target instead of circling the whole crowd
+HOME_CLEARANCE = 0.05        # [m] along robots parked on the robot's own target: close enough that the first
+                             # gap wider than the robot lets it in
+HOME_PULL = 0.5              # weight of the unit pull to the target against the unit escape direction there
 CLEARANCE_GAIN = 1.5         # weight of the clearance error (relative to ρ*) against the unit tangent
 LEAVE_MARGIN = 0.5           # [m] closer to the target than at the hit point before leaving the wall
 FLIP_COS = -0.3              # the tangent turned back on itself: the nearest wall switched across a corridor
@@ -214,7 +218,8 @@ class ModifiedEscape(Technique):
         back = self.left_hit & (away < RETURN_NEAR)
         # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
         blocked = self.idle >= PROGRESS_WINDOW
-        failed = follow & (too_long | back | blocked)
+        # round the robots parked on its own target, a robot keeps going: every lap passes every gap among them
+        failed = follow & (((too_long | back) & ~self._wall_home) | blocked)
         if failed.any():
             self.failed_cycles[failed] += 1
             give_up = failed & (self.failed_cycles >= MAX_FAILED_CYCLES)
@@ -235,10 +240,15 @@ class ModifiedEscape(Technique):
         tangent[flipped] *= -1
         self.prev_tangent[idx] = tangent
         target_clearance = np.where(self._wall_obstacle[idx] >= 0, CLEARANCE_SHARE * sim.scenario.field.rho0,
-                                    ROBOT_CLEARANCE)
+                                    np.where(self._wall_home[idx], HOME_CLEARANCE, ROBOT_CLEARANCE))
         error = np.clip((self._wall_clearance[idx] - target_clearance) / target_clearance, -1.0, 1.0)
         direction = _unit(tangent - CLEARANCE_GAIN * error[:, None] * n_out)
         direction = _unit(direction + ROBOT_GAIN * self._robot_push[idx])
+        # along the robots parked on its own target, the pull of the target takes it into the first gap that
+        # is wide enough (the directional cap keeps it off the parked robots)
+        home = self._wall_home[idx]
+        if home.any():
+            direction[home] = _unit(direction[home] + HOME_PULL * _unit(ctx.to_goal[idx[home]]))
         return sim.max_speed[idx, None] * direction
 
     # ------------------------------------------------------------------ random walk
@@ -286,6 +296,7 @@ class ModifiedEscape(Technique):
         self._wall_normal = ctx.nearest_normal.copy()
         self._wall_clearance = ctx.nearest_clearance.copy()
         self._wall_obstacle = ctx.nearest_obstacle.copy()
+        self._wall_home = np.zeros(n, bool)
         self._robot_push = np.zeros((n, 2))
         i, j = ctx.robot_pairs
         if len(i) == 0:
@@ -324,6 +335,8 @@ class ModifiedEscape(Technique):
         self._wall_normal[rows] = unit[pick]
         self._wall_clearance[rows] = clearance[pick]
         self._wall_obstacle[rows] = -1
+        k = sim.target_index[rows]
+        self._wall_home[rows] = sim.arrived[b[pick]] & (k >= 0) & (sim.target_index[b[pick]] == k)
 
     # ------------------------------------------------------------------ transitions
     def _descend(self, mask: np.ndarray) -> None:

@@ -335,6 +335,10 @@ class ConflictNet:
       fired : (N,) int8, the ``Transition`` the token fired in the last update, -1 for none
       timed_out : (N,) bool, True for the loser of a record that timed out in the last update (the
         Simulation may make it back off, ``docs/model.md`` §5.5)
+      timed_out_with : (N,) intp, the partner of the robot's last record when that record timed out without
+        the pair coming clear, else -1
+      renegotiated : (N,) bool, True for both members of a record between the same two robots as their last
+        one, which timed out (the Simulation's stuck detector then keeps counting, ``docs/crowds.md`` §5)
     The records K (axis 0 is the record):
       rec_winner, rec_loser : (K,) intp; rec_created : (K,) int [step]; rec_swaps : (K,) int;
       rec_since : (K,) int, step of creation or of the last swap [step];
@@ -360,6 +364,8 @@ class ConflictNet:
         self.entered = np.zeros(n, dtype=np.int64)
         self.fired = np.full(n, -1, dtype=np.int8)
         self.timed_out = np.zeros(n, dtype=bool)
+        self.timed_out_with = np.full(n, -1, dtype=np.intp)
+        self.renegotiated = np.zeros(n, dtype=bool)
         self.rec_winner = np.empty(0, dtype=np.intp)
         self.rec_loser = np.empty(0, dtype=np.intp)
         self.rec_created = np.empty(0, dtype=np.int64)
@@ -469,6 +475,11 @@ class ConflictNet:
                 released = np.zeros(n, dtype=bool)
                 released[members] = True
                 move(released, _P5, Transition.T4_RESOLVE)
+                stale = done & ~clear               # timed out without the pair coming clear
+                self.timed_out_with[members] = -1
+                self.timed_out_with[rw[stale]] = rl[stale]
+                self.timed_out_with[rl[stale]] = rw[stale]
+                self.renegotiated[members] = False
                 self.partner[members] = -1
                 self.winner[members] = False
                 self.timed_out[rl[done & ~clear]] = True
@@ -584,6 +595,9 @@ class ConflictNet:
         self.entered[members] = step
         self.partner[w] = loser
         self.partner[loser] = w
+        again = (self.timed_out_with[w] == loser) & (self.timed_out_with[loser] == w)
+        self.renegotiated[w] = again
+        self.renegotiated[loser] = again
         self.winner[w] = True
         self.winner[loser] = False
         k = len(w)

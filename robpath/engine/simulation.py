@@ -270,6 +270,8 @@ class Simulation:
         else:
             hold = self.arrived.copy()
         self._held = hold & ~self.arrived            # waiting in the net (standing or giving way)
+        # held again by the same partner after a record with it timed out: pinned together, not in traffic
+        self._pinned = None if self.conflicts is None else self._held & self.conflicts.renegotiated
         self._give_way = None
         if self.conflicts is not None and self.conflicts.settings.give_way:
             hold = self.conflicts.standing()
@@ -412,13 +414,23 @@ class Simulation:
 
     # --------------------------------------------------------------- helpers
     def _update_progress(self) -> None:
-        """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts."""
+        """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts.
+
+        Except when the net holds it again by the same partner after their last record timed out: two robots
+        pinned against each other (and parked robots) that take turns to win record after record would
+        otherwise restart their counts for ever, and neither would ever be found stuck and escape. Their held
+        steps then pause the count instead: they neither add to it nor wipe it out.
+        """
         d = self.pos - self._anchor
         moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * PROGRESS_WINDOW * self.dt
-        moved |= getattr(self, "_held", False)
+        pinned = getattr(self, "_pinned", None)
+        if pinned is None:
+            pinned = np.zeros(self.n_robots, bool)
+        moved |= getattr(self, "_held", False) & ~pinned
         rows = np.flatnonzero(moved)        # row indices: boolean masks on (N, 2) arrays are far slower
         self._anchor[rows] = self.pos.take(rows, axis=0)
         self._anchor_step[rows] = self.step_count
+        self._anchor_step[np.flatnonzero(pinned & ~moved)] += 1
 
     def _arrive(self) -> None:
         if len(self.target_pos) == 0:

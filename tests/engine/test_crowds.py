@@ -74,3 +74,26 @@ def test_measure_counts_contact_episodes_and_the_deepest_overlap():
     assert m["arrived"] == 2 and m["last_arrival_s"] == pytest.approx(2.0)
     # robot 1 walked 1.5 + 0.1 + 1.4 + 1.2 = 4.2 m for a 1.2 m straight line
     assert m["path_ratio_max"] == pytest.approx(4.2 / 1.2, abs=1e-3)
+
+
+def test_two_robots_pinned_together_do_not_renegotiate_for_ever():
+    """The random swaps of the crowd benchmark ended with 7 of 100 robots away, in three pairs (and a third robot)
+    that negotiated 21 to 32 times each: pinned against each other and against parked robots, they took turns to
+    win record after record, and every held step restarted the stuck detector, so neither ever escaped."""
+    from collections import Counter
+
+    from robpath.engine.crowdbench import random_swap_world
+
+    sim = Simulation(random_swap_world(100).scenario)
+    net = sim.conflicts
+    records = Counter()
+    for _ in range(sim.scenario.sim.max_steps):
+        sim.step()
+        new = np.flatnonzero((net.fired == 3) & net.winner)      # T3: one new record per winner
+        records.update(tuple(sorted(p)) for p in zip(new.tolist(), net.partner[new].tolist()))
+        if sim.all_arrived:
+            break
+    assert max(records.values()) <= 16
+    assert int(np.count_nonzero(net.place == P4)) == 0
+    assert int(sim.arrived.sum()) >= 99
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -1,4 +1,4 @@
-"""The four defects found on the way to crowds, each pinned by a test that failed before its fix."""
+"""The defects found on the way to crowds, each pinned by a test that failed before its fix."""
 
 from __future__ import annotations
 

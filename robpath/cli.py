@@ -113,6 +113,17 @@ def _check_technique(name: str) -> None:
         raise RobpathError(f"--technique: {err.message if hasattr(err, 'message') else err}") from None
 
 
+def _cmd_import(args) -> int:
+    from robpath.io.map_import import import_map, write_import
+
+    scenario = import_map(args.map, args.out, scen=args.scen, agents=args.agents, cell_size=args.cell_size,
+                          robot_radius=args.robot_radius, unknown=args.unknown)
+    write_import(scenario, args.out)
+    print(f"{args.out}: {len(scenario.robots)} robots, {len(scenario.targets)} targets on a "
+          f"{scenario.world.width:g} × {scenario.world.height:g} m map")
+    return EXIT_OK
+
+
 def _cmd_techniques(args) -> int:
     from robpath.engine.techniques import technique_summaries
 
@@ -321,6 +332,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.set_defaults(func=_cmd_real)
+
+    p = sub.add_parser("import", help="write a scenario around a map (ROS map_server .yaml or MovingAI .map)")
+    p.add_argument("map", metavar="MAP", help="a ROS map's .yaml (beside its PGM or PNG) or a MovingAI .map")
+    p.add_argument("--scen", default=None, metavar="FILE", help="a MovingAI .scen file: its agents become robots")
+    p.add_argument("--agents", type=int, default=None, metavar="K", help="with --scen: the first K agents only")
+    p.add_argument("--cell-size", type=float, default=None, metavar="M",
+                   help="metres per cell (default: a ROS map's resolution; 1 for a MovingAI map)")
+    p.add_argument("--robot-radius", type=float, default=None, metavar="R", help="robot radius [m]; default 0.3")
+    p.add_argument("--unknown", choices=("occupied", "free"), default="occupied",
+                   help="what a ROS map's unknown cells count as (default: occupied)")
+    p.add_argument("--out", required=True, metavar="SCENARIO.yaml", help="the scenario file to write")
+    p.set_defaults(func=_cmd_import)
 
     p = sub.add_parser("techniques", help="list the navigation techniques")
     p.set_defaults(func=_cmd_techniques)

@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robpath.engine import fields
-from robpath.engine.geometry import DTYPE, TINY, ObstacleIndex, build_geometry
+from robpath.engine.geometry import DTYPE, TINY, build_geometry
+from robpath.engine.raster import obstacle_index
 from robpath.errors import RobpathError
 from robpath.model.scenario import Scenario
 
@@ -138,7 +139,8 @@ class FieldMap:
         self.n_exponent = f.n if self.repulsion == "modified" else None
         self.geometry = build_geometry(scenario.obstacles, scenario.world, f.alpha)
         self.reach = f.rho0 + self.radius + 1e-9
-        self.index = ObstacleIndex(self.geometry, self.reach) if self.geometry.n_obstacles else None
+        self.index = obstacle_index(self.geometry, self.reach, self.radius + 1e-6) \
+            if self.geometry.n_obstacles else None
 
     def sample(self, points) -> FieldSample:
         """Potential, force, blocked mask and clearance at points (G, 2) [m]."""

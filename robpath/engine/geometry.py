@@ -10,11 +10,11 @@ All arrays are float64 [m]; N robots, S segments, M obstacles, P candidate (robo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from robpath.model.obstacles import CircleObstacle, Obstacle
+from robpath.model.obstacles import CircleObstacle, MapObstacle, Obstacle
 from robpath.model.params import World
 from robpath.model.shapes import obstacle_rings
 
@@ -74,6 +74,8 @@ class ObstacleGeometry:
     points are inside when the signed distance is negative)
     ids : obstacle ids, the world's border walls last ("border-bottom", ...)
     n_user : the number of obstacles from the scenario (the border walls come after them)
+    rasters : [(obstacle index, RasterObstacle)] of the map obstacles, which have no segments
+    (``robpath.engine.raster`` measures them)
     """
 
     a: np.ndarray
@@ -85,6 +87,7 @@ class ObstacleGeometry:
     solid: np.ndarray
     ids: list[str]
     n_user: int
+    rasters: list = field(default_factory=list)
 
     @property
     def n_obstacles(self) -> int:
@@ -101,8 +104,12 @@ class ObstacleGeometry:
         lo = np.minimum(self.a, self.b) - self.cap[:, None]
         hi = np.maximum(self.a, self.b) + self.cap[:, None]
         out = np.empty((self.n_obstacles, 4), dtype=DTYPE)
-        out[:, :2] = np.minimum.reduceat(lo, self.starts[:-1], axis=0)
-        out[:, 2:] = np.maximum.reduceat(hi, self.starts[:-1], axis=0)
+        has = np.flatnonzero(self.starts[1:] > self.starts[:-1])      # a map has no segments
+        if len(has):
+            out[has, :2] = np.minimum.reduceat(lo, self.starts[has], axis=0)
+            out[has, 2:] = np.maximum.reduceat(hi, self.starts[has], axis=0)
+        for k, raster in self.rasters:
+            out[k] = raster.bounds
         return out
 
 
@@ -110,9 +117,15 @@ def build_geometry(obstacles: tuple[Obstacle, ...] | list[Obstacle], world: Worl
                    ) -> ObstacleGeometry:
     """Capsule arrays for the scenario's obstacles, followed by the four border walls when ``world.walls``."""
     a, b, cap, owner, alpha, solid, ids = [], [], [], [], [], [], []
+    rasters = []
     for k, obstacle in enumerate(obstacles):
         alpha.append(default_alpha if obstacle.alpha is None else obstacle.alpha)
         ids.append(obstacle.id)
+        if isinstance(obstacle, MapObstacle):
+            from robpath.engine.raster import RasterObstacle
+            rasters.append((k, RasterObstacle.of(obstacle)))
+            solid.append(False)
+            continue
         if isinstance(obstacle, CircleObstacle):
             c = np.asarray(obstacle.center, dtype=DTYPE)
             a.append(c[None]), b.append(c[None]), cap.append([obstacle.radius]), owner.append([k])
@@ -136,12 +149,14 @@ def build_geometry(obstacles: tuple[Obstacle, ...] | list[Obstacle], world: Worl
         empty2 = np.empty((0, 2), DTYPE)
         return ObstacleGeometry(empty2, empty2.copy(), np.empty(0, DTYPE), np.empty(0, np.intp),
                                 np.zeros(1, np.intp), np.empty(0, DTYPE), np.empty(0, bool), [], 0)
+    if not a:                   # maps alone: no segments at all
+        a, b, cap, owner = [np.empty((0, 2))], [np.empty((0, 2))], [np.empty(0)], [np.empty(0, np.intp)]
     owner_arr = np.concatenate([np.asarray(o, np.intp) for o in owner])
     starts = np.searchsorted(owner_arr, np.arange(len(ids) + 1))
     return ObstacleGeometry(
         a=np.concatenate(a).astype(DTYPE), b=np.concatenate(b).astype(DTYPE),
         cap=np.concatenate([np.asarray(c, DTYPE) for c in cap]), owner=owner_arr, starts=starts.astype(np.intp),
-        alpha=np.asarray(alpha, DTYPE), solid=np.asarray(solid, bool), ids=ids, n_user=n_user)
+        alpha=np.asarray(alpha, DTYPE), solid=np.asarray(solid, bool), ids=ids, n_user=n_user, rasters=rasters)
 
 
 def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

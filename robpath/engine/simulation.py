@@ -15,10 +15,11 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
-from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
+from robpath.engine.geometry import (DTYPE, ObstaclePairs, build_geometry, length, max_moved,
                                      unit_rows)
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
+from robpath.engine.raster import obstacle_index
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, make_technique
 from robpath.model.obstacles import translated
@@ -164,7 +165,9 @@ class Simulation:
         self._motion_ids = self.obstacles
         reach = float(np.max(self.radius + np.maximum(self.safety_range, 0), initial=0.0))
         reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
-        self.index = ObstacleIndex(self.geometry, reach)
+        # maps measure exactly within what a robot's rim may cover in a step (the speed cap's clearance)
+        self._map_exact = float(np.max(self.radius + 2 * self.max_speed * self.dt, initial=0.0)) + 1e-6
+        self.index = obstacle_index(self.geometry, reach, self._map_exact)
         self.technique.obstacles_changed(self)
 
     def set_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
@@ -249,7 +252,7 @@ class Simulation:
         for k, dx, dy in moved:
             self.geometry.translate(k, dx, dy)
         if moved:      # the index keeps the edges it found near each robot: find them again
-            self.index = ObstacleIndex(self.geometry, self.index.reach)
+            self.index = obstacle_index(self.geometry, self.index.reach, self._map_exact)
             self.technique.obstacles_changed(self)
         v, omega = self.plan()
         return self.advance(v, omega, heading_unit=self._planned_heading_unit)
@@ -488,6 +491,7 @@ class Simulation:
             to_goal = np.zeros((n, 2), DTYPE)
         rho_g = length(to_goal[:, 0], to_goal[:, 1])
         goal_unit = unit_rows(to_goal, rho_g)
+        to_goal, rho_g, goal_unit = self.technique.goal_frame(self, to_goal, rho_g, goal_unit)
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)

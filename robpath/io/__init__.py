@@ -75,6 +75,9 @@ def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:
     The scenario is written as it is, without validation, so that an editor can save work in progress.
     Raises RobpathError when the file cannot be written; the old file, if any, is then unchanged.
     """
+    if any(o.type == "map" for o in scenario.obstacles):
+        from robpath.io.maps import relocate_maps     # a map's file is relative to the scenario's folder
+        scenario = relocate_maps(scenario, path)
     text = dump_scenario(scenario)
     try:
         atomic_write_text(path, text)

@@ -145,7 +145,11 @@ class ObstacleList(EntryList):
         if "id" not in values:
             values["id"] = f"o{index + 1}"
             src.defaulted_ids.add(path)
-        return OBSTACLE_TYPES[type_name](**values)
+        obstacle = OBSTACLE_TYPES[type_name](**values)
+        if type_name == "map":
+            from robpath.io.maps import read_map_obstacle
+            obstacle = read_map_obstacle(obstacle, path, src)
+        return obstacle
 
     def write_entry(self, entry):
         return {"type": entry.type, **write_keys(entry, _obstacle_keys(entry.type))}

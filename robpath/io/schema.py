@@ -550,6 +550,8 @@ OBSTACLE_KEYS: dict[str, tuple[Key, ...]] = {
           Key("angle", NUMBER)),
     "l": (Key("center", PAIR, required=True), Key("size", SIZE, required=True), Key("thickness", POSITIVE),
           Key("angle", NUMBER)),
+    "map": (Key("file", Text(blank_ok=False, label="a map file name (.yaml or .map)"), required=True),
+            Key("cell_size", POSITIVE), Key("origin", PAIR), Key("unknown", Choice(("occupied", "free")))),
 }
 
 ROBOT_KEYS = (

@@ -5,8 +5,8 @@ All coordinates are world metres; angles are degrees, as in the file.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Union
+from dataclasses import dataclass, field
+from typing import Any, Union
 
 Vec2 = tuple[float, float]
 
@@ -93,11 +93,32 @@ class LObstacle(_Common):
     type = "l"
 
 
-Obstacle = Union[RectObstacle, CircleObstacle, PointObstacle, PolygonObstacle, WallObstacle, UObstacle, LObstacle]
+@dataclass(frozen=True)
+class MapObstacle(_Common):
+    """An occupancy grid from a file (a ROS map's ``.yaml`` or a MovingAI ``.map``), kept as a raster.
+
+    file : the map file, relative to the scenario's folder (or absolute); cell_size : [m] per cell (required for a
+    MovingAI map; a ROS map's default is its ``resolution``); origin : [m] where the map's bottom-left corner lies
+    in the world; unknown : what a ROS map's unknown cells count as, "occupied" or "free".
+    ``grid`` is the loaded raster (``robpath.io.occupancy.OccupancyGrid``), filled in by the loader; it takes no
+    part in comparisons, as it is what ``file`` says.
+    """
+
+    file: str = ""
+    cell_size: float | None = None
+    origin: Vec2 = (0.0, 0.0)
+    unknown: str = "occupied"
+    grid: Any = field(default=None, compare=False, repr=False)
+    type = "map"
+
+
+Obstacle = Union[RectObstacle, CircleObstacle, PointObstacle, PolygonObstacle, WallObstacle, UObstacle, LObstacle,
+                 MapObstacle]
 
 OBSTACLE_TYPES: dict[str, type] = {
     cls.type: cls
-    for cls in (RectObstacle, CircleObstacle, PointObstacle, PolygonObstacle, WallObstacle, UObstacle, LObstacle)
+    for cls in (RectObstacle, CircleObstacle, PointObstacle, PolygonObstacle, WallObstacle, UObstacle, LObstacle,
+                MapObstacle)
 }
 
 
@@ -107,6 +128,8 @@ def reference_point(obstacle: Obstacle) -> Vec2:
         return obstacle.position
     if isinstance(obstacle, (PolygonObstacle, WallObstacle)):
         return obstacle.points[0]
+    if isinstance(obstacle, MapObstacle):
+        return obstacle.origin
     return obstacle.center
 
 
@@ -121,6 +144,8 @@ def translated(obstacle: Obstacle, dx: float, dy: float) -> Obstacle:
         moved = replace(obstacle, position=move(obstacle.position))
     elif isinstance(obstacle, (PolygonObstacle, WallObstacle)):
         moved = replace(obstacle, points=tuple(move(p) for p in obstacle.points))
+    elif isinstance(obstacle, MapObstacle):
+        moved = replace(obstacle, origin=move(obstacle.origin))
     else:
         moved = replace(obstacle, center=move(obstacle.center))
     if isinstance(obstacle.motion, PathMotion):

@@ -116,6 +116,9 @@ def _usable(xy, radius, regions, scenario, existing) -> np.ndarray:
     ok = _inside_world(xy, radius, scenario)
     ok[ok] = clear_discs(regions, xy[ok], radius)
     ok[ok] = _clear_of_robots(xy[ok], radius, existing)
+    if any(o.type == "map" for o in scenario.obstacles):
+        from robpath.io.maps import clear_of_maps     # maps are rasters, not regions
+        ok[ok] = clear_of_maps(scenario, xy[ok], radius)
     return ok
 
 

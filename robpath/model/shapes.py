@@ -14,7 +14,7 @@ from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.polygon import orient
 
 from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, Obstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
+    CircleObstacle, LObstacle, MapObstacle, Obstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
 )
 
 CIRCLE_QUAD_SEGMENTS = 16   # only for overlap tests; the engine treats circles exactly
@@ -27,7 +27,12 @@ def _rotated(geom, angle_deg: float, center) -> Polygon:
 
 
 def obstacle_region(obstacle: Obstacle):
-    """The closed region the obstacle occupies: a Polygon (or Point for a point obstacle)."""
+    """The closed region the obstacle occupies: a Polygon (or Point for a point obstacle).
+
+    A map is a raster, not a region: it gives an empty polygon, and its cells are checked by ``robpath.io.maps``.
+    """
+    if isinstance(obstacle, MapObstacle):
+        return Polygon()
     if isinstance(obstacle, RectObstacle):
         (cx, cy), (w, h) = obstacle.center, obstacle.size
         return _rotated(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), obstacle.angle, (cx, cy))
@@ -67,6 +72,8 @@ def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
     if isinstance(obstacle, PointObstacle):
         p = np.asarray(obstacle.position, dtype=float)
         return [np.stack([p, p])]
+    if isinstance(obstacle, MapObstacle):
+        return []
     region = obstacle_region(obstacle)
     polygons = list(region.geoms) if hasattr(region, "geoms") else [region]
     rings = []
@@ -81,6 +88,10 @@ def bounding_box(obstacle: Obstacle) -> tuple[float, float, float, float]:
     if isinstance(obstacle, CircleObstacle):
         (cx, cy), r = obstacle.center, obstacle.radius
         return (cx - r, cy - r, cx + r, cy + r)
+    if isinstance(obstacle, MapObstacle):
+        (x0, y0), grid = obstacle.origin, obstacle.grid
+        w, h = grid.size if grid is not None else (0.0, 0.0)
+        return (x0, y0, x0 + w, y0 + h)
     return obstacle_region(obstacle).bounds
 
 

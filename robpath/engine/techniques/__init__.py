@@ -50,6 +50,7 @@ def _load_builtin() -> None:
         from robpath.engine.techniques import escape  # noqa: F401  (registers modified-escape)
     except ImportError:
         pass
+    from robpath.engine.techniques import wavefront  # noqa: F401  (registers wavefront)
 
 
 __all__ = ["Technique", "StepContext", "register", "technique_names", "technique_summaries", "make_technique"]

@@ -73,5 +73,10 @@ class Technique:
     def steer_force(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
         return ctx.force
 
+    def goal_frame(self, sim: "Simulation", to_goal: np.ndarray, rho_g: np.ndarray, goal_unit: np.ndarray):
+        """(to_goal (N, 2), ρ_g (N,), n_RG (N, 2)) the attraction and the modified repulsion use: the straight line
+        to the target by default; a technique may put a distance through free space in its place (wavefront)."""
+        return to_goal, rho_g, goal_unit
+
     def obstacles_changed(self, sim: "Simulation") -> None:
         """Obstacles were moved, added or removed (a drag in the editor, a moving obstacle's new position)."""

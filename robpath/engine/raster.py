@@ -1,0 +1,203 @@
+"""Map obstacles as rasters: the distance from robots to the occupied cells, and the hooks that mix them with shapes.
+
+A map is one obstacle (one repulsive term) made of square cells. Its precomputed feature transform (SciPy's
+Euclidean distance transform with indices: for every cell, the occupied cell whose centre is nearest) answers
+"which occupied cells are near here" at any map size, and the exact distance from a point to a cell's square
+finishes the job:
+
+* candidates of a point are the nearest occupied cells of the 3 × 3 cells around it (an occupied cell is its own
+  nearest), and the distance is the exact point-to-square distance to the best of them: never less than the true
+  distance to the occupied set, and at most 2.2 cells more;
+* within ``exact`` metres of the occupied set (the robot's radius plus what a step may cover), every occupied cell
+  of the square block that reaches that far is measured too, so there the distance is exact: the speed cap and
+  the zero-collision guarantee hold against a map as against a shape.
+
+A centre inside an occupied cell gets a negative distance (the depth to the nearest free cell of the block).
+``obstacle_index`` replaces ``ObstacleIndex`` for a geometry with maps: its ``pairs`` gives the shapes' pairs and
+the maps' pairs in one ``ObstaclePairs``, sorted by robot and then obstacle.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robpath.engine.geometry import DTYPE, ObstacleIndex, ObstaclePairs, length, unit_rows
+
+SQRT_HALF = math.sqrt(0.5)
+MAX_EXACT_BLOCK = 41          # cells across the exact block at most (41² = 1,681 cells a robot near a wall)
+
+
+class RasterObstacle:
+    """One map obstacle at ``origin`` [m] (its bottom-left corner), cells of ``cell`` [m], row 0 at the bottom."""
+
+    def __init__(self, occupied: np.ndarray, cell: float, origin=(0.0, 0.0), cache: dict | None = None):
+        self.occupied = np.ascontiguousarray(occupied, dtype=bool)
+        self.cell = float(cell)
+        self.origin = np.asarray(origin, DTYPE).reshape(2)
+        self.rows, self.cols = self.occupied.shape
+        self.any = bool(self.occupied.any())
+        self.nearest = feature_transform(self.occupied, cache)      # (2, rows, cols) int32: row, col
+
+    @classmethod
+    def of(cls, obstacle) -> "RasterObstacle":
+        """The raster of a scenario's map obstacle (its grid, loaded with the scenario or loaded now)."""
+        from robpath.io.maps import map_grid
+
+        grid = map_grid(obstacle)
+        return cls(grid.occupied, grid.cell_size, obstacle.origin, grid.cache)
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """(4,) xmin, ymin, xmax, ymax [m] of the map."""
+        x0, y0 = self.origin
+        return np.array([x0, y0, x0 + self.cols * self.cell, y0 + self.rows * self.cell], DTYPE)
+
+    def query(self, pos: np.ndarray, reach: np.ndarray, exact: float):
+        """Distances from points to the occupied cells, for the points within ``reach`` of them.
+
+        pos : (N, 2) [m]; reach : (N,) [m]; exact : [m] below this distance the answer is exact.
+        Returns (index (P,), distance (P,), nearest (P, 2), normal (P, 2)): distance is negative inside an occupied
+        cell; normal is the unit vector from the nearest occupied point toward the point (out of the cell when
+        inside).
+        """
+        empty = (np.empty(0, np.intp), np.empty(0), np.empty((0, 2)), np.empty((0, 2)))
+        if not self.any or len(pos) == 0:
+            return empty
+        c = self.cell
+        local = (np.asarray(pos, DTYPE) - self.origin) / c                  # in cells
+        col = np.clip(np.floor(local[:, 0]).astype(np.intp), 0, self.cols - 1)
+        row = np.clip(np.floor(local[:, 1]).astype(np.intp), 0, self.rows - 1)
+        # a lower bound of the distance to every occupied square, from the point's own cell's nearest centre
+        near_r, near_c = self.nearest[0, row, col], self.nearest[1, row, col]
+        centre_gap = length(near_c - col, near_r - row)
+        off = length(local[:, 0] - (col + 0.5), local[:, 1] - (row + 0.5))
+        lower = (centre_gap - off - SQRT_HALF) * c
+        keep = np.flatnonzero(lower <= np.maximum(reach, exact))
+        if len(keep) == 0:
+            return empty
+        local, row, col = local.take(keep, axis=0), row.take(keep), col.take(keep)
+        dist, foot = self._candidates(local, row, col)
+        # exact where it matters: every occupied cell of the block that reaches ``exact`` beyond the point
+        close = np.flatnonzero(lower.take(keep) < exact)
+        inside = self.occupied[row, col] & (local[:, 0] >= 0) & (local[:, 1] >= 0) \
+            & (local[:, 0] < self.cols) & (local[:, 1] < self.rows)
+        if len(close):
+            half = min(int(math.ceil(exact / c)) + 1, MAX_EXACT_BLOCK // 2)
+            d_block, f_block = self._block(local.take(close, axis=0), row.take(close), col.take(close), half, True)
+            better = d_block < dist.take(close)
+            dist[close[better]] = d_block[better]
+            foot[close[better]] = f_block[better]
+        depth_rows = np.flatnonzero(inside)
+        normal_from = local - foot                                          # from the occupied point to the point
+        d = dist.copy()
+        if len(depth_rows):
+            half = min(int(math.ceil(max(exact, c) / c)) + 1, MAX_EXACT_BLOCK // 2)
+            depth, exit_point = self._block(local.take(depth_rows, axis=0), row.take(depth_rows),
+                                            col.take(depth_rows), half, False)
+            d[depth_rows] = -np.where(np.isfinite(depth), depth, half)
+            foot[depth_rows] = exit_point
+            normal_from[depth_rows] = exit_point - local.take(depth_rows, axis=0)
+        normal = unit_rows(normal_from, length(normal_from[:, 0], normal_from[:, 1]))
+        d_m = d * c
+        report = (d_m <= reach.take(keep)) | (d_m < 0)
+        return (keep.compress(report), d_m.compress(report), (foot * c + self.origin).compress(report, axis=0),
+                normal.compress(report, axis=0))
+
+    def _candidates(self, local, row, col):
+        """Exact distance [cells] to the best of the 3 × 3 cells' nearest occupied cells, and its point."""
+        best = np.full(len(row), np.inf)
+        foot = np.zeros((len(row), 2))
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                r = np.clip(row + dr, 0, self.rows - 1)
+                k = np.clip(col + dc, 0, self.cols - 1)
+                d, f = _to_square(local, self.nearest[0, r, k], self.nearest[1, r, k])
+                better = d < best
+                best = np.where(better, d, best)
+                foot[better] = f[better]
+        return best, foot
+
+    def _block(self, local, row, col, half: int, occupied: bool):
+        """Exact distance [cells] to the nearest occupied (or, for a point inside, free) cell of the
+        (2·half + 1)² block around each point's cell, and its point; inf where the block has none."""
+        offsets = np.arange(-half, half + 1)
+        r = row[:, None, None] + offsets[None, :, None]
+        k = col[:, None, None] + offsets[None, None, :]
+        valid = (r >= 0) & (r < self.rows) & (k >= 0) & (k < self.cols)
+        state = self.occupied[np.clip(r, 0, self.rows - 1), np.clip(k, 0, self.cols - 1)]
+        want = valid & (state if occupied else ~state)
+        which, rr, kk = np.nonzero(want)
+        best = np.full(len(row), np.inf)
+        foot = np.zeros((len(row), 2))
+        if len(which) == 0:
+            return best, foot
+        cell_r, cell_k = r[which, rr, 0], k[which, 0, kk]
+        d, f = _to_square(local.take(which, axis=0), cell_r, cell_k)
+        np.minimum.at(best, which, d)
+        hit = np.flatnonzero(d == best.take(which))
+        foot[which[hit]] = f[hit]
+        return best, foot
+
+
+def _to_square(local: np.ndarray, r: np.ndarray, k: np.ndarray):
+    """Distance [cells] from points (P, 2) in cell units to the squares of cells (r, k), and the nearest points."""
+    fx = np.clip(local[:, 0], k, k + 1)
+    fy = np.clip(local[:, 1], r, r + 1)
+    return length(local[:, 0] - fx, local[:, 1] - fy), np.column_stack([fx, fy])
+
+
+def feature_transform(occupied: np.ndarray, cache: dict | None = None) -> np.ndarray:
+    """(2, rows, cols) int32: the row and column of the occupied cell nearest to each cell (by centres).
+
+    Computed once per grid: ``cache`` (the grid's own) keeps it. Without any occupied cell, every entry is 0.
+    """
+    if cache is not None and "nearest" in cache:
+        return cache["nearest"]
+    from scipy.ndimage import distance_transform_edt
+
+    nearest = np.zeros((2,) + occupied.shape, np.int32)
+    if occupied.any():
+        distance_transform_edt(~occupied, return_distances=False, return_indices=True, indices=nearest)
+    if cache is not None:
+        cache["nearest"] = nearest
+    return nearest
+
+
+# ------------------------------------------------------------------------------------------------ the hooks
+class MapAwareIndex:
+    """``ObstacleIndex``'s ``pairs`` over a geometry's shapes and its map obstacles together."""
+
+    def __init__(self, geometry, reach: float, exact: float):
+        self.geometry = geometry
+        self.reach = float(reach)
+        self.exact = float(exact)
+        self.shapes = ObstacleIndex(geometry, reach)
+
+    def pairs(self, pos: np.ndarray, reach: np.ndarray | float | None = None) -> ObstaclePairs:
+        n = len(pos)
+        reach = self.reach if reach is None else reach
+        reach = np.full(n, float(reach)) if np.ndim(reach) == 0 else np.asarray(reach, float)
+        base = self.shapes.pairs(pos, reach)
+        parts = [(base.robot, base.obstacle, base.distance, base.nearest, base.normal)]
+        inside = base.inside.copy()
+        for k, raster in self.geometry.rasters:
+            robot, dist, nearest, normal = raster.query(pos, reach, self.exact)
+            parts.append((robot, np.full(len(robot), k, np.intp), dist, nearest, normal))
+            inside[robot.compress(dist < 0)] = True
+        robot, obstacle, dist, nearest, normal = (np.concatenate(column) for column in zip(*parts))
+        order = np.lexsort((obstacle, robot))
+        return ObstaclePairs(robot.take(order), obstacle.take(order), dist.take(order), nearest.take(order, axis=0),
+                             normal.take(order, axis=0), inside)
+
+
+def obstacle_index(geometry, reach: float, exact: float = 0.0):
+    """The obstacle index of a geometry: ``ObstacleIndex``, or a ``MapAwareIndex`` when it holds maps.
+
+    exact : [m] below this distance from a map its distances are exact (at least the robots' radius plus what a
+    step covers, so the clearance the speed cap sees is the true one).
+    """
+    if not getattr(geometry, "rasters", None):
+        return ObstacleIndex(geometry, reach)
+    return MapAwareIndex(geometry, reach, exact)

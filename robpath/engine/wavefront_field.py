@@ -1,0 +1,163 @@
+"""Navigation fields: the distance to a target through free space, on a grid over the whole world.
+
+The grid's nodes are the centres of square cells of side ``h``. A node is free when a robot of the largest radius
+standing there keeps clear of every obstacle (shapes and maps, measured by the engine's own obstacle index, so
+the two mix as they do in a step) and of a walled world's border. Free nodes are joined to their 8 neighbours
+(a diagonal only where both orthogonal neighbours are free, so no path cuts a corner); an edge costs its length,
+more near obstacles (up to 1 + CLEARANCE_WEIGHT times, fading out at ρ0 of clearance) so that paths keep off the
+walls where there is room. SciPy's Dijkstra gives the distance from each target to every node: the only minimum
+of each field is its target, so a robot that descends it cannot be trapped by any dead end.
+
+Fields are sampled by bilinear interpolation of the node distances and of their central-difference gradients.
+Nodes a robot cannot stand on take the distance of the nearest reachable neighbour plus the way there, so the
+gradient points back into free space from a robot pressed against a wall.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robpath.engine.geometry import DTYPE, build_geometry, length
+from robpath.engine.raster import obstacle_index
+
+MAX_NODES = 1_000_000          # nodes of one grid at most (the cell grows to fit)
+MAX_VALUES = 40_000_000        # nodes × targets at most: the fields' memory (float32) stays near 160 MB
+CELLS_PER_RADIUS = 3.0         # cell h = radius / this, where the budgets allow
+MIN_CELL = 0.02                # [m]
+CLEARANCE_WEIGHT = 2.0         # an edge touching the free space's rim costs this much more than in the open
+FILL_ROUNDS = 4                # rings of blocked nodes around free space that get a distance (and a gradient)
+CHUNK_POINTS = 65536           # nodes per obstacle query
+DIJKSTRA_BATCH = 16            # targets per Dijkstra call (each gives one (nodes,) row of float64)
+
+
+class NavigationFields:
+    """One field per target over the world: ``sample(pos, target_index)`` → (distance (N,), direction (N, 2)).
+
+    world : the scenario's World; obstacles : the obstacles the fields go round; targets (K, 2) [m];
+    radius : the largest robot radius [m]; rho0 : the repulsion's influence distance [m] (the clearance cost's
+    reach); alpha : the default repulsive gain (only for building the obstacle index).
+    """
+
+    def __init__(self, world, obstacles, targets: np.ndarray, radius: float, rho0: float, alpha: float = 1.0):
+        self.width, self.height = float(world.width), float(world.height)
+        targets = np.asarray(targets, DTYPE).reshape(-1, 2)
+        k = max(len(targets), 1)
+        area = self.width * self.height
+        h = max(radius / CELLS_PER_RADIUS, MIN_CELL, math.sqrt(area / MAX_NODES), math.sqrt(area * k / MAX_VALUES))
+        self.h = h
+        self.nx = max(int(math.ceil(self.width / h)), 2)
+        self.ny = max(int(math.ceil(self.height / h)), 2)
+        clearance = self._clearance(world, obstacles, radius, rho0, alpha)
+        self.free = clearance > 0
+        self.fields = np.empty((len(targets), self.ny, self.nx), np.float32)
+        if len(targets):
+            self._solve(targets, clearance, rho0)
+
+    # ------------------------------------------------------------------ building
+    def node_xy(self) -> np.ndarray:
+        """(ny·nx, 2) node centres [m], row by row from the bottom."""
+        x = (np.arange(self.nx) + 0.5) * self.h
+        y = (np.arange(self.ny) + 0.5) * self.h
+        return np.column_stack([np.tile(x, self.ny), np.repeat(y, self.nx)])
+
+    def _clearance(self, world, obstacles, radius, rho0, alpha) -> np.ndarray:
+        """(ny, nx) rim clearance of a robot of ``radius`` at each node [m], capped at ρ0 (≤ 0: blocked)."""
+        geometry = build_geometry(tuple(obstacles), world, alpha)
+        xy = self.node_xy()
+        clear = np.full(len(xy), float(rho0))
+        if geometry.n_obstacles:
+            index = obstacle_index(geometry, radius + rho0, radius + self.h)
+            for lo in range(0, len(xy), CHUNK_POINTS):
+                pts = xy[lo:lo + CHUNK_POINTS]
+                pairs = index.pairs(pts, radius + rho0)
+                part = np.full(len(pts), float(rho0))
+                np.minimum.at(part, pairs.robot, pairs.distance - radius)
+                clear[lo:lo + CHUNK_POINTS] = part
+        if world.walls:
+            edge = np.minimum.reduce([xy[:, 0], xy[:, 1], self.width - xy[:, 0], self.height - xy[:, 1]]) - radius
+            clear = np.minimum(clear, edge)
+        return clear.reshape(self.ny, self.nx)
+
+    def _solve(self, targets: np.ndarray, clearance: np.ndarray, rho0: float) -> None:
+        from scipy.ndimage import grey_erosion
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        ny, nx, h = self.ny, self.nx, self.h
+        free = self.free
+        g = ny * nx
+        node = np.arange(g).reshape(ny, nx)
+        penalty = CLEARANCE_WEIGHT * np.clip(1.0 - clearance / max(rho0, 1e-9), 0.0, 1.0) ** 2
+        rows, cols, weights = [], [], []
+        for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+            a = node[:ny - dy, max(0, -dx):nx - max(0, dx)].ravel()
+            b = a + dy * nx + dx
+            ok = free.ravel()[a] & free.ravel()[b]
+            if dx and dy:           # a diagonal only where both orthogonal neighbours are free
+                ok &= free.ravel()[a + dx] & free.ravel()[a + dy * nx]
+            a, b = a[ok], b[ok]
+            step = h * math.hypot(dx, dy)
+            w = step * (1.0 + 0.5 * (penalty.ravel()[a] + penalty.ravel()[b]))
+            rows += [a, b]
+            cols += [b, a]
+            weights += [w, w]
+        # one source node per target, joined to the free nodes around the target by their straight distance
+        xy = self.node_xy()
+        t_rows, t_cols, t_w = [], [], []
+        for k, (tx, ty) in enumerate(targets):
+            i0, j0 = int(np.clip(ty / h, 0, ny - 1)), int(np.clip(tx / h, 0, nx - 1))
+            for reach in (2, 4, 8, 16, max(nx, ny)):
+                win = node[max(0, i0 - reach):i0 + reach + 1, max(0, j0 - reach):j0 + reach + 1].ravel()
+                win = win[free.ravel()[win]]
+                if len(win):
+                    break
+            d = length(xy[win, 0] - tx, xy[win, 1] - ty)
+            near = win[d <= d.min() + 1.5 * h] if len(win) else win
+            t_rows.append(np.full(len(near), g + k))
+            t_cols.append(near)
+            t_w.append(length(xy[near, 0] - tx, xy[near, 1] - ty) + 1e-9)
+        graph = coo_matrix((np.concatenate(weights + t_w), (np.concatenate(rows + t_rows),
+                                                              np.concatenate(cols + t_cols))),
+                           shape=(g + len(targets), g + len(targets))).tocsr()
+        for lo in range(0, len(targets), DIJKSTRA_BATCH):
+            sources = np.arange(g + lo, g + min(lo + DIJKSTRA_BATCH, len(targets)))
+            dist = dijkstra(graph, directed=True, indices=sources)[:, :g]
+            for r, k in enumerate(range(lo, lo + len(sources))):
+                d = dist[r].reshape(ny, nx)
+                for _ in range(FILL_ROUNDS):      # blocked nodes next to reachable ones: uphill, away from walls
+                    grown = grey_erosion(np.where(np.isfinite(d), d, np.inf), size=(3, 3), mode="nearest") + h
+                    d = np.where(np.isfinite(d), d, grown)
+                self.fields[k] = d.astype(np.float32)
+
+    # ------------------------------------------------------------------ sampling
+    def sample(self, pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """At points pos (N, 2) toward targets target (N,) (indices into the targets given):
+        (distance (N,) [m], unit direction of steepest descent (N, 2), known (N,) bool: the field reaches the
+        point)."""
+        n = len(pos)
+        h = self.h
+        fx = np.clip(pos[:, 0] / h - 0.5, 0.0, self.nx - 1.000001)
+        fy = np.clip(pos[:, 1] / h - 0.5, 0.0, self.ny - 1.000001)
+        j0, i0 = np.floor(fx).astype(np.intp), np.floor(fy).astype(np.intp)
+        tx, ty = fx - j0, fy - i0
+        f = self.fields
+        dist = np.zeros(n)
+        grad = np.zeros((n, 2))
+        known = np.ones(n, bool)
+        for di, dj, w in ((0, 0, (1 - tx) * (1 - ty)), (0, 1, tx * (1 - ty)), (1, 0, (1 - tx) * ty),
+                          (1, 1, tx * ty)):
+            i, j = i0 + di, j0 + dj
+            d = f[target, i, j].astype(DTYPE)
+            known &= np.isfinite(d)
+            gx = (f[target, i, np.minimum(j + 1, self.nx - 1)] - f[target, i, np.maximum(j - 1, 0)]) / (2 * h)
+            gy = (f[target, np.minimum(i + 1, self.ny - 1), j] - f[target, np.maximum(i - 1, 0), j]) / (2 * h)
+            dist += w * np.where(np.isfinite(d), d, 0.0)
+            grad[:, 0] += w * np.where(np.isfinite(gx), gx, 0.0)
+            grad[:, 1] += w * np.where(np.isfinite(gy), gy, 0.0)
+        size = length(grad[:, 0], grad[:, 1])
+        direction = np.zeros((n, 2))
+        ok = known & (size > 1e-12)
+        direction[ok] = -grad[ok] / size[ok, None]
+        return dist, direction, ok

@@ -49,11 +49,31 @@ class NavigationFields:
         self.h = h
         self.nx = max(int(math.ceil(self.width / h)), 2)
         self.ny = max(int(math.ceil(self.height / h)), 2)
-        clearance = self._clearance(world, obstacles, radius, rho0, alpha)
-        self.free = clearance > 0
+        self.targets, self.radius, self.rho0 = targets, float(radius), float(rho0)
+        self.clearance = self._clearance(world, obstacles, radius, rho0, alpha)
         self.fields = np.empty((len(targets), self.ny, self.nx), np.float32)
         if len(targets):
-            self._solve(targets, clearance, rho0)
+            self._solve(np.arange(len(targets)), self.clearance)
+
+    def replan(self, indices: np.ndarray, discs: np.ndarray, disc_radius: np.ndarray) -> None:
+        """Solve the fields of targets ``indices`` again with discs (D, 2) [m] of radii (D,) as more obstacles
+        (parked robots, which block a passage as a wall does)."""
+        clearance = self.clearance.copy()
+        if len(discs):
+            # the nodes of a square window around each disc, as far as its clearance reaches
+            reach = float(np.max(disc_radius)) + self.radius + self.rho0
+            half = int(np.ceil(reach / self.h)) + 1
+            offsets = np.arange(-half, half + 1)
+            j = np.floor(discs[:, 0] / self.h).astype(np.intp)[:, None, None] + offsets[None, None, :]
+            i = np.floor(discs[:, 1] / self.h).astype(np.intp)[:, None, None] + offsets[None, :, None]
+            i, j = np.broadcast_arrays(i, j)
+            disc = np.broadcast_to(np.arange(len(discs))[:, None, None], i.shape)
+            inside = (i >= 0) & (i < self.ny) & (j >= 0) & (j < self.nx)
+            i, j, disc = i[inside], j[inside], disc[inside]
+            gap = length((j + 0.5) * self.h - discs[disc, 0], (i + 0.5) * self.h - discs[disc, 1]) \
+                - disc_radius[disc] - self.radius
+            np.minimum.at(clearance, (i, j), gap)
+        self._solve(np.asarray(indices, np.intp), clearance)
 
     # ------------------------------------------------------------------ building
     def node_xy(self) -> np.ndarray:
@@ -80,13 +100,15 @@ class NavigationFields:
             clear = np.minimum(clear, edge)
         return clear.reshape(self.ny, self.nx)
 
-    def _solve(self, targets: np.ndarray, clearance: np.ndarray, rho0: float) -> None:
+    def _solve(self, indices: np.ndarray, clearance: np.ndarray) -> None:
+        """The fields of the targets ``indices`` over the nodes whose ``clearance`` (ny, nx) [m] is above 0."""
         from scipy.ndimage import grey_erosion
         from scipy.sparse import coo_matrix
         from scipy.sparse.csgraph import dijkstra
 
-        ny, nx, h = self.ny, self.nx, self.h
-        free = self.free
+        ny, nx, h, rho0 = self.ny, self.nx, self.h, self.rho0
+        targets = self.targets[indices]
+        free = clearance > 0
         g = ny * nx
         node = np.arange(g).reshape(ny, nx)
         penalty = CLEARANCE_WEIGHT * np.clip(1.0 - clearance / max(rho0, 1e-9), 0.0, 1.0) ** 2
@@ -124,7 +146,7 @@ class NavigationFields:
         for lo in range(0, len(targets), DIJKSTRA_BATCH):
             sources = np.arange(g + lo, g + min(lo + DIJKSTRA_BATCH, len(targets)))
             dist = dijkstra(graph, directed=True, indices=sources)[:, :g]
-            for r, k in enumerate(range(lo, lo + len(sources))):
+            for r, k in enumerate(indices[lo:lo + len(sources)]):
                 d = dist[r].reshape(ny, nx)
                 for _ in range(FILL_ROUNDS):      # blocked nodes next to reachable ones: uphill, away from walls
                     grown = grey_erosion(np.where(np.isfinite(d), d, np.inf), size=(3, 3), mode="nearest") + h
@@ -148,11 +170,13 @@ class NavigationFields:
         known = np.ones(n, bool)
         for di, dj, w in ((0, 0, (1 - tx) * (1 - ty)), (0, 1, tx * (1 - ty)), (1, 0, (1 - tx) * ty),
                           (1, 1, tx * ty)):
+            # unreachable neighbours are inf: their differences are NaN and count as no slope
             i, j = i0 + di, j0 + dj
             d = f[target, i, j].astype(DTYPE)
             known &= np.isfinite(d)
-            gx = (f[target, i, np.minimum(j + 1, self.nx - 1)] - f[target, i, np.maximum(j - 1, 0)]) / (2 * h)
-            gy = (f[target, np.minimum(i + 1, self.ny - 1), j] - f[target, np.maximum(i - 1, 0), j]) / (2 * h)
+            with np.errstate(invalid="ignore"):
+                gx = (f[target, i, np.minimum(j + 1, self.nx - 1)] - f[target, i, np.maximum(j - 1, 0)]) / (2 * h)
+                gy = (f[target, np.minimum(i + 1, self.ny - 1), j] - f[target, np.maximum(i - 1, 0), j]) / (2 * h)
             dist += w * np.where(np.isfinite(d), d, 0.0)
             grad[:, 0] += w * np.where(np.isfinite(gx), gx, 0.0)
             grad[:, 1] += w * np.where(np.isfinite(gy), gy, 0.0)

@@ -9,6 +9,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
+from robpath.gui import map_layer
 from robpath.gui.canvas import EditorScene, EditorView
 from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import FileDialogs, MessageBox, UnsavedChanges
@@ -51,6 +52,7 @@ class MainWindow(QMainWindow):
         self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
+        map_layer.install(self)              # File ▸ Import Map… and the maps drawn under everything
         self._sim_label = QLabel()
         self._sim_label.setObjectName("simulationLabel")
         self.statusBar().addPermanentWidget(self._sim_label)

@@ -58,7 +58,9 @@ def potential_image(scenario, robot_radius: float = 0.0) -> tuple[QImage, QRectF
     w, h = scenario.world.width, scenario.world.height
     nx, ny = grid_shape(w, h)
     u = None
-    for target in scenario.targets[:MAX_OVERLAY_TARGETS]:
+    if scenario.technique == "wavefront":
+        u, (nx, ny) = _wavefront_grid(scenario, robot_radius)
+    for target in () if u is not None else scenario.targets[:MAX_OVERLAY_TARGETS]:
         _, _, grid = potential_grid(scenario, scenario.technique, (nx, ny), robot_radius=robot_radius,
                                     target_xy=target.position)
         u = grid if u is None else np.fmin(u, grid)
@@ -72,6 +74,21 @@ def potential_image(scenario, robot_radius: float = 0.0) -> tuple[QImage, QRectF
         pixels[free] = _colour_table(OVERLAY_ALPHA)[np.round(scaled * 255).astype(np.intp)]
     view = np.frombuffer(image.bits(), np.uint32, count=image.bytesPerLine() // 4 * ny).reshape(ny, -1)
     view[:, :nx] = pixels
+    if scenario.technique == "wavefront":
+        return image, QRectF(0.0, 0.0, w, h), u          # the field's nodes are cell centres
     # Samples sit on the grid's corners; each pixel covers the cell around its sample.
     cx, cy = w / (nx - 1), h / (ny - 1)
     return image, QRectF(-cx / 2, -cy / 2, w + cx, h + cy), u
+
+
+def _wavefront_grid(scenario, robot_radius: float):
+    """The wavefront technique's attraction: the lowest distance through free space to any of the first targets,
+    on the technique's own grid (ny, nx), NaN where a robot cannot stand; and (nx, ny)."""
+    from robpath.engine.wavefront_field import NavigationFields
+
+    targets = np.array([t.position for t in scenario.targets[:MAX_OVERLAY_TARGETS]], float)
+    f = scenario.field
+    fields = NavigationFields(scenario.world, scenario.obstacles, targets, robot_radius, f.rho0, f.alpha)
+    u = np.min(fields.fields, axis=0).astype(float)
+    u[~(fields.clearance > 0) | ~np.isfinite(u)] = np.nan
+    return u, (fields.nx, fields.ny)

@@ -17,8 +17,9 @@ from robpath.model import FieldParams, MapObstacle, RobotDefaults, RobotSpec, Sc
 
 DEFAULT_RADIUS = 0.3        # [m] robot radius unless --robot-radius says otherwise
 MAP_RHO0 = 0.5              # [m] obstacle influence distance in an imported map
-TARGET_SHARE = 0.3          # a target's radius as a share of a cell (a MovingAI goal is one cell)
-MIN_TARGET_RADIUS = 0.1     # [m]
+TARGET_SHARE = 0.1          # a target's radius as a share of a cell: a robot parked anywhere in it keeps clear of
+                            # robots arriving at the next cell (a MovingAI goal is one cell)
+MIN_TARGET_RADIUS = 0.05    # [m]
 IMPORT_TECHNIQUE = "wavefront"
 
 

@@ -241,6 +241,9 @@ def read_pgm(path: str | os.PathLike) -> np.ndarray:
             data = handle.read()
     except OSError as err:
         raise ScenarioError(f"cannot read the image: {err.strerror or err}", file=filename) from None
+    if data[:2] not in (b"P5", b"P2"):
+        raise ScenarioError(f"expected a PGM image (P5 or P2), got {data[:2].decode('latin-1')!r}", file=filename,
+                            line=1)
     fields, at = [], 0
     for _ in range(4):
         match = _PGM_TOKEN.match(data, at)
@@ -250,9 +253,6 @@ def read_pgm(path: str | os.PathLike) -> np.ndarray:
         fields.append(match.group(1))
         at = match.end()
     magic, *numbers = fields
-    if magic not in (b"P5", b"P2"):
-        raise ScenarioError(f"expected a PGM image (P5 or P2), got {magic[:8].decode('latin-1')!r}", file=filename,
-                            line=1)
     try:
         width, height, maxval = (int(v) for v in numbers)
     except ValueError:

@@ -1,9 +1,16 @@
 """``wavefront``: the attractive potential replaced by the distance to the target through free space.
 
 A navigation field per target (``robpath.engine.wavefront_field``) over the whole world, shapes and maps
-included: the robot is pulled along the field's steepest descent with the attraction of its geodesic distance
-(δ·d for m = 2), and the modified repulsion and the Petri net act as before, with the geodesic distance as ρ_g
+included: the robot is pulled along the field's steepest descent with the attraction of its distance through
+free space (δ·d for m = 2), and the modified repulsion and the Petri net act as before, with that distance as ρ_g
 and the descent direction as n_RG. The field's only minimum is the target, so no dead end traps a robot.
+
+The direction is turned KEEP_RIGHT clockwise from the steepest descent: it still goes downhill (its cosine with
+the descent is positive), so the distance falls wherever a robot moves freely, and robots meeting in a passage
+pass on their right. What the field cannot know is other robots: a robot stuck behind robots parked on their
+targets gets its target's field solved again with the parked robots as obstacles; one stuck in a jam of moving
+robots escapes like a ``modified-escape`` robot (wall following round the jam, a random walk), then descends
+its field again.
 
 The fields are built when the technique is bound and again when the obstacles change, except for moving
 obstacles, which are left to the repulsion (a field rebuilt every step would cost more than the step). Close to
@@ -23,6 +30,8 @@ if TYPE_CHECKING:
     from robpath.engine.simulation import Simulation
 
 CLOSE_CELLS = 1.5
+KEEP_RIGHT = np.radians(30.0)    # the descent direction turned this far clockwise: robots meeting in a passage
+                                 # keep to their right, so two streams pass instead of jamming head-on
 
 
 @register
@@ -58,6 +67,26 @@ class Wavefront(ModifiedEscape):
         self._key = key
         f = sim.scenario.field
         self.fields = NavigationFields(sim.scenario.world, static, sim.target_pos, radius, f.rho0, f.alpha)
+        self._parked_for = np.zeros((len(sim.target_pos), sim.n_robots), bool)   # parked robots each field knows
+
+    def _escape(self, sim: "Simulation", ctx, stuck: np.ndarray) -> None:
+        """A stuck robot whose field does not know every parked robot gets its field solved again with them as
+        obstacles (a robot parked in a one-way passage blocks it as a wall would) and descends that; the others
+        escape as ``modified-escape`` robots do (a jam of moving robots)."""
+        rows = np.flatnonzero(stuck & (sim.target_index >= 0))
+        if len(rows) and sim.arrived.any():
+            known = self._parked_for[sim.target_index[rows]]
+            stale = rows[(known != sim.arrived[None, :]).any(axis=1)]
+            if len(stale):
+                targets = np.unique(sim.target_index[stale])
+                parked = np.flatnonzero(sim.arrived)
+                self.fields.replan(targets, sim.pos[parked], sim.radius[parked])
+                self._parked_for[targets] = sim.arrived
+                replanned = np.zeros(sim.n_robots, bool)
+                replanned[stale] = True
+                self._descend(replanned)
+                stuck = stuck & ~replanned
+        super()._escape(sim, ctx, stuck)
 
     def goal_frame(self, sim: "Simulation", to_goal: np.ndarray, rho_g: np.ndarray, goal_unit: np.ndarray):
         """The geodesic distance and the field's descent direction instead of the straight line."""
@@ -70,7 +99,12 @@ class Wavefront(ModifiedEscape):
         rows = has[known]
         rho = np.maximum(dist[known], rho_g[rows])          # never nearer than the straight line
         rho_g, goal_unit, to_goal = rho_g.copy(), goal_unit.copy(), to_goal.copy()
+        direction = direction[known]
+        if KEEP_RIGHT:
+            c, s = np.cos(-KEEP_RIGHT), np.sin(-KEEP_RIGHT)
+            direction = np.column_stack([c * direction[:, 0] - s * direction[:, 1],
+                                         s * direction[:, 0] + c * direction[:, 1]])
         rho_g[rows] = rho
-        goal_unit[rows] = direction[known]
-        to_goal[rows] = direction[known] * rho[:, None]
+        goal_unit[rows] = direction
+        to_goal[rows] = direction * rho[:, None]
         return to_goal, rho_g, goal_unit

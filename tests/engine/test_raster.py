@@ -1,0 +1,141 @@
+"""Map obstacles as rasters: distances against a brute-force reference, exactness near the cells, the mixed index,
+and whole runs on maps with zero collisions."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robpath.engine.geometry import build_geometry
+from robpath.engine.raster import MapAwareIndex, RasterObstacle, obstacle_index
+from robpath.engine.simulation import Simulation
+from robpath.io.occupancy import OccupancyGrid
+from robpath.model import CircleObstacle, MapObstacle, RobotSpec, Scenario, Target, World
+
+
+def brute_distance(occupied, cell, origin, pts):
+    """Distance from each point to the union of occupied squares, by measuring every square."""
+    rows, cols = np.nonzero(occupied)
+    x0 = origin[0] + cols * cell
+    y0 = origin[1] + rows * cell
+    dx = np.maximum(np.maximum(x0[None] - pts[:, :1], 0), pts[:, :1] - (x0[None] + cell))
+    dy = np.maximum(np.maximum(y0[None] - pts[:, 1:], 0), pts[:, 1:] - (y0[None] + cell))
+    return np.sqrt(dx * dx + dy * dy).min(axis=1)
+
+
+def query_all(raster, pts, exact):
+    index, dist, nearest, normal = raster.query(pts, np.full(len(pts), 1e9), exact)
+    out = np.full(len(pts), np.nan)
+    out[index] = dist
+    return out, index, nearest, normal
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), density=st.floats(0.02, 0.4), cell=st.sampled_from([0.05, 0.5, 1.0]),
+       exact=st.floats(0.0, 1.5))
+def test_distance_is_never_short_and_exact_within_the_exact_reach(seed, density, cell, exact):
+    rng = np.random.default_rng(seed)
+    occupied = rng.random((12, 15)) < density
+    occupied[0, 0] = True
+    origin = (0.7, -0.3)
+    raster = RasterObstacle(occupied, cell, origin)
+    w, h = 15 * cell, 12 * cell
+    pts = rng.uniform([origin[0] - 2 * cell, origin[1] - 2 * cell], [origin[0] + w + 2 * cell, origin[1] + h + 2 * cell],
+                      (400, 2))
+    truth = brute_distance(occupied, cell, origin, pts)
+    got, *_ = query_all(raster, pts, exact)
+    outside = truth > 0
+    assert np.all(got[outside] >= truth[outside] - 1e-12)                 # never nearer than the truth
+    assert np.all(got[outside] <= truth[outside] + 2.2 * cell + 1e-12)    # and at most 2.2 cells farther
+    near = outside & (truth < exact)
+    assert np.allclose(got[near], truth[near], atol=1e-12)                # exact where the speed cap looks
+    assert np.all(got[~outside] <= 0)                                     # inside a cell: negative
+
+
+def test_hand_worked_distances_and_normals():
+    occupied = np.zeros((3, 3), bool)
+    occupied[1, 1] = True                         # one cell: the square [1, 2] × [1, 2]
+    raster = RasterObstacle(occupied, 1.0)
+    pts = np.array([[0.5, 1.5], [2.6, 2.8], [1.5, 0.2], [1.6, 1.5]])
+    dist, index, nearest, normal = query_all(raster, pts, 2.0)
+    assert np.allclose(dist, [0.5, 1.0, 0.8, -0.4])
+    assert np.allclose(nearest, [[1.0, 1.5], [2.0, 2.0], [1.5, 1.0], [2.0, 1.5]])
+    assert np.allclose(normal, [[-1, 0], [0.6, 0.8], [0, -1], [1, 0]])     # inside: toward the way out
+
+
+def test_points_beyond_reach_are_not_reported():
+    occupied = np.zeros((20, 20), bool)
+    occupied[0, 0] = True
+    raster = RasterObstacle(occupied, 1.0)
+    index, dist, _, _ = raster.query(np.array([[0.5, 3.0], [15.0, 15.0]]), np.array([3.0, 3.0]), 0.5)
+    assert index.tolist() == [0] and np.isclose(dist[0], 2.0)
+
+
+def test_an_empty_map_reports_nothing():
+    raster = RasterObstacle(np.zeros((4, 4), bool), 1.0)
+    assert len(raster.query(np.array([[1.0, 1.0]]), np.array([5.0]), 1.0)[0]) == 0
+
+
+def map_obstacle(occupied, cell, origin=(0.0, 0.0), oid="m"):
+    return MapObstacle(id=oid, file="in-memory.map", cell_size=cell, origin=origin,
+                       grid=OccupancyGrid(occupied, cell))
+
+
+def test_index_mixes_shapes_and_maps_in_one_sorted_answer():
+    occupied = np.zeros((10, 10), bool)
+    occupied[:, 5] = True                         # a wall x in [5, 6]
+    obstacles = (CircleObstacle(id="c", center=(2.0, 5.0), radius=0.5), map_obstacle(occupied, 1.0))
+    geometry = build_geometry(obstacles, World(width=10, height=10, walls=True), 1.0)
+    index = obstacle_index(geometry, 4.0, 0.5)
+    assert isinstance(index, MapAwareIndex)
+    assert np.allclose(geometry.bounds()[1], [0, 0, 10, 10])
+    pairs = index.pairs(np.array([[3.0, 5.0], [8.0, 8.0]]))
+    found = {(int(r), geometry.ids[o]): d for r, o, d in zip(pairs.robot, pairs.obstacle, pairs.distance)}
+    assert np.isclose(found[(0, "c")], 0.5) and np.isclose(found[(0, "m")], 2.0)
+    assert np.isclose(found[(1, "m")], 2.0) and np.isclose(found[(1, "border-top")], 2.0)
+    keys = list(zip(pairs.robot, pairs.obstacle))
+    assert keys == sorted(keys)
+    # without maps the plain index is used
+    assert not isinstance(obstacle_index(build_geometry(obstacles[:1], World(), 1.0), 4.0), MapAwareIndex)
+
+
+def corridor_world(n_robots=6):
+    """A map with a one-cell-wide slit (1 m) the robots (radius 0.3) must pass to reach the other side."""
+    occupied = np.zeros((8, 12), bool)
+    occupied[:, 6] = True
+    occupied[4, 6] = False                        # the slit: y in [4, 5]
+    robots = tuple(RobotSpec(id=f"r{k}", position=(1.0 + 0.8 * (k % 3), 1.5 + 2.0 * (k // 3)), radius=0.3,
+                             target=f"t{k}") for k in range(n_robots))
+    targets = tuple(Target(id=f"t{k}", position=(9.5 + 0.8 * (k % 3) - 0.8, 1.5 + 2.0 * (k // 3)), radius=0.3)
+                    for k in range(n_robots))
+    from robpath.model import FieldParams
+    return Scenario(world=World(width=12, height=8), obstacles=(map_obstacle(occupied, 1.0),), robots=robots,
+                    targets=targets, technique="wavefront", field=FieldParams(rho0=0.5, length_scale=14.4))
+
+
+@pytest.mark.slow
+def test_robots_pass_a_slit_in_a_map_without_touching_it():
+    sim = Simulation(corridor_world())
+    for _ in range(3000):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+    assert sim.metrics.min_obstacle_clearance > 0
+
+
+def test_speed_cap_sees_the_exact_clearance_to_a_map():
+    """A robot driven by hand straight at a map cell stops short of it: the cap uses the exact distance."""
+    occupied = np.zeros((4, 8), bool)
+    occupied[:, 5] = True                         # wall face at x = 5
+    scenario = Scenario(world=World(width=8, height=4), obstacles=(map_obstacle(occupied, 1.0),),
+                        robots=(RobotSpec(id="r", position=(2.0, 2.3), radius=0.3, max_speed=2.0),),
+                        targets=(Target(id="t", position=(1.0, 1.0)),))
+    sim = Simulation(scenario)
+    sim.drive(0, 2.0, 0.0)
+    for _ in range(200):
+        sim.step()
+    gap = 5.0 - 0.3 - sim.pos[0, 0]
+    assert 0 < gap < 1e-3
+    assert sim.metrics.robot_obstacle == 0

@@ -1,0 +1,111 @@
+"""The wavefront technique: its fields (hand-worked distances, walls, recomputation) and whole runs."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robpath.engine.simulation import Simulation
+from robpath.engine.techniques import technique_names
+from robpath.engine.wavefront_field import NavigationFields
+from robpath.io import load_scenario
+from robpath.model import FieldParams, RectObstacle, RobotSpec, Scenario, Target, World
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+DATA = Path(__file__).resolve().parent.parent / "data" / "movingai"
+
+
+def test_registered():
+    assert "wavefront" in technique_names()
+
+
+def test_open_world_distances_are_straight_and_diagonal_exact():
+    world = World(width=20, height=20, walls=False)
+    fields = NavigationFields(world, (), np.array([[10.0, 10.0]]), radius=0.3, rho0=0.5)
+    pts = np.array([[16.0, 10.0], [10.0, 4.0], [14.0, 14.0], [6.0, 6.0]])
+    dist, direction, known = fields.sample(pts, np.zeros(4, np.intp))
+    assert known.all()
+    # along the axes and the diagonals the 8-neighbour graph walks straight
+    assert np.allclose(dist, [6.0, 6.0, 4 * math.sqrt(2), 4 * math.sqrt(2)], atol=1.5 * fields.h)
+    assert np.allclose(direction, [[-1, 0], [0, 1], [-math.sqrt(0.5)] * 2, [math.sqrt(0.5)] * 2], atol=0.05)
+    # anywhere else it is longer than the straight line by at most the octile excess (8.2 %)
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(1, 19, (200, 2))
+    dist, _, _ = fields.sample(pts, np.zeros(200, np.intp))
+    straight = np.hypot(*(pts - 10.0).T)
+    far = straight > 1
+    assert np.all(dist[far] >= straight[far] - fields.h)
+    assert np.all(dist[far] <= straight[far] * 1.083 + 2 * fields.h)
+
+
+def test_a_wall_makes_the_way_round_it():
+    # a wall from y = 0 to y = 8 at x = 5; target on its right, point on its left at the same height
+    world = World(width=10, height=10, walls=True)
+    wall = RectObstacle(id="w", center=(5.0, 4.0), size=(0.4, 8.0))
+    fields = NavigationFields(world, (wall,), np.array([[8.0, 2.0]]), radius=0.3, rho0=0.5)
+    dist, direction, known = fields.sample(np.array([[2.0, 2.0]]), np.zeros(1, np.intp))
+    # round the wall's top (x 4.8..5.2, y 8) grown by the radius: at least the legs to its corners and across; the
+    # octile excess and the cost of running near the wall keep it within a fifth more
+    shortest = math.hypot(4.5 - 2.0, 8.3 - 2.0) + 1.0 + math.hypot(8.0 - 5.5, 8.3 - 2.0)
+    assert known[0] and shortest <= dist[0] <= 1.2 * shortest
+    assert direction[0, 1] > 0.8           # the way starts upward, not at the wall
+
+
+def test_the_field_is_rebuilt_when_an_obstacle_is_deleted_or_dragged():
+    wall = RectObstacle(id="w", center=(5.0, 4.0), size=(0.4, 8.0))
+    scenario = Scenario(world=World(width=10, height=10), obstacles=(wall,), technique="wavefront",
+                        robots=(RobotSpec(id="r", position=(2.0, 2.0)),),
+                        targets=(Target(id="t", position=(8.0, 2.0)),))
+    sim = Simulation(scenario)
+    before = sim.technique.fields.sample(np.array([[2.0, 2.0]]), np.zeros(1, np.intp))[0][0]
+    sim.move_obstacle("w", 0.0, 3.0)            # the wall's foot leaves a gap at the bottom
+    dragged = sim.technique.fields.sample(np.array([[2.0, 2.0]]), np.zeros(1, np.intp))[0][0]
+    sim.remove_obstacle("w")
+    after = sim.technique.fields.sample(np.array([[2.0, 2.0]]), np.zeros(1, np.intp))[0][0]
+    assert before > 14 and dragged < 7.5 and abs(after - 6.0) < 0.3
+
+
+@pytest.mark.slow
+def test_dead_ends_all_robots_home_without_collisions():
+    """The paper's dead ends: plain ``modified`` is trapped in every one; the field has no minimum there."""
+    scenario = load_scenario(SCENARIOS / "dead_ends.yaml")
+    sim = Simulation(scenario, technique="wavefront")
+    for _ in range(scenario.sim.max_steps):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+    assert sim.step_count < 3697               # modified-escape needs 3697 steps here
+
+
+@pytest.mark.slow
+def test_a_robot_parked_in_the_passage_sends_the_other_round_the_loop(tmp_path):
+    """loop.map's first two agents: a2 parks in the left column that a1's shortest way takes; a1's field is
+    solved again with a2 as an obstacle and a1 goes round the loop."""
+    from robpath.io.map_import import import_map
+
+    out = tmp_path / "loop.yaml"
+    scenario = import_map(str(DATA / "loop.map"), str(out), scen=str(DATA / "loop.scen"), agents=2)
+    sim = Simulation(scenario)
+    for _ in range(3000):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived and sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+    assert sim.path_length[0] > 6              # round the loop: the way down the left column is 2 m
+
+
+def test_keeps_the_field_for_moving_obstacles():
+    moving = RectObstacle(id="m", center=(5.0, 5.0), size=(1.0, 1.0))
+    from robpath.model import VelocityMotion
+    from dataclasses import replace
+    scenario = Scenario(world=World(width=10, height=10), obstacles=(replace(moving, motion=VelocityMotion((0.5, 0))),),
+                        technique="wavefront", robots=(RobotSpec(id="r", position=(1.0, 1.0)),),
+                        targets=(Target(id="t", position=(9.0, 9.0)),), field=FieldParams())
+    sim = Simulation(scenario)
+    fields = sim.technique.fields
+    for _ in range(5):
+        sim.step()
+    assert sim.technique.fields is fields      # not rebuilt as the obstacle moves

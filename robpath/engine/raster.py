@@ -7,7 +7,7 @@ finishes the job:
 
 * candidates of a point are the nearest occupied cells of the 3 × 3 cells around it (an occupied cell is its own
   nearest), and the distance is the exact point-to-square distance to the best of them: never less than the true
-  distance to the occupied set, and at most 2.2 cells more;
+  distance to the occupied set, and at most 2.2 cells more for a point on the map;
 * within ``exact`` metres of the occupied set (the robot's radius plus what a step may cover), every occupied cell
   of the square block that reaches that far is measured too, so there the distance is exact: the speed cap and
   the zero-collision guarantee hold against a map as against a shape.
@@ -38,7 +38,7 @@ class RasterObstacle:
         self.origin = np.asarray(origin, DTYPE).reshape(2)
         self.rows, self.cols = self.occupied.shape
         self.any = bool(self.occupied.any())
-        self.nearest = feature_transform(self.occupied, cache)      # (2, rows, cols) int32: row, col
+        self.nearest = feature_transform(self.occupied, cache)      # (rows, cols) int32: row · cols + col
 
     @classmethod
     def of(cls, obstacle) -> "RasterObstacle":
@@ -54,10 +54,12 @@ class RasterObstacle:
         x0, y0 = self.origin
         return np.array([x0, y0, x0 + self.cols * self.cell, y0 + self.rows * self.cell], DTYPE)
 
-    def query(self, pos: np.ndarray, reach: np.ndarray, exact: float):
+    def query(self, pos: np.ndarray, reach: np.ndarray, exact: float, precise: float = np.inf):
         """Distances from points to the occupied cells, for the points within ``reach`` of them.
 
-        pos : (N, 2) [m]; reach : (N,) [m]; exact : [m] below this distance the answer is exact.
+        pos : (N, 2) [m]; reach : (N,) [m]; exact : [m] below this distance the answer is exact; precise : [m]
+        below this the 3 × 3 cells' candidates are measured, beyond it only the point's own cell's (still never
+        short, at most 2.2 cells long on the map: enough where no force acts).
         Returns (index (P,), distance (P,), nearest (P, 2), normal (P, 2)): distance is negative inside an occupied
         cell; normal is the unit vector from the nearest occupied point toward the point (out of the cell when
         inside).
@@ -70,7 +72,7 @@ class RasterObstacle:
         col = np.clip(np.floor(local[:, 0]).astype(np.intp), 0, self.cols - 1)
         row = np.clip(np.floor(local[:, 1]).astype(np.intp), 0, self.rows - 1)
         # a lower bound of the distance to every occupied square, from the point's own cell's nearest centre
-        near_r, near_c = self.nearest[0, row, col], self.nearest[1, row, col]
+        near_r, near_c = np.divmod(self.nearest[row, col], self.cols)
         centre_gap = length(near_c - col, near_r - row)
         off = length(local[:, 0] - (col + 0.5), local[:, 1] - (row + 0.5))
         lower = (centre_gap - off - SQRT_HALF) * c
@@ -78,17 +80,25 @@ class RasterObstacle:
         if len(keep) == 0:
             return empty
         local, row, col = local.take(keep, axis=0), row.take(keep), col.take(keep)
-        dist, foot = self._candidates(local, row, col)
-        # exact where it matters: every occupied cell of the block that reaches ``exact`` beyond the point
-        close = np.flatnonzero(lower.take(keep) < exact)
+        dist, foot = self._candidates(local, row, col, lower.take(keep) <= precise)
+        # exact where it matters: every occupied cell of the block around the point that reaches as far as the
+        # candidate found, for points that may lie within ``exact``. The candidate is at most 2·off + √½ cells
+        # longer than the truth (off: the point's distance from its cell's centre), which bounds the truth from
+        # below once more; the block grows with the candidate's distance, so points near a wall measure few cells
+        lower = np.maximum(lower.take(keep), (dist - 2 * off.take(keep) - SQRT_HALF) * c)
         inside = self.occupied[row, col] & (local[:, 0] >= 0) & (local[:, 1] >= 0) \
             & (local[:, 0] < self.cols) & (local[:, 1] < self.rows)
+        close = np.flatnonzero((lower < exact) & ~inside)
         if len(close):
-            half = min(int(math.ceil(exact / c)) + 1, MAX_EXACT_BLOCK // 2)
-            d_block, f_block = self._block(local.take(close, axis=0), row.take(close), col.take(close), half, True)
-            better = d_block < dist.take(close)
-            dist[close[better]] = d_block[better]
-            foot[close[better]] = f_block[better]
+            widest = min(int(math.ceil(exact / c)) + 1, MAX_EXACT_BLOCK // 2)
+            halves = np.minimum(np.ceil(dist.take(close)).astype(np.intp) + 1, widest)
+            for half in np.unique(halves):
+                group = close[halves == half]
+                d_block, f_block = self._block(local.take(group, axis=0), row.take(group), col.take(group),
+                                               int(half), True)
+                better = d_block < dist.take(group)
+                dist[group[better]] = d_block[better]
+                foot[group[better]] = f_block[better]
         depth_rows = np.flatnonzero(inside)
         normal_from = local - foot                                          # from the occupied point to the point
         d = dist.copy()
@@ -105,19 +115,29 @@ class RasterObstacle:
         return (keep.compress(report), d_m.compress(report), (foot * c + self.origin).compress(report, axis=0),
                 normal.compress(report, axis=0))
 
-    def _candidates(self, local, row, col):
-        """Exact distance [cells] to the best of the 3 × 3 cells' nearest occupied cells, and its point."""
-        best = np.full(len(row), np.inf)
-        foot = np.zeros((len(row), 2))
-        for dr in (-1, 0, 1):
-            for dc in (-1, 0, 1):
-                r = np.clip(row + dr, 0, self.rows - 1)
-                k = np.clip(col + dc, 0, self.cols - 1)
-                d, f = _to_square(local, self.nearest[0, r, k], self.nearest[1, r, k])
-                better = d < best
-                best = np.where(better, d, best)
-                foot[better] = f[better]
-        return best, foot
+    def _candidates(self, local, row, col, wide):
+        """Exact distance [cells] to the best of the 3 × 3 cells' nearest occupied cells (the point's own cell's
+        alone where ``wide`` is False), and its point."""
+        d, f = _to_square(local, *np.divmod(self.nearest[row, col], self.cols))
+        rows = np.flatnonzero(wide)
+        if len(rows) == 0:
+            return d, f
+        # the eight neighbours of every wide point at once: (P, 8) cells, one gather each of rows and columns
+        r = np.clip(row.take(rows)[:, None] + _RING_R[None, :], 0, self.rows - 1)
+        k = np.clip(col.take(rows)[:, None] + _RING_C[None, :], 0, self.cols - 1)
+        near_r, near_c = np.divmod(self.nearest[r, k], self.cols)
+        px, py = local[rows, 0:1], local[rows, 1:2]
+        fx = np.clip(px, near_c, near_c + 1)
+        fy = np.clip(py, near_r, near_r + 1)
+        ring = (px - fx) ** 2 + (py - fy) ** 2
+        pick = np.argmin(ring, axis=1)
+        best = np.sqrt(ring[np.arange(len(rows)), pick])
+        better = np.flatnonzero(best < d.take(rows))
+        at, chosen = rows[better], pick[better]
+        d[at] = best[better]
+        f[at, 0] = fx[better, chosen]
+        f[at, 1] = fy[better, chosen]
+        return d, f
 
     def _block(self, local, row, col, half: int, occupied: bool):
         """Exact distance [cells] to the nearest occupied (or, for a point inside, free) cell of the
@@ -141,6 +161,10 @@ class RasterObstacle:
         return best, foot
 
 
+_RING_R = np.array([-1, -1, -1, 0, 0, 1, 1, 1])
+_RING_C = np.array([-1, 0, 1, -1, 1, -1, 0, 1])
+
+
 def _to_square(local: np.ndarray, r: np.ndarray, k: np.ndarray):
     """Distance [cells] from points (P, 2) in cell units to the squares of cells (r, k), and the nearest points."""
     fx = np.clip(local[:, 0], k, k + 1)
@@ -149,7 +173,8 @@ def _to_square(local: np.ndarray, r: np.ndarray, k: np.ndarray):
 
 
 def feature_transform(occupied: np.ndarray, cache: dict | None = None) -> np.ndarray:
-    """(2, rows, cols) int32: the row and column of the occupied cell nearest to each cell (by centres).
+    """(rows, cols) int32: row · cols + col of the occupied cell nearest to each cell (by centres), one number
+    per cell so that a look-up touches one place in memory.
 
     Computed once per grid: ``cache`` (the grid's own) keeps it. Without any occupied cell, every entry is 0.
     """
@@ -157,9 +182,17 @@ def feature_transform(occupied: np.ndarray, cache: dict | None = None) -> np.nda
         return cache["nearest"]
     from scipy.ndimage import distance_transform_edt
 
-    nearest = np.zeros((2,) + occupied.shape, np.int32)
+    rows, cols = occupied.shape
     if occupied.any():
-        distance_transform_edt(~occupied, return_distances=False, return_indices=True, indices=nearest)
+        both = np.empty((2, rows, cols), np.int32)
+        distance_transform_edt(~occupied, return_distances=False, return_indices=True, indices=both)
+        nearest = both[0]
+        nearest *= cols
+        nearest += both[1]
+        del both
+        nearest = nearest.copy()         # the row plane alone, not a view keeping both planes alive
+    else:
+        nearest = np.zeros((rows, cols), np.int32)
     if cache is not None:
         cache["nearest"] = nearest
     return nearest
@@ -169,10 +202,11 @@ def feature_transform(occupied: np.ndarray, cache: dict | None = None) -> np.nda
 class MapAwareIndex:
     """``ObstacleIndex``'s ``pairs`` over a geometry's shapes and its map obstacles together."""
 
-    def __init__(self, geometry, reach: float, exact: float):
+    def __init__(self, geometry, reach: float, exact: float, precise: float = np.inf):
         self.geometry = geometry
         self.reach = float(reach)
         self.exact = float(exact)
+        self.precise = float(precise)
         self.shapes = ObstacleIndex(geometry, reach)
 
     def pairs(self, pos: np.ndarray, reach: np.ndarray | float | None = None) -> ObstaclePairs:
@@ -183,7 +217,7 @@ class MapAwareIndex:
         parts = [(base.robot, base.obstacle, base.distance, base.nearest, base.normal)]
         inside = base.inside.copy()
         for k, raster in self.geometry.rasters:
-            robot, dist, nearest, normal = raster.query(pos, reach, self.exact)
+            robot, dist, nearest, normal = raster.query(pos, reach, self.exact, self.precise)
             parts.append((robot, np.full(len(robot), k, np.intp), dist, nearest, normal))
             inside[robot.compress(dist < 0)] = True
         robot, obstacle, dist, nearest, normal = (np.concatenate(column) for column in zip(*parts))
@@ -192,12 +226,13 @@ class MapAwareIndex:
                              normal.take(order, axis=0), inside)
 
 
-def obstacle_index(geometry, reach: float, exact: float = 0.0):
+def obstacle_index(geometry, reach: float, exact: float = 0.0, precise: float = np.inf):
     """The obstacle index of a geometry: ``ObstacleIndex``, or a ``MapAwareIndex`` when it holds maps.
 
     exact : [m] below this distance from a map its distances are exact (at least the robots' radius plus what a
-    step covers, so the clearance the speed cap sees is the true one).
+    step covers, so the clearance the speed cap sees is the true one); precise : [m] below this they are within
+    a small part of a cell (the repulsion's reach: ρ0 plus the radius)
     """
     if not getattr(geometry, "rasters", None):
         return ObstacleIndex(geometry, reach)
-    return MapAwareIndex(geometry, reach, exact)
+    return MapAwareIndex(geometry, reach, exact, precise)

@@ -167,7 +167,8 @@ class Simulation:
         reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
         # maps measure exactly within what a robot's rim may cover in a step (the speed cap's clearance)
         self._map_exact = float(np.max(self.radius + 2 * self.max_speed * self.dt, initial=0.0)) + 1e-6
-        self.index = obstacle_index(self.geometry, reach, self._map_exact)
+        self._map_precise = f.rho0 + float(np.max(self.radius, initial=0.0))     # where the repulsion acts
+        self.index = obstacle_index(self.geometry, reach, self._map_exact, self._map_precise)
         self.technique.obstacles_changed(self)
 
     def set_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
@@ -252,7 +253,7 @@ class Simulation:
         for k, dx, dy in moved:
             self.geometry.translate(k, dx, dy)
         if moved:      # the index keeps the edges it found near each robot: find them again
-            self.index = obstacle_index(self.geometry, self.index.reach, self._map_exact)
+            self.index = obstacle_index(self.geometry, self.index.reach, self._map_exact, self._map_precise)
             self.technique.obstacles_changed(self)
         v, omega = self.plan()
         return self.advance(v, omega, heading_unit=self._planned_heading_unit)

@@ -123,21 +123,18 @@ def read_ros_map(yaml_path: str | os.PathLike, unknown: str = "occupied",
         raise ScenarioError(f"image: the map's image {meta['image']!r} does not exist (looked for {image_path})",
                             file=filename, line=meta["lines"].get("image"))
     gray, alpha = read_image(image_path)
-    value = gray if not meta["negate"] else 255.0 - gray           # value: 255 − x, or x when negated
+    # each of the 256 pixel values classified once, then looked up: no float image of a 16-million-cell map
+    x = np.arange(256, dtype=float)
     occ_t, free_t = meta["occupied_thresh"], meta["free_thresh"]
     if meta["mode"] == "raw":
-        percent = gray
-        occupied = (percent > occ_t * 100) & (percent <= 100)
-        free = percent < free_t * 100
+        occupied_of, free_of = (x > occ_t * 100) & (x <= 100), x < free_t * 100
     else:
-        p = (255.0 - value) / 255.0
-        occupied = p > occ_t
-        free = p < free_t
-        if meta["mode"] == "scale" and alpha is not None:
-            transparent = alpha < 255
-            occupied &= ~transparent
-            free &= ~transparent
-    blocked = ~free if unknown == "occupied" else occupied
+        p = x / 255.0 if meta["negate"] else (255.0 - x) / 255.0
+        occupied_of, free_of = p > occ_t, p < free_t
+    blocked_of = ~free_of if unknown == "occupied" else occupied_of
+    blocked = blocked_of[gray]
+    if meta["mode"] == "scale" and alpha is not None:
+        blocked[alpha < 255] = unknown == "occupied"
     size = meta["resolution"] if cell_size is None else float(cell_size)
     return OccupancyGrid(np.flipud(blocked), size, os.path.abspath(filename))
 
@@ -206,24 +203,29 @@ def _ros_meta(filename: str) -> dict:
 
 
 def read_image(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray | None]:
-    """(gray (rows, cols) float in [0, 255], alpha (rows, cols) or None) of a PGM or PNG image, top row first."""
+    """(gray (rows, cols) uint8, alpha (rows, cols) uint8 or None) of a PGM or PNG image, top row first; colour
+    channels are averaged, as map_server does."""
     filename = os.fspath(path)
     if filename.lower().endswith(".pgm"):
-        return read_pgm(filename).astype(float), None
+        return read_pgm(filename), None
     from PIL import Image, UnidentifiedImageError
 
     try:
         with Image.open(filename) as image:
             image.load()
             mode = image.mode
+            if mode == "L":
+                return np.asarray(image, dtype=np.uint8), None
             if mode in ("I;16", "I;16B", "I"):
                 pixels = np.asarray(image, dtype=float)
-                return pixels * (255.0 / max(float(pixels.max(initial=0)), 255.0 if mode != "I" else 65535.0)), None
-            rgba = np.asarray(image.convert("RGBA"), dtype=float)
+                top = 65535.0 if pixels.max(initial=0) > 255 else 255.0
+                return np.round(pixels * (255.0 / top)).astype(np.uint8), None
+            has_alpha = "A" in mode or "transparency" in image.info
+            rgba = np.asarray(image.convert("RGBA"))
     except (OSError, UnidentifiedImageError, ValueError) as err:
         raise ScenarioError(f"expected a PGM or PNG image, could not read it: {err}", file=filename) from None
-    alpha = rgba[:, :, 3] if "A" in mode or "transparency" in getattr(image, "info", {}) else None
-    return rgba[:, :, :3].mean(axis=2), alpha
+    gray = np.round(rgba[:, :, :3].mean(axis=2)).astype(np.uint8)
+    return gray, (rgba[:, :, 3] if has_alpha else None)
 
 
 _PGM_TOKEN = re.compile(rb"\s*(?:#[^\n]*\n\s*)*(\S+)")

@@ -23,8 +23,8 @@ def brute_distance(occupied, cell, origin, pts):
     return np.sqrt(dx * dx + dy * dy).min(axis=1)
 
 
-def query_all(raster, pts, exact):
-    index, dist, nearest, normal = raster.query(pts, np.full(len(pts), 1e9), exact)
+def query_all(raster, pts, exact, precise=np.inf):
+    index, dist, nearest, normal = raster.query(pts, np.full(len(pts), 1e9), exact, precise)
     out = np.full(len(pts), np.nan)
     out[index] = dist
     return out, index, nearest, normal
@@ -32,8 +32,8 @@ def query_all(raster, pts, exact):
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 10_000), density=st.floats(0.02, 0.4), cell=st.sampled_from([0.05, 0.5, 1.0]),
-       exact=st.floats(0.0, 1.5))
-def test_distance_is_never_short_and_exact_within_the_exact_reach(seed, density, cell, exact):
+       exact=st.floats(0.0, 1.5), precise=st.sampled_from([0.0, 0.7, np.inf]))
+def test_distance_is_never_short_and_exact_within_the_exact_reach(seed, density, cell, exact, precise):
     rng = np.random.default_rng(seed)
     occupied = rng.random((12, 15)) < density
     occupied[0, 0] = True
@@ -43,10 +43,13 @@ def test_distance_is_never_short_and_exact_within_the_exact_reach(seed, density,
     pts = rng.uniform([origin[0] - 2 * cell, origin[1] - 2 * cell], [origin[0] + w + 2 * cell, origin[1] + h + 2 * cell],
                       (400, 2))
     truth = brute_distance(occupied, cell, origin, pts)
-    got, *_ = query_all(raster, pts, exact)
+    got, *_ = query_all(raster, pts, exact, precise)
     outside = truth > 0
     assert np.all(got[outside] >= truth[outside] - 1e-12)                 # never nearer than the truth
-    assert np.all(got[outside] <= truth[outside] + 2.2 * cell + 1e-12)    # and at most 2.2 cells farther
+    on_map = (pts[:, 0] >= origin[0]) & (pts[:, 0] < origin[0] + w) & (pts[:, 1] >= origin[1]) \
+        & (pts[:, 1] < origin[1] + h)
+    long = outside & on_map
+    assert np.all(got[long] <= truth[long] + 2.2 * cell + 1e-12)          # on the map at most 2.2 cells farther
     near = outside & (truth < exact)
     assert np.allclose(got[near], truth[near], atol=1e-12)                # exact where the speed cap looks
     assert np.all(got[~outside] <= 0)                                     # inside a cell: negative

@@ -72,7 +72,7 @@ def test_a_bad_cell_in_the_map_names_its_line(folder):
     (("position: [0.5, 3.5]", "position: [1.5, 2.5]"), r"s\.yaml:7: robots\[0\]\.position: expected a robot clear "
                                                        r"of every obstacle, got robot 'a' \(radius 0\.3\) on or "
                                                        r"touching an occupied cell of map 'o1'"),
-    (("position: [0.5, 3.5]", "position: [0.71, 3.5]"), r"robots\[0\]\.position: .* touching an occupied cell"),
+    (("position: [0.5, 3.5]", "position: [0.71, 2.5]"), r"robots\[0\]\.position: .* touching an occupied cell"),
     (("position: [3.5, 0.5], radius: 0.3", "position: [2.2, 1.8], radius: 0.3"),
      r"s\.yaml:9: targets\[0\]\.position: expected a target on a free cell"),
     (("cell_size: 1}", "cell_size: 1, motion: {velocity: [1, 0]}}"),

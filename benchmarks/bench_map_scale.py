@@ -1,0 +1,117 @@
+"""A large map: loading a 4,000 × 4,000 ROS map with its distance transform, and a step of 1,000 robots on it
+against the same robots among a handful of shapes, measured in one run.
+
+    python benchmarks/bench_map_scale.py [--size 4000] [--robots 1000] [--steps 40] [--repeats 3]
+
+The map is the SLAM-like office of ``tools/make_slam_map.py`` tiled to the size (0.05 m cells, 200 m square).
+Loading = reading the YAML and PGM, the grid, and SciPy's Euclidean distance transform with indices. The two
+worlds hold the same robots (2 m lattice points clear of both the map and the shapes) with the same targets;
+both step with ``modified-escape`` and the Petri net. Prints the medians and the ratio map / shapes per repeat.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+
+
+def write_big_map(folder: str, size: int) -> str:
+    from make_slam_map import CELL, slam_image
+
+    from robpath.io.occupancy import write_pgm
+
+    tile = slam_image(1)
+    reps = (size // tile.shape[0] + 1, size // tile.shape[1] + 1)
+    image = np.tile(tile, reps)[:size, :size]
+    write_pgm(os.path.join(folder, "big.pgm"), image)
+    path = os.path.join(folder, "big.yaml")
+    with open(path, "w") as handle:
+        handle.write(f"image: big.pgm\nresolution: {CELL}\norigin: [0, 0, 0]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return path
+
+
+def time_load(path: str) -> float:
+    from robpath.engine.raster import feature_transform
+    from robpath.io import occupancy
+
+    occupancy._CACHE.clear()
+    start = time.perf_counter()
+    grid = occupancy.load_map(path)
+    feature_transform(grid.occupied, grid.cache)
+    return time.perf_counter() - start
+
+
+def worlds(path: str, n_robots: int):
+    from robpath.io.maps import clear_of_maps
+    from robpath.io.occupancy import load_map
+    from robpath.model import MapObstacle, RectObstacle, RobotSpec, Scenario, Target, World
+    from robpath.model.shapes import clear_discs, obstacle_region
+
+    grid = load_map(path)
+    w, h = grid.size
+    world = World(width=w, height=h)
+    shapes = tuple(RectObstacle(id=f"s{k}", center=(20.0 + 35 * k, 100.0), size=(6.0, 40.0)) for k in range(5))
+    mapped = Scenario(world=world, obstacles=(MapObstacle(id="map", file=path, grid=grid),))
+    xs, ys = np.meshgrid(np.arange(1.0, w - 1, 2.0), np.arange(1.0, h - 1, 2.0))
+    xy = np.column_stack([xs.ravel(), ys.ravel()])
+    radius = 0.25
+    ok = clear_of_maps(mapped, xy, radius + 0.05) & clear_discs([obstacle_region(o) for o in shapes], xy, radius)
+    xy = xy[ok]
+    rng = np.random.default_rng(0)
+    xy = xy[rng.permutation(len(xy))[:2 * n_robots]]
+    starts, goals = xy[:n_robots], xy[n_robots:2 * n_robots]
+    robots = tuple(RobotSpec(id=f"r{k}", position=tuple(p), target=f"t{k}", radius=radius)
+                   for k, p in enumerate(starts))
+    targets = tuple(Target(id=f"t{k}", position=tuple(p), radius=0.5) for k, p in enumerate(goals))
+    return (mapped.with_(robots=robots, targets=targets),
+            Scenario(world=world, obstacles=shapes, robots=robots, targets=targets))
+
+
+def time_steps(scenario, steps: int) -> float:
+    from robpath.engine.simulation import Simulation
+
+    sim = Simulation(scenario, technique="modified-escape")
+    for _ in range(5):
+        sim.step()
+    times = []
+    for _ in range(steps):
+        t = time.perf_counter()
+        sim.step()
+        times.append(time.perf_counter() - t)
+    assert sim.metrics.robot_obstacle == 0
+    return float(np.median(times) * 1e3)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=int, default=4000)
+    parser.add_argument("--robots", type=int, default=1000)
+    parser.add_argument("--steps", type=int, default=40)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory() as folder:
+        path = write_big_map(folder, args.size)
+        loads = [time_load(path) for _ in range(args.repeats)]
+        print(f"load {args.size} × {args.size} with its distance transform: median {np.median(loads):.2f} s "
+              f"[{min(loads):.2f}–{max(loads):.2f}]")
+        mapped, shaped = worlds(path, args.robots)
+        rows = []
+        for _ in range(args.repeats):
+            m, s = time_steps(mapped, args.steps), time_steps(shaped, args.steps)
+            rows.append((m, s, m / s))
+            print(f"{args.robots} robots: map {m:.2f} ms/step, shapes {s:.2f} ms/step, ratio {m / s:.2f}", flush=True)
+        ratios = [r[2] for r in rows]
+        print(f"ratio map / shapes: median {np.median(ratios):.2f} [{min(ratios):.2f}–{max(ratios):.2f}]")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

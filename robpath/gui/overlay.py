@@ -1,8 +1,9 @@
 """The potential overlay's image: U on a grid from the engine's fieldmap, through a colour table, cached.
 
 The grid is recomputed only when something it depends on changes (obstacles, targets, field, technique, world,
-robot radius); moving obstacles are not part of it. With several targets each robot descends toward its own, so the image shows, at every point, the
-lowest of the targets' landscapes.
+robot radius); moving obstacles are not part of it. With several targets each robot descends toward its own, so
+the image shows, at every point, the lowest of the targets' landscapes. For the wavefront technique the landscape
+is its own attraction: the distance to the target through free space.
 """
 
 from __future__ import annotations

@@ -40,8 +40,8 @@ def test_distance_is_never_short_and_exact_within_the_exact_reach(seed, density,
     origin = (0.7, -0.3)
     raster = RasterObstacle(occupied, cell, origin)
     w, h = 15 * cell, 12 * cell
-    pts = rng.uniform([origin[0] - 2 * cell, origin[1] - 2 * cell], [origin[0] + w + 2 * cell, origin[1] + h + 2 * cell],
-                      (400, 2))
+    low = [origin[0] - 2 * cell, origin[1] - 2 * cell]
+    pts = rng.uniform(low, [origin[0] + w + 2 * cell, origin[1] + h + 2 * cell], (400, 2))
     truth = brute_distance(occupied, cell, origin, pts)
     got, *_ = query_all(raster, pts, exact, precise)
     outside = truth > 0

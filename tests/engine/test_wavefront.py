@@ -109,3 +109,36 @@ def test_keeps_the_field_for_moving_obstacles():
     for _ in range(5):
         sim.step()
     assert sim.technique.fields is fields      # not rebuilt as the obstacle moves
+
+
+def two_gap_world():
+    """A wall across the world at x = 5 with a near gap (y 4.4..5.6) and a far one (y 8.2..9.6); a robot driven by
+    hand stands still in the near gap."""
+    wall = (RectObstacle(id="low", center=(5.0, 2.2), size=(0.4, 4.4)),
+            RectObstacle(id="mid", center=(5.0, 6.9), size=(0.4, 2.6)))
+    robots = (RobotSpec(id="r", position=(2.0, 5.0), radius=0.3, target="t"),
+              RobotSpec(id="m", position=(5.0, 5.0), radius=0.3, target="t"))
+    return Scenario(world=World(width=10, height=10), obstacles=wall, technique="wavefront",
+                    robots=robots, targets=(Target(id="t", position=(8.0, 5.0), radius=0.3),),
+                    field=FieldParams(rho0=0.5, length_scale=14.0))
+
+
+@pytest.mark.slow
+def test_a_robot_stuck_at_a_standing_robot_goes_round_by_the_other_gap():
+    sim = Simulation(two_gap_world())
+    sim.drive(1, 0.0, 0.0)                      # m stands in the near gap
+    highest, detoured = 0.0, False
+    near_gap = np.array([[4.0, 5.0]])
+    straight = sim.technique.fields.sample(near_gap, np.zeros(1, np.intp))[0][0]
+    for _ in range(3000):
+        sim.step()
+        highest = max(highest, sim.pos[0, 1])
+        # the field the robot descends, once it is stuck, goes round m: from before the near gap it is far longer
+        ahead = sim.technique.fields.sample(near_gap, np.zeros(1, np.intp))[0][0]
+        detoured |= ahead > straight + 3.0
+        if sim.arrived[0]:
+            break
+    assert detoured
+    assert sim.arrived[0] and highest > 8.0      # through the far gap
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+    assert sim.step_count < 1500

@@ -8,9 +8,10 @@ and the descent direction as n_RG. The field's only minimum is the target, so no
 The direction is turned KEEP_RIGHT clockwise from the steepest descent: it still goes downhill (its cosine with
 the descent is positive), so the distance falls wherever a robot moves freely, and robots meeting in a passage
 pass on their right. What the field cannot know is other robots: a robot stuck behind robots parked on their
-targets gets its target's field solved again with the parked robots as obstacles; one stuck in a jam of moving
-robots escapes like a ``modified-escape`` robot (wall following round the jam, a random walk), then descends
-its field again.
+targets gets its target's field solved again with the parked robots as obstacles; one stuck in a jam gets it
+solved round the robots standing within JAM_REACH of it for DETOUR_STEPS steps (a way round the jam, if the world
+has one), and after that, stuck again, escapes like a ``modified-escape`` robot (wall following round the jam, a
+random walk), then descends its field again.
 
 The fields are built when the technique is bound and again when the obstacles change, except for moving
 obstacles, which are left to the repulsion (a field rebuilt every step would cost more than the step). Close to
@@ -30,6 +31,9 @@ if TYPE_CHECKING:
     from robpath.engine.simulation import Simulation
 
 CLOSE_CELLS = 1.5
+STANDING_SPEED = 0.1   # a robot slower than this share of its top speed stands in a jam
+JAM_REACH = 4.0        # [m] robots standing this near a stuck robot are the jam its field goes round
+DETOUR_STEPS = 200     # steps a field round a jam lasts before it is solved again without the jam
 KEEP_RIGHT = np.radians(30.0)    # the descent direction turned this far clockwise: robots meeting in a passage
                                  # keep to their right, so two streams pass instead of jamming head-on
 
@@ -68,6 +72,7 @@ class Wavefront(ModifiedEscape):
         f = sim.scenario.field
         self.fields = NavigationFields(sim.scenario.world, static, sim.target_pos, radius, f.rho0, f.alpha)
         self._parked_for = np.zeros((len(sim.target_pos), sim.n_robots), bool)   # parked robots each field knows
+        self._detour_until = np.full(len(sim.target_pos), -1, np.int64)   # step a field round a jam lasts to
 
     def _escape(self, sim: "Simulation", ctx, stuck: np.ndarray) -> None:
         """A stuck robot whose field does not know every parked robot gets its field solved again with them as
@@ -86,6 +91,31 @@ class Wavefront(ModifiedEscape):
                 replanned[stale] = True
                 self._descend(replanned)
                 stuck = stuck & ~replanned
+        # a jam: the field is solved round the robots standing near it for a while, if it is not already
+        rows = np.flatnonzero(stuck & (sim.target_index >= 0))
+        if len(rows):
+            fresh = rows[self._detour_until[sim.target_index[rows]] < 0]
+            if len(fresh):
+                standing = np.flatnonzero(sim.arrived | (sim.speed < STANDING_SPEED * sim.max_speed))
+                near = np.zeros(sim.n_robots, bool)
+                a, b, _ = sim.robots_within(fresh, JAM_REACH)
+                near[b] = True
+                blocking = np.setdiff1d(np.intersect1d(standing, np.flatnonzero(near | sim.arrived)), fresh)
+                if len(blocking):
+                    targets = np.unique(sim.target_index[fresh])
+                    self.fields.replan(targets, sim.pos[blocking], sim.radius[blocking])
+                    self._parked_for[targets] = False           # solved again, parked robots included, when it ends
+                    self._detour_until[targets] = sim.step_count + DETOUR_STEPS
+                    replanned = np.zeros(sim.n_robots, bool)
+                    replanned[fresh] = True
+                    self._descend(replanned)
+                    stuck = stuck & ~replanned
+        ended = np.flatnonzero((self._detour_until >= 0) & (self._detour_until <= sim.step_count))
+        if len(ended):
+            parked = np.flatnonzero(sim.arrived)
+            self.fields.replan(ended, sim.pos[parked], sim.radius[parked])
+            self._parked_for[ended] = sim.arrived
+            self._detour_until[ended] = -1
         super()._escape(sim, ctx, stuck)
 
     def goal_frame(self, sim: "Simulation", to_goal: np.ndarray, rho_g: np.ndarray, goal_unit: np.ndarray):

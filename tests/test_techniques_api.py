@@ -24,7 +24,7 @@ def robpath_cli(*args: str, site: Path) -> subprocess.CompletedProcess:
 
 
 def test_builtins_are_public_classes():
-    assert techniques.technique_names()[:3] == ["classic", "modified", "modified-escape"]
+    assert techniques.technique_names()[:4] == ["classic", "modified", "modified-escape", "wavefront"]
     for cls, name, repulsion in ((techniques.Classic, "classic", "classic"),
                                  (techniques.Modified, "modified", "modified"),
                                  (techniques.ModifiedEscape, "modified-escape", "modified")):
@@ -85,7 +85,7 @@ def test_a_plugin_is_listed_and_runs(write_plugin, tmp_path):
     listed = robpath_cli("techniques", site=site)
     assert listed.returncode == 0, listed.stderr
     names = [line.split()[0] for line in listed.stdout.splitlines()]
-    assert names == ["classic", "modified", "modified-escape", "straight-line"]
+    assert names == ["classic", "modified", "modified-escape", "wavefront", "straight-line"]
     assert "steers by the attraction alone (a plug-in)" in listed.stdout
 
     ran = robpath_cli("run", "scenarios/fig1_classic_trap.yaml", "--technique", "straight-line", "--steps", "40",

@@ -21,7 +21,8 @@ from robpath.engine.techniques import (
 from robpath.engine.techniques.base import MODE_DESCENDING, MODE_NAMES, MODE_RANDOM_WALK, MODE_WALL_FOLLOWING
 from robpath.engine.techniques.escape import ModifiedEscape
 from robpath.engine.techniques.potential import Classic, Modified
+from robpath.engine.techniques.wavefront import Wavefront
 
-__all__ = ["Technique", "StepContext", "Classic", "Modified", "ModifiedEscape", "register", "make_technique",
+__all__ = ["Technique", "StepContext", "Classic", "Modified", "ModifiedEscape", "Wavefront", "register", "make_technique",
            "technique_names", "technique_summaries", "TechniqueError", "ENTRY_POINT_GROUP", "MODE_NAMES",
            "MODE_DESCENDING", "MODE_WALL_FOLLOWING", "MODE_RANDOM_WALK"]

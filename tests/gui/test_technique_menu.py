@@ -13,7 +13,7 @@ from robpath.model import CircleObstacle, RobotSpec, Scenario, Target, World
 def test_a_plugin_technique_is_in_the_menu_and_runs(plugin_on_path, window, ui):
     menu = window.findChild(QMenu, "techniquesMenu")
     names = [a.text() for a in menu.actions() if a.isCheckable()]
-    assert names == ["classic", "modified", "modified-escape", "straight-line"]
+    assert names == ["classic", "modified", "modified-escape", "wavefront", "straight-line"]
     action = window.findChild(QAction, technique_action_name("straight-line"))
     assert action.statusTip() == "steers by the attraction alone (a plug-in)"
 

@@ -16,7 +16,8 @@ from robpath.engine.techniques.base import StepContext, Technique
 from robpath.errors import RobpathError, ScenarioError
 
 ENTRY_POINT_GROUP = "robpath.techniques"
-BUILTIN_MODULES = ("robpath.engine.techniques.potential", "robpath.engine.techniques.escape")   # in menu order
+BUILTIN_MODULES = ("robpath.engine.techniques.potential", "robpath.engine.techniques.escape",
+                   "robpath.engine.techniques.wavefront")   # in menu order
 
 _REGISTRY: dict[str, type[Technique]] = {}
 _loaded = False

@@ -559,7 +559,7 @@ class Simulation:
             rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
                                          rho_g=rho_g.take(a_seen), goal_unit=goal_unit.take(a_seen, axis=0),
                                          n=n_exp, length_scale=f.length_scale)
-            if f.robot_vortex:
+            if f.robot_vortex and self.technique.robot_vortex:
                 # round each other, not round a robot already home: circling a parked robot only orbits it
                 other = np.concatenate([j, i]).take(seen)
                 rep = rep + fields.vortex_force(rep, away, f.robot_vortex * ~self.arrived.take(other))

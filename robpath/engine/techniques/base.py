@@ -61,6 +61,9 @@ class Technique:
     name: ClassVar[str] = ""
     summary: ClassVar[str] = ""
     repulsion: ClassVar[str] = "modified"     # "classic" or "modified"
+    #: whether the robot–robot repulsion gets the scenario's rotational term (``field.robot_vortex``); a technique
+    #: whose own steering already decides the side robots pass on turns it off
+    robot_vortex: ClassVar[bool] = True
 
     def __init__(self) -> None:
         self.mode = np.zeros(0, np.int8)

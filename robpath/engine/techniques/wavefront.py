@@ -44,7 +44,7 @@ class Wavefront(ModifiedEscape):
     summary = ("the attractive potential replaced by the distance to the target through free space (one "
                "wavefront field per target, shapes and maps included): its only minimum is the target")
     repulsion = "modified"
-    needs_global_map = True
+    robot_vortex = False     # KEEP_RIGHT already sends robots past each other on their right
 
     def __init__(self) -> None:
         super().__init__()

@@ -32,7 +32,9 @@ targets:
 
 hardware:
   link: udp
-  bind: "127.0.0.1:47800"     # use this machine's LAN address (or 0.0.0.0) for robots on the network
+  bind: "127.0.0.1:47800"     # for robots on the network: this machine's address on the robots' network
   pose_timeout: 0.6           # [s] a robot silent this long is lost: a static obstacle until it speaks again
   watchdog: 0.5               # [s] robots stop by themselves after this long without a command
   latency: 0.25               # [s] round trip predicted away; 0.25 fits the emulator at --latency 100
+  key_file: real_five_robots.key   # the shared key datagrams are signed with; this one is public, an example:
+                                   # make your own for real robots (see docs/hardware.md, Trust and networks)

@@ -21,7 +21,8 @@ from robpath.hardware.realmode import WAIT_FOR_ROBOTS, LinkState
 IDLE_POLL_MS = 250        # [ms] while paused, the link is still read this often (connection states stay current)
 SIM_ONLY_ACTIONS = ("stepAction", "fasterAction", "slowerAction")    # meaningless for real robots: disabled
 DROP_LABELS = (("dropped_malformed", "malformed"), ("dropped_oversized", "oversized"),
-               ("dropped_unknown_id", "unknown id"), ("dropped_stale_seq", "stale"))
+               ("dropped_unknown_id", "unknown id"), ("dropped_stale_seq", "stale"),
+               ("dropped_bad_mac", "unsigned"), ("dropped_wrong_sender", "wrong sender"))
 
 
 class RealStepper:
@@ -130,7 +131,7 @@ class RealMode(QObject):
         ctl = self.simulation
         scenario = self.window.document.scenario
         try:
-            config = HardwareConfig.from_mapping(scenario.hardware)
+            config = HardwareConfig.from_mapping(scenario.hardware, base=self._folder())
         except ScenarioError as err:
             return self._refuse(f"The scenario's hardware section is not valid: {err}")
         ctl.start_again()                 # a fresh engine: real robots start wherever they really are
@@ -152,8 +153,14 @@ class RealMode(QObject):
         self.label.show()
         self.idle.start()
         self._poll_idle()
-        self.window.show_status(f"Real robots on {self._where()}: press Start to drive them")
+        insecure = " (INSECURE: datagrams are not authenticated)" if config.insecure and config.link == "udp" else ""
+        self.window.show_status(f"Real robots on {self._where()}{insecure}: press Start to drive them")
         return True
+
+    def _folder(self):
+        """The folder of the document's file, where ``hardware.key_file`` is read from (None when unsaved)."""
+        path = self.window.document.path
+        return None if path is None else path.parent
 
     def leave(self, message: bool = True):
         """Stop the robots, close the link and go back to the simulated stepper (idempotent)."""
@@ -215,7 +222,7 @@ class RealMode(QObject):
 
         sim = self.simulation.sim
         try:
-            config = HardwareConfig.from_mapping(self.window.document.scenario.hardware)
+            config = HardwareConfig.from_mapping(self.window.document.scenario.hardware, base=self._folder())
             if config == self.config and tuple(sim.ids) == self._link_ids:
                 from robpath.hardware.realmode import RealRun
 

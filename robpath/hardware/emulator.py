@@ -4,7 +4,9 @@ Each robot of the scenario gets its own UDP socket (so RobPath learns one addres
 robots), starts at its scenario pose, integrates the latest (v, w) command at a fixed physics rate, and sends
 its pose with Gaussian noise. Every datagram in either direction may be lost (probability ``loss``) and is
 delayed by ``latency`` in a delay queue; both come from one seeded generator. A robot that has had no command
-for ``watchdog`` seconds stops by itself. Garbage is counted and dropped; no datagram can stop the emulator.
+for ``watchdog`` seconds stops by itself. It speaks the protocol as a robot must: with the shared key it signs its
+poses and obeys only commands signed with it, with a seq above the last one (never restarting), and only from
+RobPath's address. Garbage is counted and dropped; no datagram can stop the emulator.
 
 ``Emulator.status()`` (optionally written to a JSON file) reports the true poses and speeds, the last command
 time, the watchdog stops and the true minimum clearances, so a test can check what really happened.
@@ -30,7 +32,7 @@ from robpath.errors import HardwareError
 from robpath.hardware import wire
 from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats
-from robpath.hardware.udp import drain, open_udp_socket
+from robpath.hardware.udp import drain, open_udp_socket, resolve
 from robpath.model.entities import RobotSpec
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
@@ -47,13 +49,15 @@ class Emulator:
     robots : the scenario's expanded robots (ids, start poses [m, deg], limits); noise : σ of x and y [m]; the
     heading gets σ = noise / 1 m [rad]; latency : one-way delay of every datagram [s]; loss : probability that a
     datagram is lost, each direction; watchdog : [s] without a command before a robot stops; pose_rate : [Hz];
-    scenario : when given, its obstacles and walls are used for the true obstacle clearance.
+    scenario : when given, its obstacles and walls are used for the true obstacle clearance; key : the shared
+    key (None: the unauthenticated protocol).
     """
 
     def __init__(self, robots: Sequence[RobotSpec], target: tuple[str, int], *, noise: float = 0.0,
                  latency: float = 0.0, loss: float = 0.0, seed: int = 0, watchdog: float = 0.5,
                  pose_rate: float = 20.0, physics_rate: float = PHYSICS_RATE, host: str = "127.0.0.1",
-                 scenario: Scenario | None = None, clock: Callable[[], float] = time.monotonic):
+                 scenario: Scenario | None = None, clock: Callable[[], float] = time.monotonic,
+                 key: bytes | None = None):
         for name, value, low, high in (("noise", noise, 0, 1e3), ("latency", latency, 0, 60),
                                        ("loss", loss, 0, 1), ("watchdog", watchdog, 1e-3, 1e6),
                                        ("pose_rate", pose_rate, 1e-3, 1e4), ("physics_rate", physics_rate, 1, 1e5)):
@@ -79,7 +83,9 @@ class Emulator:
         self.last_command = np.full(self.n, -math.inf)    # clock time a command was last delivered [s]
         self.watchdog_stop_at = np.full(self.n, math.nan)  # clock time of the latest watchdog stop [s]
         self.watchdog_delay = np.full(self.n, math.nan)    # that stop's time after the last command [s]
-        self.pose_seq = np.zeros(self.n, np.int64)
+        self.key = key
+        # signed poses start above any earlier run's: RobPath never lets a signed seq restart
+        self.pose_seq = np.full(self.n, 0 if key is None else wire.first_seq(), np.int64)
         self.commands_applied = np.zeros(self.n, np.int64)
         self.stats = LinkStats()
         self.lost_in = 0                             # valid commands dropped by the emulated network
@@ -87,7 +93,7 @@ class Emulator:
         self.min_robot_clearance = math.inf          # true rim-to-rim minimum over the run [m]
         self.min_obstacle_clearance = math.inf       # true rim-to-boundary minimum over the run [m]
         self.robot_contacts = 0                      # physics steps with some pair of robots overlapping
-        self._filter = wire.SequenceFilter(restart_after=watchdog)
+        self._filter = wire.SequenceFilter(restart_after=watchdog if key is None else None)
         self._inbound: list = []                     # heap of (due, order, robot, Message)
         self._outbound: list = []                    # heap of (due, order, robot, bytes)
         self._order = 0
@@ -108,6 +114,10 @@ class Emulator:
         try:
             for _ in range(self.n):
                 self.sockets.append(open_udp_socket(self.host, 0))
+            # commands count only from RobPath's socket, as its datagrams show their sender
+            wildcard = self.target[0] in ("0.0.0.0", "::", "")
+            self.controller = resolve((self.host if wildcard else self.target[0], self.target[1]),
+                                      self.sockets[0].family) if self.sockets else self.target
         except HardwareError:
             self.close()
             raise
@@ -174,14 +184,18 @@ class Emulator:
         now = self.clock()
         for sock in readable:
             k = self._fileno[sock.fileno()]
-            drain(sock, self.stats, lambda data, _sender, k=k: self._accept(k, data, now), limit=256)
+            drain(sock, self.stats, lambda data, sender, k=k: self._accept(k, data, now, sender), limit=256)
 
-    def _accept(self, k: int, data: bytes, now: float) -> None:
-        message = wire.decode(data, "cmd")
+    def _accept(self, k: int, data: bytes, now: float, sender=None) -> None:
+        message = wire.decode(data, "cmd", self.key)
         if message == wire.OVERSIZED:
             self.stats.dropped_oversized += 1
         elif message == wire.MALFORMED:
             self.stats.dropped_malformed += 1
+        elif message == wire.BAD_MAC:
+            self.stats.dropped_bad_mac += 1
+        elif sender is not None and tuple(sender[:2]) != tuple(self.controller):
+            self.stats.dropped_wrong_sender += 1
         elif message.id != self.ids[k]:       # a robot obeys commands for itself only
             self.stats.dropped_unknown_id += 1
         elif self.rng.random() < self.loss:
@@ -239,7 +253,7 @@ class Emulator:
                 continue
             heading = math.degrees(self.heading[k] + noise[k, 2])
             data = wire.encode("pose", self.ids[k], int(self.pose_seq[k]),
-                               (self.pos[k, 0] + noise[k, 0], self.pos[k, 1] + noise[k, 1], heading))
+                               (self.pos[k, 0] + noise[k, 0], self.pos[k, 1] + noise[k, 1], heading), self.key)
             self._order += 1
             heapq.heappush(self._outbound, (now + self.latency, self._order, k, data))
 
@@ -286,14 +300,15 @@ class Emulator:
 def emulate(scenario: Scenario, *, port: int | None = None, host: str | None = None, noise: float = 0.0,
             latency_ms: float = 0.0, loss: float = 0.0, seed: int = 0, duration: float | None = None,
             status: str | None = None, pose_rate: float | None = None, watchdog: float | None = None,
-            should_stop: Callable[[], bool] | None = None, on_ready: Callable[[Emulator], None] | None = None
-            ) -> Emulator:
+            should_stop: Callable[[], bool] | None = None, on_ready: Callable[[Emulator], None] | None = None,
+            base=None) -> Emulator:
     """Emulate the scenario's robots against RobPath at host:port (default: the ``hardware.bind`` address).
 
     latency_ms [ms] one way; pose_rate [Hz] default the hardware ``rate`` or 1/sim.dt; watchdog [s] default the
-    hardware ``watchdog``. Returns the (closed) emulator after the run, for its counters.
+    hardware ``watchdog``; base : the scenario's folder (where ``hardware.key_file`` is). Returns the (closed)
+    emulator after the run, for its counters.
     """
-    config = HardwareConfig.from_mapping(scenario.hardware)
+    config = HardwareConfig.from_mapping(scenario.hardware, base=base)
     target_host = host or config.bind[0]
     target_port = config.bind[1] if port is None else int(port)
     if not 1 <= target_port <= 65535:
@@ -304,7 +319,7 @@ def emulate(scenario: Scenario, *, port: int | None = None, host: str | None = N
                         watchdog=config.watchdog if watchdog is None else watchdog,
                         pose_rate=pose_rate or config.command_rate(scenario.sim.dt),
                         host=target_host if target_host not in ("0.0.0.0", "::") else "127.0.0.1",
-                        scenario=scenario)
+                        scenario=scenario, key=config.link_key())
     with emulator:
         if on_ready is not None:
             on_ready(emulator)
@@ -315,9 +330,14 @@ def emulate(scenario: Scenario, *, port: int | None = None, host: str | None = N
 def cmd_emulate(args) -> int:
     """``robpath emulate SCENARIO [--noise S] [--latency MS] [--loss P] [--port P] [--seed S]``: runs until
     interrupted (Ctrl-C or SIGTERM) or ``--duration``; returns exit code 0."""
+    from pathlib import Path
+
     from robpath.io import load_scenario
+    from robpath.model.hardware import INSECURE_WARNING
 
     scenario = load_scenario(args.scenario)
+    if HardwareConfig.from_mapping(scenario.hardware).insecure:
+        print(INSECURE_WARNING, file=sys.stderr, flush=True)
     stop = []
     previous = signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
 
@@ -328,7 +348,8 @@ def cmd_emulate(args) -> int:
     try:
         emulate(scenario, port=args.port, host=getattr(args, "host", None), noise=args.noise,
                 latency_ms=args.latency, loss=args.loss, seed=args.seed, duration=getattr(args, "duration", None),
-                status=getattr(args, "status", None), should_stop=lambda: bool(stop), on_ready=ready)
+                status=getattr(args, "status", None), should_stop=lambda: bool(stop), on_ready=ready,
+                base=Path(args.scenario).resolve().parent)
     except KeyboardInterrupt:
         pass
     finally:

@@ -29,7 +29,9 @@ class LinkStats:
     dropped_malformed: not JSON, not an object, wrong type field, a missing, mistyped or non-finite field;
     dropped_oversized: larger than the protocol's limit; dropped_unknown_id: a well-formed message for an id
     this side does not know; dropped_stale_seq: a sequence number not above the last one accepted (late,
-    duplicated or replayed); send_errors: a send the operating system refused (unreachable peer).
+    duplicated or replayed); dropped_bad_mac: not signed with the shared key (forged, altered or unsigned);
+    dropped_wrong_sender: from an address other than the one the robot is pinned to (configured, or the first
+    that sent it a valid pose); send_errors: a send the operating system refused (unreachable peer).
     """
 
     received: int = 0
@@ -38,6 +40,8 @@ class LinkStats:
     dropped_oversized: int = 0
     dropped_unknown_id: int = 0
     dropped_stale_seq: int = 0
+    dropped_bad_mac: int = 0
+    dropped_wrong_sender: int = 0
     send_errors: int = 0
 
     def as_dict(self) -> dict[str, int]:
@@ -47,7 +51,7 @@ class LinkStats:
     def dropped(self) -> int:
         """Every refused input [count]."""
         return (self.dropped_malformed + self.dropped_oversized + self.dropped_unknown_id
-                + self.dropped_stale_seq)
+                + self.dropped_stale_seq + self.dropped_bad_mac + self.dropped_wrong_sender)
 
 
 @runtime_checkable

@@ -2,7 +2,10 @@
 
 Each tick reads the link's poses, marks robots whose pose is older than ``pose_timeout`` as lost (the engine
 keeps them as static obstacles at their last pose), lets the Simulation observe and plan, and sends the commands;
-lost and arrived robots are sent v = w = 0. ``RealRun.tick`` suits a GUI timer; ``run_real`` is the headless loop.
+lost and arrived robots are sent v = w = 0. A pose that cannot be true (outside the world by more than a margin,
+or a jump faster than the robot can move) is never believed: its robot is marked implausible, treated as lost
+and stopped for the rest of the run, since whatever reports it (a broken localisation, someone else on the
+network) cannot be steered by. ``RealRun.tick`` suits a GUI timer; ``run_real`` is the headless loop.
 """
 
 from __future__ import annotations
@@ -24,6 +27,10 @@ from robpath.hardware.link import LinkStats, RobotLink
 from robpath.model.scenario import Scenario
 
 WAIT_FOR_ROBOTS = 10.0     # [s] run_real waits this long at most for every robot's first pose
+WORLD_MARGIN = 1.0         # [m] a pose farther outside the world than this plus WORLD_MARGIN_FRACTION is implausible
+WORLD_MARGIN_FRACTION = 0.1  # of the world's larger side
+SPEED_SLACK = 1.5          # a robot may seem to move this many times its max_speed between two poses (jitter) ...
+JUMP_SLACK = 0.3           # [m] ... plus this much (measurement noise)
 
 
 class LinkState(IntEnum):
@@ -32,9 +39,10 @@ class LinkState(IntEnum):
     NEVER_SEEN = 0     # no pose has arrived yet
     CONNECTED = 1      # its latest pose is younger than pose_timeout
     LOST = 2           # it was seen, but its latest pose is older than pose_timeout
+    IMPLAUSIBLE = 3    # it sent a pose that cannot be true: stopped and never believed again in this run
 
 
-STATE_NAMES = ("never-seen", "connected", "lost")    # indexed by LinkState
+STATE_NAMES = ("never-seen", "connected", "lost", "implausible")    # indexed by LinkState
 
 
 def make_link(config: HardwareConfig, robot_ids, clock: Callable[[], float] = time.monotonic) -> RobotLink:
@@ -50,8 +58,8 @@ class RealRun:
     """Drives ``sim`` from the robots behind ``link``.
 
     state : (N,) int8 LinkState per robot, in ``sim.ids`` order (``state_names()`` for text); commands :
-    (N, 2) the last (v [m/s], w [deg/s]) sent; ticks : ticks done. ``clock`` must be the clock of the link's
-    pose stamps [s].
+    (N, 2) the last (v [m/s], w [deg/s]) sent; ticks : ticks done; rejected : {robot_id: why its pose was not
+    believed}. ``clock`` must be the clock of the link's pose stamps [s].
     """
 
     def __init__(self, sim: Simulation, link: RobotLink, config: HardwareConfig,
@@ -67,6 +75,12 @@ class RealRun:
         self.period = 1.0 / config.command_rate(sim.dt)     # [s]
         # the commands of the last round trip, oldest first: (time sent [s], v (N,) [m/s], w (N,) [rad/s])
         self._in_flight: deque = deque()
+        self.rejected: dict[str, str] = {}
+        # the last believed pose of each robot: x, y [m], stamp [s] (NaN before the first)
+        self._believed = np.full((sim.n_robots, 3), np.nan)
+        world = sim.scenario.world
+        margin = WORLD_MARGIN + WORLD_MARGIN_FRACTION * max(world.width, world.height)
+        self._bounds = (-margin, -margin, world.width + margin, world.height + margin)
 
     @property
     def lost(self) -> np.ndarray:
@@ -89,15 +103,40 @@ class RealRun:
         heading = sim.heading.copy()
         for i, rid in enumerate(sim.ids):       # the link speaks dicts by id; this is the edge to arrays
             pose = poses.get(rid)
-            if pose is None:
+            if pose is None or self.state[i] == LinkState.IMPLAUSIBLE:
                 continue
+            if pose.stamp != self._believed[i, 2]:
+                why = self._implausible(i, pose)
+                if why:
+                    self.state[i] = LinkState.IMPLAUSIBLE
+                    self.rejected[rid] = why
+                    continue
+                self._believed[i] = (pose.x, pose.y, pose.stamp)
             if now - pose.stamp <= self.config.pose_timeout:
                 self.state[i] = LinkState.CONNECTED
                 pos[i] = (pose.x, pose.y)
-                heading[i] = math.radians(pose.heading_deg)
+                heading[i] = math.radians(math.fmod(pose.heading_deg, 360.0))
             else:
                 self.state[i] = LinkState.LOST
         return pos, heading
+
+    def _implausible(self, i: int, pose) -> str:
+        """Why robot i's new pose cannot be true ("" when it can): not finite, outside the world and its
+        margin, or farther from the last believed pose than the robot can move in the time between them."""
+        x, y = pose.x, pose.y
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(pose.heading_deg)):
+            return "a non-finite pose"
+        x0, y0, x1, y1 = self._bounds
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            return f"a pose at ({x:.6g}, {y:.6g}) m, outside the world and its margin"
+        bx, by, stamp = self._believed[i]
+        if math.isfinite(stamp):
+            jump = math.hypot(x - bx, y - by)
+            reach = SPEED_SLACK * float(self.sim.max_speed[i]) * max(pose.stamp - stamp, 0.0) + JUMP_SLACK
+            if jump > reach:
+                return (f"a jump of {jump:.3g} m in {max(pose.stamp - stamp, 0.0):.3g} s, more than it can move "
+                        f"({reach:.3g} m)")
+        return ""
 
     def predict(self, pos: np.ndarray, heading: np.ndarray, now: float) -> tuple[np.ndarray, np.ndarray]:
         """The poses the robots will have when the next command takes effect: pos (N, 2) [m] and heading (N,)
@@ -148,7 +187,8 @@ class RealRun:
 @dataclass
 class RealResult:
     """The outcome of run_real: the simulation (its metrics and arrivals), ticks done, wall time [s], the
-    link's counters, and whether every robot with a target arrived."""
+    link's counters, whether every robot with a target arrived, each robot's link state, and why the poses of
+    the robots marked implausible were not believed."""
 
     sim: Simulation
     ticks: int
@@ -156,6 +196,7 @@ class RealResult:
     stats: LinkStats
     all_arrived: bool
     state: list[str]
+    rejected: dict[str, str]
 
 
 def run_real(scenario: Scenario, max_steps: int | None = None, *, link: RobotLink | None = None,
@@ -207,7 +248,8 @@ def run_real(scenario: Scenario, max_steps: int | None = None, *, link: RobotLin
         run.stop()
         if own_link:
             link.close()
-    return RealResult(sim, run.ticks, clock() - start, link.stats, sim.all_arrived, run.state_names())
+    return RealResult(sim, run.ticks, clock() - start, link.stats, sim.all_arrived, run.state_names(),
+                      dict(run.rejected))
 
 
 def cmd_real(args) -> int:
@@ -217,12 +259,16 @@ def cmd_real(args) -> int:
     """
     import dataclasses
     import json
+    from pathlib import Path
 
     from robpath.engine.report import metrics_dict
     from robpath.io import load_scenario
+    from robpath.model.hardware import INSECURE_WARNING
 
     scenario = load_scenario(args.scenario)
-    config = HardwareConfig.from_mapping(scenario.hardware)
+    config = HardwareConfig.from_mapping(scenario.hardware, base=Path(args.scenario).resolve().parent)
+    if config.link == "udp" and config.insecure:
+        print(INSECURE_WARNING, file=sys.stderr, flush=True)
     if args.port is not None:
         config = dataclasses.replace(config, bind=(config.bind[0], args.port))
     try:
@@ -233,6 +279,9 @@ def cmd_real(args) -> int:
     report = metrics_dict(result.sim, str(args.scenario), result.wall_time)
     report["link"] = {"kind": config.link, **result.stats.as_dict()}
     report["robot_state"] = dict(zip(result.sim.ids, result.state))
+    report["rejected_poses"] = result.rejected
+    for rid, why in result.rejected.items():
+        print(f"robpath: robot {rid} was stopped and not believed: it reported {why}", file=sys.stderr)
     if args.json:
         print(json.dumps(report, indent=2))
     else:

@@ -1,8 +1,10 @@
-"""The UDP link: JSON datagrams between RobPath's one socket and each robot (see docs/hardware.md).
+"""The UDP link: signed JSON datagrams between RobPath's one socket and each robot (see docs/hardware.md).
 
 A non-blocking socket and no thread: ``poll`` drains whatever has arrived, ``poses`` drains and answers. A
-robot's address is configured or learned from its pose datagrams. Every datagram that does not fit the protocol
-is counted in ``stats`` and dropped; nothing a peer sends can raise.
+robot's address is configured or pinned to the first address a valid pose of it comes from; poses from any other
+address are refused and its commands go only there. Every datagram that does not fit the protocol (unsigned,
+forged, replayed, from the wrong address, malformed) is counted in ``stats`` and dropped; nothing a peer sends can
+raise.
 """
 
 from __future__ import annotations
@@ -68,37 +70,59 @@ def drain(sock: socket.socket, stats, handle: Callable[[bytes, Address], None], 
         handle(*got)
 
 
+def resolve(address: Address, family: int = socket.AF_INET) -> Address:
+    """(IP, port) of a configured (host, port), as datagrams from it show their sender. Raises HardwareError."""
+    try:
+        infos = socket.getaddrinfo(address[0], int(address[1]), family, socket.SOCK_DGRAM)
+    except (OSError, UnicodeError) as err:
+        raise HardwareError(f"cannot resolve the robot address {address[0]}:{address[1]} of hardware.robots: "
+                            f"{getattr(err, 'strerror', None) or err}") from None
+    return infos[0][4][:2]
+
+
 class UdpLink:
     """RobPath's side of the UDP protocol for the robots ``robot_ids``.
 
     bind : (host, port) of RobPath's socket; addresses : {robot_id: (host, port)} known before the first pose;
-    restart_after [s] : a robot silent this long may restart its seq from anywhere; clock : the time source of
-    the poses' stamps [s].
+    key : the shared key datagrams are signed and checked with, None for the unauthenticated protocol;
+    restart_after [s] : without a key, a robot silent this long may restart its seq from anywhere (with a key
+    seqs never restart: that window would let old datagrams be replayed); clock : the time source of the poses'
+    stamps [s].
     """
 
     def __init__(self, robot_ids: Iterable[str], bind: Address = ("127.0.0.1", 0),
                  addresses: Mapping[str, Address] | None = None, restart_after: float = 0.5,
-                 clock: Callable[[], float] = time.monotonic):
+                 clock: Callable[[], float] = time.monotonic, key: bytes | None = None):
         self.robot_ids = tuple(robot_ids)
         self._known = set(self.robot_ids)
         self.bind = (str(bind[0]), int(bind[1]))
         self._configured = dict(addresses or {})
         self._learned: dict[str, Address] = {}
         self._poses: dict[str, Pose] = {}
-        self._seq = dict.fromkeys(self.robot_ids, 0)
-        self._filter = wire.SequenceFilter(restart_after)
+        self.key = key
+        # signed commands start above any earlier run's, as the robots never let a seq restart
+        self._seq = dict.fromkeys(self.robot_ids, 0 if key is None else wire.first_seq())
+        self._filter = wire.SequenceFilter(restart_after if key is None else None)
         self.clock = clock
         self.stats = LinkStats()
         self.sock: socket.socket | None = None
 
     @classmethod
     def from_config(cls, config, robot_ids: Iterable[str], clock: Callable[[], float] = time.monotonic) -> "UdpLink":
-        return cls(robot_ids, config.bind, config.addresses(), restart_after=config.pose_timeout, clock=clock)
+        return cls(robot_ids, config.bind, config.addresses(), restart_after=config.pose_timeout, clock=clock,
+                   key=config.link_key())
 
     # --------------------------------------------------------------- protocol
     def connect(self) -> None:
         if self.sock is None:
-            self.sock = open_udp_socket(*self.bind)
+            # compared with each datagram's sender, so names become the IP addresses datagrams come from
+            sock = open_udp_socket(*self.bind)
+            try:
+                self._configured = {rid: resolve(address, sock.family) for rid, address in self._configured.items()}
+            except HardwareError:
+                sock.close()
+                raise
+            self.sock = sock
 
     @property
     def address(self) -> Address:
@@ -132,7 +156,7 @@ class UdpLink:
             w = float(w) if math.isfinite(w) else 0.0
             self._seq[rid] += 1
             try:
-                sock.sendto(wire.encode("cmd", rid, self._seq[rid], (v, w)), address)
+                sock.sendto(wire.encode("cmd", rid, self._seq[rid], (v, w), self.key), address)
             except OSError:
                 self.stats.send_errors += 1
             else:
@@ -166,22 +190,30 @@ class UdpLink:
             raise HardwareError("the UDP link is not connected; call connect() first")
         return self.sock
 
+    def pinned(self, robot_id: str) -> Address | None:
+        """The only address poses of ``robot_id`` are accepted from and its commands go to (None: not yet)."""
+        return self._configured.get(robot_id) or self._learned.get(robot_id)
+
     def _handle(self, data: bytes, sender: Address) -> None:
-        message = wire.decode(data, "pose")
-        if message == wire.OVERSIZED:
-            self.stats.dropped_oversized += 1
-            return
-        if message == wire.MALFORMED:
-            self.stats.dropped_malformed += 1
+        message = wire.decode(data, "pose", self.key)
+        if isinstance(message, str):
+            name = {wire.OVERSIZED: "dropped_oversized", wire.BAD_MAC: "dropped_bad_mac"}.get(message,
+                                                                                            "dropped_malformed")
+            setattr(self.stats, name, getattr(self.stats, name) + 1)
             return
         if message.id not in self._known:
             self.stats.dropped_unknown_id += 1
+            return
+        sender = sender[:2]
+        pinned = self.pinned(message.id)
+        if pinned is not None and pinned != sender:
+            self.stats.dropped_wrong_sender += 1
             return
         now = self.clock()
         if not self._filter.accept(message.id, message.seq, now):
             self.stats.dropped_stale_seq += 1
             return
-        if message.id not in self._configured:
-            self._learned[message.id] = sender[:2]
+        if pinned is None:
+            self._learned[message.id] = sender
         x, y, heading = message.values
         self._poses[message.id] = Pose(x, y, heading, now)

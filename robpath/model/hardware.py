@@ -9,17 +9,24 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from robpath.errors import ScenarioError
+from robpath.errors import HardwareError, ScenarioError
 
 LINKS = ("udp", "rosbridge")
 DEFAULT_HOST = "127.0.0.1"    # loopback unless the file says otherwise: a robot link is never exposed by default
 DEFAULT_PORT = 47800          # RobPath's UDP port when ``bind`` gives none
 DEFAULT_ROSBRIDGE_PORT = 9090  # rosbridge_server's default
 MIN_COMMANDS_PER_WATCHDOG = 2  # a robot must hear at least this many commands per watchdog period
-KEYS = ("link", "bind", "server", "robots", "pose_timeout", "watchdog", "rate", "latency")
+KEYS = ("link", "bind", "server", "robots", "pose_timeout", "watchdog", "rate", "latency", "key", "key_file",
+        "insecure")
+MIN_KEY_LENGTH = 16           # [bytes] a shorter shared key is refused (a guessable key authenticates nothing)
+MAX_KEY_LENGTH = 4096         # [bytes] a key file larger than this is not a key
+INSECURE_WARNING = ("robpath: WARNING: hardware.insecure is true: robot datagrams are not authenticated, so anyone "
+                    "who can reach the link's UDP port can drive the robots; give a shared key (hardware.key_file) "
+                    "on any network you do not fully trust")
 _NAMESPACE = re.compile(r"^/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$")
 _HOSTNAME = re.compile(r"^[A-Za-z0-9]([A-Za-z0-9.\-]*[A-Za-z0-9])?$")
 
@@ -41,6 +48,9 @@ class HardwareConfig:
     latency : [s] the expected round trip from a robot measuring its pose to that robot executing the command
         planned from it; each measured pose is predicted forward over it with the commands already sent
         (0: poses are used as measured)
+    key : the shared key written in the file (UDP); key_file : the file holding it, relative to the scenario's
+        folder; insecure : True for the unauthenticated protocol (no key)
+    secret : the key's bytes once read (``from_mapping`` with ``base``, or ``key`` itself); None until then
     """
 
     link: str = "udp"
@@ -51,11 +61,18 @@ class HardwareConfig:
     watchdog: float = 0.5
     rate: float | None = None
     latency: float = 0.0
+    key_file: str | None = None
+    insecure: bool = False
+    secret: bytes | None = field(default=None, repr=False)
 
     # ------------------------------------------------------------------ reading
     @classmethod
-    def from_mapping(cls, mapping: Mapping[str, Any] | None, path: str = "hardware") -> "HardwareConfig":
-        """Read the section; None or an empty mapping gives every default. Raises ScenarioError(path=...)."""
+    def from_mapping(cls, mapping: Mapping[str, Any] | None, path: str = "hardware",
+                     base: str | Path | None = None) -> "HardwareConfig":
+        """Read the section; None or an empty mapping gives every default. Raises ScenarioError(path=...).
+
+        base : the scenario's folder; when given, ``key_file`` is read from it (else only its form is checked).
+        """
         if mapping is None:
             return cls()
         if not isinstance(mapping, Mapping):
@@ -82,12 +99,27 @@ class HardwareConfig:
             values["latency"] = _non_negative(mapping["latency"], f"{path}.latency", "[s]")
         if mapping.get("rate") is not None:
             values["rate"] = _positive(mapping["rate"], f"{path}.rate", "[Hz]")
+        values.update(_trust(mapping, path, link, base))
         config = cls(**values)
         if config.rate is not None:
             config.check_rate(config.rate, f"{path}.rate")
         return config
 
     # ------------------------------------------------------------------ using
+    def link_key(self) -> bytes | None:
+        """The shared key the UDP link signs and checks with; None in insecure mode. Raises HardwareError when
+        the section names no key (and is not insecure) or its key file was not read."""
+        if self.insecure:
+            return None
+        if self.secret is not None:
+            return self.secret
+        if self.key_file is not None:
+            raise HardwareError(f"hardware.key_file {self.key_file!r} was not read: the scenario's folder is "
+                                f"unknown (open the scenario from a file)")
+        raise HardwareError("the UDP link needs a shared key: set hardware.key_file (a file beside the scenario "
+                            "holding at least 16 random characters, the same on every robot) or hardware.key; "
+                            "hardware.insecure: true runs the old unauthenticated protocol")
+
     def robot_map(self) -> dict[str, str]:
         """{robot_id: "host:port" or namespace} of the robots the file lists."""
         return dict(self.robots)
@@ -176,6 +208,61 @@ def _robots(value: Any, path: str, link: str) -> tuple[tuple[str, str], ...]:
                                 f"_ and /), got {_describe(where)}", path=entry)
         out.append((rid, where))
     return tuple(out)
+
+
+def _trust(mapping: Mapping[str, Any], path: str, link: str, base: str | Path | None) -> dict[str, Any]:
+    """key, key_file and insecure, checked: at most one way of giving the key, none with insecure, UDP only."""
+    given = [k for k in ("key", "key_file") if mapping.get(k) is not None]
+    insecure = mapping.get("insecure", False)
+    if insecure is None:
+        insecure = False
+    if not isinstance(insecure, bool):
+        raise ScenarioError(f"expected true or false, got {_describe(insecure)}", path=f"{path}.insecure")
+    if len(given) == 2:
+        raise ScenarioError("give the shared key once: key or key_file, not both", path=f"{path}.key")
+    if given and insecure:
+        raise ScenarioError("insecure: true turns authentication off, but a key is given; remove one of them",
+                            path=f"{path}.insecure")
+    if (given or insecure) and link != "udp":
+        name = given[0] if given else "insecure"
+        raise ScenarioError("applies to the UDP link only; a rosbridge link is restricted by the network "
+                            "instead (see docs/hardware.md, Trust and networks)", path=f"{path}.{name}")
+    out: dict[str, Any] = {"insecure": insecure}
+    if "key" in given:
+        key = mapping["key"]
+        if not isinstance(key, str):
+            raise ScenarioError(f"expected the shared key as a string, got {_describe(key)}", path=f"{path}.key")
+        out["secret"] = _check_key(key.strip().encode("utf-8"), f"{path}.key", "the key")
+    if "key_file" in given:
+        name = mapping["key_file"]
+        if not isinstance(name, str) or not name.strip():
+            raise ScenarioError(f"expected a file name, relative to the scenario's folder, got {_describe(name)}",
+                                path=f"{path}.key_file")
+        out["key_file"] = name
+        if base is not None:
+            out["secret"] = read_key_file(Path(base) / name, f"{path}.key_file")
+    return out
+
+
+def read_key_file(file: Path, path: str = "hardware.key_file") -> bytes:
+    """The shared key in ``file``: its content without surrounding white space. Raises ScenarioError(path)."""
+    try:
+        with open(file, "rb") as handle:
+            data = handle.read(MAX_KEY_LENGTH + 1)
+    except OSError as err:
+        raise ScenarioError(f"cannot read the key file {str(file)!r}: {err.strerror or err}", path=path) from None
+    if len(data) > MAX_KEY_LENGTH:
+        raise ScenarioError(f"the key file {str(file)!r} is larger than {MAX_KEY_LENGTH} bytes; it must hold "
+                            f"only the key", path=path)
+    return _check_key(data.strip(), path, f"the key file {str(file)!r}")
+
+
+def _check_key(key: bytes, path: str, what: str) -> bytes:
+    if len(key) < MIN_KEY_LENGTH:
+        raise ScenarioError(f"{what} holds {len(key)} bytes; a shared key needs at least {MIN_KEY_LENGTH} "
+                            f"(make one with: python -c \"import secrets; print(secrets.token_hex(32))\")",
+                            path=path)
+    return key
 
 
 def _positive(value: Any, path: str, unit: str) -> float:

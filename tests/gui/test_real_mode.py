@@ -18,6 +18,7 @@ from PySide6.QtWidgets import QLabel
 
 from robpath.gui.real_mode import RealStepper
 from robpath.gui.simulation_controller import TICK_MS, SimulatedStepper
+from robpath.hardware import wire
 from robpath.hardware.realmode import LinkState
 from robpath.io import save_scenario
 from robpath.model.entities import RobotSpec, Target
@@ -30,11 +31,13 @@ START_MS = 90_000       # a loaded 2-core machine may take many seconds to start
 RUN_MS = 120_000        # the run itself is a few seconds of robot time
 STOP_MS = 30_000
 WATCHDOG = 0.5          # [s] the scenario's hardware.watchdog
+KEY = "three-robots-test-key"   # the scenario's shared key
 
 
 def three_robots(hardware: dict | None = None) -> Scenario:
     """Three robots cross a 6 m × 4 m room to their own targets, 3 m away; RobPath binds any free port."""
-    hw = {"link": "udp", "bind": "127.0.0.1:0", "pose_timeout": 0.6, "watchdog": WATCHDOG}
+    hw = {"link": "udp", "bind": "127.0.0.1:0", "pose_timeout": 0.6, "watchdog": WATCHDOG,
+          "key": KEY}
     robots = tuple(RobotSpec(id=f"r{k}", position=(1.0, y), heading=0.0, target=f"t{k}")
                    for k, y in enumerate((1.0, 2.0, 3.0), 1))
     targets = tuple(Target(id=f"t{k}", position=(4.5, y), radius=0.4) for k, y in enumerate((1.0, 2.0, 3.0), 1))
@@ -141,8 +144,7 @@ class FakeRobots:
         self.seq += 1
         for robot in robots:
             x, y = robot.position
-            pose = {"type": "pose", "id": robot.id, "seq": self.seq, "x": x, "y": y, "heading": 0.0}
-            self.sock.sendto(json.dumps(pose).encode(), robpath)
+            self.sock.sendto(wire.encode("pose", robot.id, self.seq, (x, y, 0.0), KEY.encode()), robpath)
         return True
 
     def drain(self) -> list[dict]:
@@ -151,7 +153,7 @@ class FakeRobots:
                 data, _ = self.sock.recvfrom(2048)
             except BlockingIOError:
                 return self.commands
-            self.commands.append(json.loads(data))
+            self.commands.append(json.loads(data[wire.MAC_LENGTH + 1:]))
 
 
     def close(self):

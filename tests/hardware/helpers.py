@@ -25,6 +25,7 @@ from robpath.model import CircleObstacle, RobotSpec, Scenario, SimParams, Target
 
 WATCHDOG = 0.5     # [s] the scenarios' hardware.watchdog
 POSE_TIMEOUT = 0.6  # [s] above the emulated latency with a few losses in a row
+KEY = "five-robots-test-key-0123456789"   # the scenarios' shared key
 
 
 def five_robots(port: int = 0) -> Scenario:
@@ -40,7 +41,7 @@ def five_robots(port: int = 0) -> Scenario:
                     obstacles=(CircleObstacle(id="pillar", center=(4.0, 3.0), radius=0.3),),
                     robots=robots, targets=targets, sim=SimParams(dt=0.05, max_steps=1200, seed=0),
                     hardware={"link": "udp", "bind": f"127.0.0.1:{port}", "pose_timeout": POSE_TIMEOUT,
-                              "watchdog": WATCHDOG})
+                              "watchdog": WATCHDOG, "key": KEY})
 
 
 def wait_until(condition, timeout: float, what: str, step: float = 0.02):

@@ -82,5 +82,6 @@ def test_shipped_scenario_loads_and_expands():
     from robpath.model.placement import expand_robots
 
     scenario = load_scenario(SCENARIO)
-    HardwareConfig.from_mapping(scenario.hardware)
+    config = HardwareConfig.from_mapping(scenario.hardware, base=SCENARIO.parent)
+    assert len(config.link_key()) == 64
     assert [r.id for r in expand_robots(scenario)] == ["r1", "r2", "r3", "r4", "r5"]

@@ -115,10 +115,10 @@ def test_five_robots_arrive_through_latency_and_loss_while_garbage_is_dropped(pa
     assert result["all_arrived"], metrics["per_robot"]
     assert metrics["collisions"] == {"robot_obstacle": 0, "robot_robot": 0}
     stats = result["stats"]
-    # RobPath counted all but the two datagrams meant for robots, which it reads as malformed poses
+    # the link is signed: everything unsigned is refused before it is read, oversized datagrams before that
     assert stats["dropped_oversized"] == 2
-    assert stats["dropped_unknown_id"] == 1
-    assert stats["dropped_malformed"] == sent - 3
+    assert stats["dropped_bad_mac"] == sent - 2
+    assert stats["dropped_unknown_id"] == stats["dropped_malformed"] == 0
     # after the end every robot stands still (stop commands or, failing them, the watchdog)
     truth = wait_until(lambda: (s := pair.status()) and all(r["v"] == 0 and r["w"] == 0
                                                              for r in s["robots"].values()) and s,
@@ -128,9 +128,7 @@ def test_five_robots_arrive_through_latency_and_loss_while_garbage_is_dropped(pa
     assert truth["min_obstacle_clearance"] > 0
     five = len(truth["robots"])
     assert truth["stats"]["dropped_oversized"] == 2 * five
-    # a robot reads the pose for "ghost" as a malformed command, and refuses the command for "ghost"
-    assert truth["stats"]["dropped_unknown_id"] == five
-    assert truth["stats"]["dropped_malformed"] == (sent - 3) * five
+    assert truth["stats"]["dropped_bad_mac"] == (sent - 2) * five
     assert 0 < truth["lost_in"] and 0 < truth["lost_out"]           # the emulated network did lose datagrams
 
 

@@ -161,13 +161,16 @@ def test_emulator_survives_and_counts_garbage(link, emulated):
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as raw:
         for address in targets:
             for data in (b"\x00\xff", b"{" * 1000, b"y" * 2000,
-                         wire.encode("cmd", "ghost", 1, (1.0, 0.0)),
-                         wire.encode("cmd", "r2", 1, (1.0, 0.0)),     # a command for another robot
+                         wire.encode("cmd", "r1", 10 ** 9, (1.0, 0.0)),    # a stranger's well-formed command
                          b'{"type": "cmd", "id": "r1", "seq": 1, "v": NaN, "w": 0}'):
                 raw.sendto(data, address)
-    wait_until(lambda: emulator.stats.received == 6 * 5, 20, "every datagram to be read")
+    for address in targets:                               # well-formed, from RobPath's own socket
+        for data in (wire.encode("cmd", "ghost", 1, (1.0, 0.0)), wire.encode("cmd", "r2", 1, (1.0, 0.0))):
+            link.sock.sendto(data, address)
+    wait_until(lambda: emulator.stats.received == 7 * 5, 20, "every datagram to be read")
     stats = emulator.stats
-    assert (stats.dropped_malformed, stats.dropped_oversized, stats.dropped_unknown_id) == (15, 5, 9)
+    assert (stats.dropped_malformed, stats.dropped_oversized, stats.dropped_wrong_sender,
+            stats.dropped_unknown_id) == (15, 5, 5, 9)
     assert emulator.commands_applied[1] == 1          # the one real command for r2 reached r2
     assert emulator.v[1] == 1.0
     assert emulator.status()["robots"]["r1"]["commands"] == 0

@@ -157,16 +157,28 @@ def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a + scale_rows(t, ab)
 
 
+DENSE_MAX_CELLS = 1 << 20     # a uniform grid of more cells than this (or listing more) is kept sparse instead
+DENSE_PER_BOX = 64            # ... as is one listing more than this many (cell, box) entries per box
+
+
 class BoxGrid:
-    """A uniform grid over boxes, answering "which boxes can a point be in" as index pairs.
+    """A grid over boxes, answering "which boxes can a point be in" as index pairs (point-major, boxes in
+    ascending order for each point).
 
     Each box is listed in every cell it overlaps; a point then takes the boxes of its own cell only. Cells
     outside the covered area clamp to its edge, so a far point still meets the boxes on that side and its cell.
+    When a uniform grid over the boxes would be large (a world of many kilometres, a wall kilometres long), the
+    grid is sparse and hierarchical instead: each box goes to the level whose cells are about its size, and only
+    the cells boxes occupy are kept, as sorted keys found with ``np.searchsorted``; memory and time then follow
+    the number of boxes and points, not the area they span. Both forms give the same pairs for the same boxes.
     """
 
-    def __init__(self, boxes: np.ndarray, cell: float):
-        """boxes : (B, 4) (xmin, ymin, xmax, ymax) [m]; cell : cell size [m]."""
+    def __init__(self, boxes: np.ndarray, cell: float, sparse: bool | None = None):
+        """boxes : (B, 4) (xmin, ymin, xmax, ymax) [m]; cell : cell size [m]; sparse : force a form (tests)."""
         self.cell = max(float(cell), MIN_CELL)
+        self.n_boxes = len(boxes)
+        self.levels: list[_SparseLevel] = []
+        self.sparse = False
         if len(boxes) == 0:
             self.origin = np.zeros(2)
             self.shape = (1, 1)
@@ -175,7 +187,12 @@ class BoxGrid:
             return
         self.origin = boxes[:, :2].min(axis=0)
         top = boxes[:, 2:].max(axis=0)
-        nx, ny = np.maximum(np.ceil((top - self.origin) / self.cell).astype(np.intp), 1)
+        extent = np.ceil((top - self.origin) / self.cell)
+        self.sparse = bool(sparse) if sparse is not None else not self._dense_fits(boxes, extent)
+        if self.sparse:
+            self._build_levels(boxes)
+            return
+        nx, ny = np.maximum(extent.astype(np.intp), 1)
         self.shape = (int(nx), int(ny))
         lo = self._cell_xy(boxes[:, :2])
         hi = self._cell_xy(boxes[:, 2:])
@@ -189,16 +206,76 @@ class BoxGrid:
         self.items = box_of[order]
         self.cell_start = np.searchsorted(cell_id[order], np.arange(self.shape[0] * self.shape[1] + 1))
 
+    def _dense_fits(self, boxes: np.ndarray, extent: np.ndarray) -> bool:
+        """Whether the uniform grid and its (cell, box) lists stay small, judged before allocating either."""
+        if not np.all(np.isfinite(extent)) or float(extent[0]) * float(extent[1]) > DENSE_MAX_CELLS:
+            return False
+        spans = np.floor((boxes[:, 2:] - boxes[:, :2]) / self.cell) + 2     # cells per axis, at most
+        return float((spans[:, 0] * spans[:, 1]).sum()) <= max(DENSE_MAX_CELLS, DENSE_PER_BOX * len(boxes))
+
+    def _build_levels(self, boxes: np.ndarray) -> None:
+        size = np.maximum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])
+        # level L has cells of cell * 2**L, at least the size of its boxes: each box covers at most 2 x 2 cells
+        level = np.ceil(np.log2(np.maximum(size / self.cell, 1.0))).astype(np.intp)
+        for value in np.unique(level):
+            chosen = np.flatnonzero(level == value)
+            self.levels.append(_SparseLevel(boxes.take(chosen, axis=0), chosen, self.cell * 2.0 ** int(value)))
+
     def _cell_xy(self, xy: np.ndarray) -> np.ndarray:
-        ij = np.floor((xy - self.origin) / self.cell).astype(np.intp)
-        return np.clip(ij, 0, np.array(self.shape) - 1)
+        ij = np.floor((xy - self.origin) / self.cell)
+        return np.clip(ij, 0, np.array(self.shape) - 1).astype(np.intp)
 
     def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(point index (P,), box index (P,)) for every box listed in each point's cell."""
+        if self.sparse:
+            return self._query_levels(points)
         ij = self._cell_xy(points)
         cid = ij[:, 0] * self.shape[1] + ij[:, 1]
         point_of, slot = _expand(self.cell_start[cid], self.cell_start[cid + 1] - self.cell_start[cid])
         return point_of, self.items[slot]
+
+    def _query_levels(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        found = [level.query(points) for level in self.levels]
+        if len(found) == 1:
+            return found[0]
+        point_of = np.concatenate([f[0] for f in found])
+        box = np.concatenate([f[1] for f in found])
+        order = np.argsort(point_of.astype(np.int64) * self.n_boxes + box, kind="stable")
+        return point_of.take(order), box.take(order)
+
+
+class _SparseLevel:
+    """One level of a sparse BoxGrid: boxes no larger than its cells, listed under the keys of the (at most
+    four) cells each overlaps; only those keys are stored, sorted."""
+
+    def __init__(self, boxes: np.ndarray, ids: np.ndarray, cell: float):
+        self.cell = cell
+        self.origin = boxes[:, :2].min(axis=0)
+        lo = np.floor((boxes[:, :2] - self.origin) / cell)
+        hi = np.floor((boxes[:, 2:] - self.origin) / cell)
+        self.top = hi.max(axis=0)                    # the last occupied cell on each axis (as floats)
+        self.rows = int(self.top[1]) + 3             # rows -1 .. top + 1: the cells around are keys too
+        lo, hi = lo.astype(np.int64), hi.astype(np.int64)
+        span_x, span_y = hi[:, 0] - lo[:, 0] + 1, hi[:, 1] - lo[:, 1] + 1
+        box_of, local = _expand(np.zeros(len(boxes), np.intp), span_x * span_y)
+        key = (lo[box_of, 0] + local % span_x[box_of]) * self.rows + lo[box_of, 1] + local // span_x[box_of] + 1
+        order = np.argsort(key, kind="stable")       # stable: boxes stay in ascending order within a cell
+        key = key.take(order)
+        self.items = ids.take(box_of.take(order))
+        first = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
+        self.keys = key.take(first)
+        self.starts = np.append(first, len(key))
+
+    def query(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # a point beyond the occupied cells goes to a cell just outside them, which holds no box
+        ij = np.clip(np.floor((points - self.origin) / self.cell), -1, self.top + 1).astype(np.int64)
+        key = ij[:, 0] * self.rows + ij[:, 1] + 1
+        at = np.minimum(np.searchsorted(self.keys, key), len(self.keys) - 1)
+        hit = self.keys.take(at) == key
+        first = np.where(hit, self.starts.take(at), 0)
+        count = np.where(hit, self.starts.take(at + 1) - self.starts.take(at), 0)
+        point_of, slot = _expand(first, count)
+        return point_of, self.items.take(slot)
 
 
 @dataclass

@@ -117,8 +117,9 @@ class TrailsItem(QGraphicsItem):
 
     def _allocate(self, pixels_per_metre: float):
         width, height = self._rect.width(), self._rect.height()
-        density = max(TRAIL_MIN_DENSITY, min(float(pixels_per_metre),
-                                             math.sqrt(TRAIL_MAX_PIXELS / max(width * height, 1e-9))))
+        # never more than TRAIL_MAX_PIXELS, even in a world too large for TRAIL_MIN_DENSITY (kilometres wide)
+        most = math.sqrt(TRAIL_MAX_PIXELS / max(width * height, 1e-9))
+        density = min(max(TRAIL_MIN_DENSITY, min(float(pixels_per_metre), most)), most)
         w, h = max(1, int(math.ceil(width * density))), max(1, int(math.ceil(height * density)))
         if (h, w) == self._pixels.shape and density == self._density:
             return

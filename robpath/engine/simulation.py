@@ -15,6 +15,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
+from robpath.engine.budget import check_robot_pairs
 from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
                                      unit_rows)
 from robpath.engine.metrics import Metrics
@@ -77,6 +78,7 @@ class Simulation:
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, step_reach)
+        check_robot_pairs(self._initial_pos, self.robot_pair_reach() + NEIGHBOUR_SKIN)   # before any pair list
         self.technique = make_technique(self.technique_name)
         self.notes: list[str] = []
         self.set_obstacles(scenario.obstacles)
@@ -434,6 +436,12 @@ class Simulation:
             self._tree_step = (self.step_count, id(self.pos))
         return self._tree
 
+    def robot_pair_reach(self) -> float:
+        """The reach [m] of the robot pairs a step needs: that of the field, the conflict predicate or one step."""
+        r_max = float(self.radius.max(initial=0.0))
+        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
+        return 2 * r_max + max(self.scenario.field.robot_rho0, step_reach) + 1e-9
+
     def _robot_pairs(self, reach: float):
         """Robot pairs i < j with centres within ``reach`` [m]: (i, j, p_i − p_j (P, 2), distance (P,)).
 
@@ -491,11 +499,7 @@ class Simulation:
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
-        # robot pairs within reach of either the field, the conflict predicate or one step
-        r_max = float(self.radius.max(initial=0.0))
-        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
-        reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
-        i, j, d_ij, dist_ij = self._robot_pairs(reach)
+        i, j, d_ij, dist_ij = self._robot_pairs(self.robot_pair_reach())
         pairs = np.array((i, j))
         rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
 

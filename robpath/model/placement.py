@@ -16,6 +16,7 @@ RANDOM_MAX_ROUNDS = 200      # rounds of dart throwing at most
 RANDOM_IDLE_ROUNDS = 3       # rounds in a row that place nothing: the area is full, "cannot fit"
 GRID_MAX_CELLS = 64          # cells per robot at most while refining a grid around obstacles
 SPACING_SLACK = 1.05         # grid cells are at least this many diameters apart
+IDLE_FRACTION = 1e-3         # a round of darts placing fewer than this fraction of the group counts as idle
 
 
 def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
@@ -29,8 +30,8 @@ def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
     placed: list[RobotSpec] = []
     # explicit robots are where the file says, so every group keeps clear of all of them, wherever they are listed
     explicit = [_with_defaults(e, scenario) for e in scenario.robots if isinstance(e, RobotSpec)]
-    taken_xy: list[np.ndarray] = [np.asarray(r.position, dtype=float) for r in explicit]
-    taken_r: list[float] = [r.radius for r in explicit]
+    taken = _Taken(sum(e.count for e in scenario.robots if isinstance(e, RobotGroup)) + len(explicit))
+    taken.add(np.array([r.position for r in explicit], dtype=float).reshape(-1, 2), [r.radius for r in explicit])
     explicit_iter = iter(explicit)
     group_number = 0
     for index, entry in enumerate(scenario.robots):
@@ -43,7 +44,8 @@ def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
                                             radius=entry.radius, max_speed=entry.max_speed,
                                             max_turn_rate=entry.max_turn_rate, sensor_range=entry.sensor_range),
                                   scenario)
-        existing = (np.array(taken_xy).reshape(-1, 2), np.array(taken_r))
+        _check_room(entry, template.radius, scenario, taken, index)
+        existing = _Existing(*taken.near(entry.area, template.radius))
         if entry.kind == "grid":
             xy = _grid_positions(entry, template.radius, regions, scenario, existing)
         else:
@@ -54,13 +56,88 @@ def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
                 f"expected room for {entry.count} robots of radius {template.radius:g} in area "
                 f"{list(entry.area)}, found room for {len(xy)}; enlarge the area or lower the count",
                 path=f"robots[{index}]")
-        for k, (x, y) in enumerate(xy[: entry.count], start=1):
-            placed.append(RobotSpec(id=f"{prefix}{k}", position=(float(x), float(y)), heading=template.heading,
-                                    target=template.target, radius=template.radius, max_speed=template.max_speed,
-                                    max_turn_rate=template.max_turn_rate, sensor_range=template.sensor_range))
-        taken_xy.extend(xy[: entry.count])
-        taken_r.extend([template.radius] * entry.count)
+        xy = xy[: entry.count]
+        # the nearest target of each robot without one, found here for the whole group at once
+        targets = [template.target] * len(xy) if template.target is not None or not scenario.targets \
+            else _nearest_targets(xy, scenario)
+        for k, ((x, y), target) in enumerate(zip(xy.tolist(), targets), start=1):
+            placed.append(RobotSpec(f"{prefix}{k}", (x, y), template.heading, target, template.radius,
+                                    template.max_speed, template.max_turn_rate, template.sensor_range))
+        taken.add(xy[: entry.count], template.radius)
     return tuple(_assign_targets(placed, scenario))
+
+
+class _Taken:
+    """The centres and radii of the robots placed so far, in one buffer that grows by doubling (a list of
+    rows would cost a hundred bytes per robot and a copy of everything for every group)."""
+
+    def __init__(self, expected: int):
+        self.n = 0
+        self.xy = np.empty((max(int(min(expected, 1 << 16)), 1), 2))
+        self.r = np.empty(len(self.xy))
+
+    def add(self, xy: np.ndarray, radius) -> None:
+        k = len(xy)
+        if self.n + k > len(self.xy):
+            size = max(2 * len(self.xy), self.n + k)
+            self.xy = np.concatenate([self.xy[: self.n], np.empty((size - self.n, 2))])
+            self.r = np.concatenate([self.r[: self.n], np.empty(size - self.n)])
+        self.xy[self.n:self.n + k] = xy
+        self.r[self.n:self.n + k] = radius
+        self.n += k
+
+    def near(self, area, radius: float) -> tuple[np.ndarray, np.ndarray]:
+        """(xy, r) of the robots that may touch a robot of ``radius`` centred in ``area``; the others cannot
+        matter to its placement."""
+        xy, r = self.xy[: self.n], self.r[: self.n]
+        if self.n == 0:
+            return xy, r
+        grow = radius + float(r.max())
+        x0, y0, x1, y1 = area
+        keep = ((xy[:, 0] >= x0 - grow) & (xy[:, 0] <= x1 + grow) & (xy[:, 1] >= y0 - grow)
+                & (xy[:, 1] <= y1 + grow))
+        return xy[keep], r[keep]
+
+    def inside(self, box, radius: float) -> int:
+        """How many robots of at least ``radius`` have their centre in box (x0, y0, x1, y1)."""
+        xy, r = self.xy[: self.n], self.r[: self.n]
+        x0, y0, x1, y1 = box
+        return int(np.count_nonzero((r >= radius) & (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0)
+                                    & (xy[:, 1] <= y1)))
+
+
+def room_bound(box, radius: float) -> float:
+    """The most robots of ``radius`` whose centres can lie in box (x0, y0, x1, y1) without overlapping.
+
+    Oler's inequality: points at least d = 2·radius apart in a convex region of area A and perimeter P number at
+    most 2A / (√3 d²) + P / (2d) + 1. Infinite for mass points (radius 0); 0 for an empty box.
+    """
+    x0, y0, x1, y1 = box
+    w, h = x1 - x0, y1 - y0
+    if w < 0 or h < 0:
+        return 0.0
+    if radius <= 0:
+        return math.inf
+    d = 2.0 * radius
+    return math.floor(2.0 * w * h / (math.sqrt(3.0) * d * d) + (w + h) / d + 1.0)
+
+
+def _check_room(group: RobotGroup, radius: float, scenario: Scenario, taken: _Taken, index: int) -> None:
+    """Refuse at once a group that cannot fit, whatever the placement: more robots than room_bound allows in
+    the part of its area where a centre may lie, counting the robots already there (as large or larger)."""
+    x0, y0, x1, y1 = group.area
+    w, h = scenario.world.width, scenario.world.height
+    box = (max(x0, radius), max(y0, radius), min(x1, w - radius), min(y1, h - radius))
+    bound = room_bound(box, radius)
+    if group.count + taken.n <= bound:
+        return                      # even every robot placed so far inside would leave room
+    there = taken.inside(box, radius) if box[0] <= box[2] and box[1] <= box[3] else 0
+    if group.count + there > bound:
+        already = f" beside the {there} robots already there" if there else ""
+        raise ScenarioError(
+            f"expected room for {group.count} robots of radius {radius:g} in area {list(group.area)}, but at most "
+            f"{max(int(bound) - there, 0)} can fit there{already}; enlarge the area or lower the count",
+            path=f"robots[{index}]")
 
 
 def _with_defaults(robot: RobotSpec, scenario: Scenario) -> RobotSpec:
@@ -79,14 +156,25 @@ def _assign_targets(robots: list[RobotSpec], scenario: Scenario) -> list[RobotSp
     unassigned = [i for i, r in enumerate(robots) if r.target is None]
     if not unassigned:
         return robots
-    target_xy = np.array([t.position for t in scenario.targets], dtype=float)
     robot_xy = np.array([robots[i].position for i in unassigned], dtype=float)
-    nearest = np.argmin(((robot_xy[:, None, :] - target_xy[None, :, :]) ** 2).sum(-1), axis=1)
     out = list(robots)
-    for i, t in zip(unassigned, nearest):
+    for i, target in zip(unassigned, _nearest_targets(robot_xy, scenario)):
         r = out[i]
-        out[i] = RobotSpec(r.id, r.position, r.heading, scenario.targets[int(t)].id, r.radius, r.max_speed,
-                           r.max_turn_rate, r.sensor_range)
+        out[i] = RobotSpec(r.id, r.position, r.heading, target, r.radius, r.max_speed, r.max_turn_rate,
+                           r.sensor_range)
+    return out
+
+
+def _nearest_targets(xy: np.ndarray, scenario: Scenario, chunk_cells: int = 1 << 22) -> list[str]:
+    """The id of the target nearest to each point (the first of equals), in chunks of points so that the
+    (points, targets) distance table stays below ``chunk_cells`` entries."""
+    target_xy = np.array([t.position for t in scenario.targets], dtype=float)
+    ids = np.array([t.id for t in scenario.targets], dtype=object)
+    rows = max(1, chunk_cells // len(target_xy))
+    out: list[str] = []
+    for start in range(0, len(xy), rows):
+        part = xy[start:start + rows]
+        out.extend(ids[np.argmin(((part[:, None, :] - target_xy[None, :, :]) ** 2).sum(-1), axis=1)].tolist())
     return out
 
 
@@ -95,15 +183,33 @@ def _inside_world(xy: np.ndarray, radius: float, scenario: Scenario) -> np.ndarr
     return ((xy[:, 0] >= radius) & (xy[:, 0] <= w - radius) & (xy[:, 1] >= radius) & (xy[:, 1] <= h - radius))
 
 
-def _clear_of_robots(xy: np.ndarray, radius: float, existing: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
-    from scipy.spatial import cKDTree     # only groups need it; plain files validate without SciPy
+class _Existing:
+    """The robots a group must keep clear of, with their KD-tree built once for all of the group's tries."""
 
-    ex_xy, ex_r = existing
+    def __init__(self, xy: np.ndarray, r: np.ndarray):
+        self.xy, self.r = xy, r
+        self._tree = None
+
+    @property
+    def tree(self):
+        from scipy.spatial import cKDTree     # only groups need it; plain files validate without SciPy
+
+        if self._tree is None:
+            self._tree = cKDTree(self.xy)
+        return self._tree
+
+
+def _clear_of_robots(xy: np.ndarray, radius: float, existing: _Existing) -> np.ndarray:
+    from scipy.spatial import cKDTree
+
+    ex_xy, ex_r = existing.xy, existing.r
     if len(ex_xy) == 0 or len(xy) == 0:
         return np.ones(len(xy), dtype=bool)
-    tree = cKDTree(ex_xy)
+    tree = existing.tree
     if ex_r.min() == ex_r.max():
-        return tree.query(xy, k=1)[0] > radius + ex_r[0]
+        # only "is one within reach" matters: a bound just above the reach prunes the search (a miss is inf)
+        reach = radius + ex_r[0]
+        return tree.query(xy, k=1, distance_upper_bound=reach * (1 + 1e-9) + 1e-12)[0] > reach
     # mixed radii: every placed robot within reach of the largest must be clear by its own radius
     found = cKDTree(xy).sparse_distance_matrix(tree, radius + ex_r.max(), output_type="ndarray")
     hit = found["v"] <= radius + ex_r[found["j"]]
@@ -148,7 +254,10 @@ def _random_positions(group: RobotGroup, radius, regions, scenario, existing, rn
 
     x0, y0, x1, y1 = group.area
     accepted = np.empty((0, 2))
-    batch = max(RANDOM_BATCH, 2 * group.count)
+    # about one dart per disc of radius 2·radius in the area, so the pairs of darts stay about as many as the
+    # darts (twice the count of a large group in a small area would give billions of pairs)
+    fill = (x1 - x0) * (y1 - y0) / (math.pi * 4 * radius * radius) if radius > 0 else math.inf
+    batch = max(RANDOM_BATCH, int(min(2 * group.count, fill)))
     idle = 0
     for _ in range(RANDOM_MAX_ROUNDS):
         need = group.count - len(accepted)
@@ -164,6 +273,6 @@ def _random_positions(group: RobotGroup, radius, regions, scenario, existing, rn
             keep = np.ones(len(darts), dtype=bool)
             keep[pairs.max(axis=1)] = False
             darts = darts[keep]
-        idle = idle + 1 if len(darts) == 0 else 0
+        idle = idle + 1 if len(darts) < IDLE_FRACTION * group.count or len(darts) == 0 else 0
         accepted = np.vstack([accepted, darts[:need]])
     return accepted

@@ -1,11 +1,15 @@
 """Robot placement: groups expanded clear of obstacles, of each other and of every explicit robot."""
 
+import math
+import time
+
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from robpath.errors import ScenarioError
 from robpath.model import RectObstacle, RobotGroup, RobotSpec, Scenario, Target, World
-from robpath.model.placement import expand_robots
+from robpath.model.placement import expand_robots, room_bound
 
 
 def _min_gap(robots):
@@ -36,8 +40,9 @@ def test_random_group_with_mixed_radii_never_overlaps():
 
 
 def test_an_area_too_small_is_refused_with_the_count_it_holds():
-    scenario = Scenario(world=World(20, 20), robots=(RobotGroup("random", 2000, (0, 0, 20, 20)),))
-    with pytest.raises(ScenarioError, match=r"robots\[0\].*expected room for 2000 robots.*found room for \d+"):
+    # 1500 discs could be packed there (at most 1835), but darts thrown at random jam at about 1100
+    scenario = Scenario(world=World(20, 20), robots=(RobotGroup("random", 1500, (0, 0, 20, 20)),))
+    with pytest.raises(ScenarioError, match=r"robots\[0\].*expected room for 1500 robots.*found room for \d+"):
         expand_robots(scenario)
 
 
@@ -52,3 +57,55 @@ def test_nearest_target_is_assigned_and_kept_explicit_targets_win():
     scenario = Scenario(world=World(20, 20), robots=(RobotSpec("a", (2, 2)), RobotSpec("b", (2, 3), target="far")),
                         targets=(Target("near", (4, 4)), Target("far", (18, 18))))
     assert [r.target for r in expand_robots(scenario)] == ["near", "far"]
+
+
+def test_room_bound_hand_worked():
+    # a unit square holds the centres of four discs of radius 0.5 (its corners): 2/√3 + 2 + 1 = 4.15
+    assert room_bound((0, 0, 1, 1), 0.5) == 4
+    # a segment 10 long: 11 discs of diameter 1 in a row; 10/1 + 1 = 11
+    assert room_bound((0, 0, 10, 0), 0.5) == 11
+    assert room_bound((0, 0, 1, 1), 0.0) == math.inf and room_bound((2, 0, 1, 1), 0.5) == 0
+
+
+@given(st.floats(0.5, 30), st.floats(0.5, 30), st.floats(0.05, 2.0), st.integers(1, 400))
+@settings(max_examples=40, deadline=None)
+def test_room_bound_never_refuses_what_the_grid_places(w, h, radius, count):
+    scenario = Scenario(world=World(40, 40), robots=(RobotGroup("grid", count, (1, 1, 1 + w, 1 + h),
+                                                                radius=radius),))
+    try:
+        placed = len(expand_robots(scenario))
+    except ScenarioError as err:
+        assert "found room for" in str(err) or "can fit" in str(err)
+        if "can fit" in str(err):           # refused by the bound: then the grid must not place them all
+            box = (1 + radius, 1 + radius, 1 + w - radius, 1 + h - radius)
+            assert count > room_bound(box, radius)
+        return
+    box = (1 + radius, 1 + radius, 1 + w - radius, 1 + h - radius)
+    assert placed == count <= room_bound(box, radius)
+
+
+def test_a_million_robots_that_cannot_fit_are_refused_at_once():
+    scenario = Scenario(world=World(100, 100), robots=(RobotGroup("random", 1_000_000, (0, 0, 100, 100)),),
+                        targets=(Target("t", (50, 50)),))
+    start = time.perf_counter()
+    with pytest.raises(ScenarioError, match=r"room for 1000000 robots of radius 0.25.*at most 46126 can fit"):
+        expand_robots(scenario)
+    assert time.perf_counter() - start < 5          # before: 28-31 s, 8.5 GB, then std::bad_alloc
+
+
+def test_overlapping_groups_count_the_robots_already_there():
+    # centres lie in [0.25, 10]²: 2·9.75²/(√3·0.5²) + 2·9.75/0.5 + 1 = 479 discs of radius 0.25 at most, so the
+    # second group of 300 cannot fit beside the first
+    groups = tuple(RobotGroup("grid", 300, (0, 0, 10, 10)) for _ in range(3))
+    with pytest.raises(ScenarioError, match=r"robots\[1\].*at most 179 can fit there beside the 300 robots"):
+        expand_robots(Scenario(world=World(20, 20), robots=groups))
+
+
+def test_group_targets_are_the_nearest_as_for_single_robots():
+    targets = tuple(Target(f"t{k}", (float(x), float(y))) for k, (x, y) in enumerate([(2, 2), (18, 18), (2, 18)]))
+    robots = expand_robots(Scenario(world=World(20, 20), robots=(RobotGroup("random", 200, (0, 0, 20, 20)),),
+                                    targets=targets))
+    xy = np.array([r.position for r in robots])
+    txy = np.array([t.position for t in targets])
+    nearest = np.argmin(((xy[:, None] - txy[None]) ** 2).sum(-1), axis=1)
+    assert [r.target for r in robots] == [targets[k].id for k in nearest]

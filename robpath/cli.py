@@ -12,6 +12,7 @@ from robpath.errors import RobpathError
 EXIT_OK = 0
 EXIT_NOT_ARRIVED = 1
 EXIT_BAD_INPUT = 2
+EXIT_BROKEN_PIPE = 141        # 128 + SIGPIPE, what a shell reports for a command whose reader went away
 
 
 class _Parser(argparse.ArgumentParser):
@@ -52,6 +53,7 @@ def _cmd_run(args) -> int:
     from robpath.engine.simulation import Simulation
     from robpath.io import load_scenario
 
+    _check_outputs(args, ("out", "trajectory"))     # before the run, so that its result is not lost at the end
     scenario = load_scenario(args.scenario, known_techniques=_technique_names())
     if args.technique is not None:
         _check_technique(args.technique)
@@ -72,16 +74,56 @@ def _cmd_run(args) -> int:
     report = metrics_dict(sim, Path(args.scenario).name, wall)
     if args.trajectory:
         from robpath.io.trajectory import write_trajectory
-        write_trajectory(args.trajectory, trajectory_arrays(sim, record))
+        with _output_errors("--trajectory", args.trajectory):
+            write_trajectory(args.trajectory, trajectory_arrays(sim, record))
     text = json.dumps(report, indent=2) if args.json else _summary_table(report)
     if args.out:
         from robpath.io.atomic import atomic_write_text
-        atomic_write_text(args.out, text + "\n")
+        with _output_errors("--out", args.out):
+            atomic_write_text(args.out, text + "\n")
     else:
         print(text)
     if args.require_arrival and not report["all_arrived"]:
         return EXIT_NOT_ARRIVED
     return EXIT_OK
+
+
+def _check_outputs(args, names) -> None:
+    """Refuse (RobpathError) an output option whose file cannot be written, naming the option and the file."""
+    from robpath.io.atomic import output_problem
+
+    for name in names:
+        path = getattr(args, name, None)
+        if path:
+            problem = output_problem(path)
+            if problem:
+                raise RobpathError(f"--{name} {path}: cannot write there: {problem}")
+
+
+class _output_errors:
+    """Turn an OSError while writing an output file into one line naming the option and the file."""
+
+    def __init__(self, option: str, path):
+        self.option, self.path = option, path
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, err, _trace):
+        if kind is not None and issubclass(kind, OSError):
+            raise RobpathError(f"{self.option} {self.path}: cannot write there: {err.strerror or err}") from None
+        return False
+
+
+def _non_negative_int(text: str) -> int:
+    """argparse type of --seed: an integer >= 0 (NumPy's generators take no negative seed)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
+    return value
 
 
 def _summary_table(r: dict) -> str:
@@ -269,7 +311,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--steps", type=int, default=None, help="step budget (default: the scenario's sim.max_steps)")
     p.add_argument("--technique", default=None, help="override the scenario's technique")
-    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    p.add_argument("--seed", type=_non_negative_int, default=None, help="override the scenario's seed (>= 0)")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="write the report to FILE instead of stdout")
     p.add_argument("--trajectory", default=None, metavar="FILE", help="write every pose to FILE (.csv or .npz)")
@@ -308,7 +350,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="probability a datagram is lost, each direction; default 0")
     p.add_argument("--port", type=int, default=None, metavar="P",
                    help="RobPath's UDP port (default: the scenario's hardware.bind)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of noise and loss; default 0")
+    p.add_argument("--seed", type=_non_negative_int, default=0, metavar="S", help="seed of noise and loss; default 0")
     p.add_argument("--host", default=None, help="RobPath's host (default: the scenario's hardware.bind)")
     p.add_argument("--duration", type=float, default=None, metavar="SECONDS", help="stop after this long")
     p.add_argument("--status", default=None, metavar="FILE", help="keep FILE updated with the robots' truth")
@@ -339,7 +381,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         args = parser.parse_args(["gui"])
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()            # a closed pipe shows here, not at exit where it could not be caught
+        return code
+    except BrokenPipeError:
+        # the reader went away (robpath run ... | head -1): the output is not wanted; Python's recipe points
+        # stdout at devnull so that the flush at exit does not complain a second time
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except RobpathError as err:
         print(f"robpath: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT

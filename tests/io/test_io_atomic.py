@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import stat
+import time
 from pathlib import Path
 
 import pytest
@@ -91,3 +92,56 @@ def test_binary_content_is_written_atomically_too(existing: Path):
     atomic.atomic_write(existing, lambda handle: handle.write(b"\x00\x01binary"), binary=True)
     assert existing.read_bytes() == b"\x00\x01binary"
     assert os.listdir(existing.parent) == ["scenario.yaml"]
+
+
+# ------------------------------------------------------------------ what a kill, root, links and modes leave
+def test_stale_temporaries_of_a_killed_save_are_removed_and_only_those(existing: Path):
+    folder = existing.parent
+    old = time.time() - 2 * atomic.STALE_AFTER
+    stale = folder / ".scenario.yaml.k3x_9q2z.tmp"            # what NamedTemporaryFile made for a killed save
+    fresh = folder / ".scenario.yaml.a1b2c3d4.tmp"            # a save running now in another process
+    other = folder / ".other.yaml.k3x_9q2z.tmp"               # another file's
+    lookalike = folder / ".scenario.yaml.backup.tmp"          # not a name our saves make
+    for path in (stale, fresh, other, lookalike):
+        path.write_text("half a scenario")
+    for path in (stale, other, lookalike):
+        os.utime(path, (old, old))
+    save_scenario(NEW, existing)
+    assert sorted(os.listdir(folder)) == sorted(p.name for p in (existing, fresh, other, lookalike))
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="giving a file to another user needs root")
+def test_saving_as_root_keeps_the_owner_and_mode_of_a_users_file(existing: Path):
+    os.chown(existing, 12345, 23456)
+    existing.chmod(0o604)
+    save_scenario(NEW, existing)
+    info = existing.stat()
+    assert (info.st_uid, info.st_gid, stat.S_IMODE(info.st_mode)) == (12345, 23456, 0o604)
+    assert load_scenario(existing) == NEW
+
+
+def test_a_symlink_is_saved_through_to_its_target(existing: Path, tmp_path: Path):
+    elsewhere = tmp_path / "real"
+    elsewhere.mkdir()
+    target = elsewhere / "target.yaml"
+    target.write_text(OLD)
+    link = existing.parent / "link.yaml"
+    link.symlink_to(target)
+    save_scenario(NEW, link)
+    assert link.is_symlink() and os.readlink(link) == str(target)       # before: a regular file replaced it
+    assert load_scenario(target) == NEW and sorted(os.listdir(elsewhere)) == ["target.yaml"]
+
+
+def test_a_read_only_file_is_refused_and_left_as_it_is(existing: Path):
+    existing.chmod(0o444)
+    with pytest.raises(RobpathError, match="cannot save the scenario: the file is read-only"):
+        save_scenario(NEW, existing)                  # before: overwritten without a word (as root, always)
+    assert existing.read_text() == OLD and os.listdir(existing.parent) == ["scenario.yaml"]
+
+
+def test_output_problems_are_named_before_writing(tmp_path: Path):
+    assert atomic.output_problem(tmp_path / "new.json") == ""
+    assert "does not exist" in atomic.output_problem(tmp_path / "missing" / "r.json")
+    assert "is a folder" in atomic.output_problem(tmp_path)
+    (tmp_path / "plain").write_text("")
+    assert "is not a folder" in atomic.output_problem(tmp_path / "plain" / "r.json")

@@ -157,8 +157,9 @@ def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a + scale_rows(t, ab)
 
 
-DENSE_MAX_CELLS = 1 << 20     # a uniform grid of more cells than this (or listing more) is kept sparse instead
-DENSE_PER_BOX = 64            # ... as is one listing more than this many (cell, box) entries per box
+DENSE_MAX_CELLS = 1 << 20     # a uniform grid of more cells than this is kept sparse instead ...
+DENSE_PER_BOX = 64            # ... as is one listing more than this many (cell, box) entries per box ...
+DENSE_MIN_ENTRIES = 4096      # ... beyond these (a wall kilometres long would fill a whole row of cells)
 
 
 class BoxGrid:
@@ -211,7 +212,7 @@ class BoxGrid:
         if not np.all(np.isfinite(extent)) or float(extent[0]) * float(extent[1]) > DENSE_MAX_CELLS:
             return False
         spans = np.floor((boxes[:, 2:] - boxes[:, :2]) / self.cell) + 2     # cells per axis, at most
-        return float((spans[:, 0] * spans[:, 1]).sum()) <= max(DENSE_MAX_CELLS, DENSE_PER_BOX * len(boxes))
+        return float((spans[:, 0] * spans[:, 1]).sum()) <= max(DENSE_MIN_ENTRIES, DENSE_PER_BOX * len(boxes))
 
     def _build_levels(self, boxes: np.ndarray) -> None:
         size = np.maximum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])

@@ -57,14 +57,13 @@ def test_a_sparse_grid_answers_in_point_order_with_boxes_ascending():
     assert point.tolist() == [0, 0, 0, 1, 1] and box.tolist() == [0, 1, 2, 1, 3]
 
 
-def test_a_bundled_scenario_runs_the_same_with_sparse_grids(all_sparse):
+def test_a_bundled_scenario_runs_the_same_with_sparse_grids(all_sparse, monkeypatch):
     scenario = load_scenario(REPO_SCENARIOS / "default.yaml")
     sparse = Simulation(scenario)
     for _ in range(300):
         sparse.step()
     assert sparse.index.segment_grid.sparse
-    geometry.DENSE_MAX_CELLS = 1 << 20          # monkeypatch restores the values afterwards
-    geometry.DENSE_PER_BOX = 64
+    monkeypatch.undo()
     dense = Simulation(scenario)
     for _ in range(300):
         dense.step()

@@ -97,7 +97,7 @@ def test_spoofed_and_replayed_poses_are_refused_and_commands_stay_with_the_robot
             attacker.recvfrom(2048)
 
 
-def test_a_configured_address_is_the_only_one_believed(robot_pair=None):
+def test_a_configured_address_is_the_only_one_believed():
     with raw_socket() as robot, raw_socket() as attacker:
         with UdpLink(["r1"], ("127.0.0.1", 0), addresses={"r1": ("localhost", robot.getsockname()[1])},
                      key=SECRET) as udp:

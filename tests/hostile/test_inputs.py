@@ -5,7 +5,6 @@ swapping; plus the checks that need a process of their own (a reader that goes a
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 import sys

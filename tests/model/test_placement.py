@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from robpath.errors import ScenarioError
 from robpath.model import RectObstacle, RobotGroup, RobotSpec, Scenario, Target, World
@@ -68,19 +68,20 @@ def test_room_bound_hand_worked():
 
 
 @given(st.floats(0.5, 30), st.floats(0.5, 30), st.floats(0.05, 2.0), st.integers(1, 400))
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=60, deadline=None)
+@example(w=7.0, h=1.0, radius=1.0, count=1)        # a disc wider than its area: its centre still fits
 def test_room_bound_never_refuses_what_the_grid_places(w, h, radius, count):
     scenario = Scenario(world=World(40, 40), robots=(RobotGroup("grid", count, (1, 1, 1 + w, 1 + h),
                                                                 radius=radius),))
+    # where a centre may lie: the area, kept a radius inside the world (a disc may reach out of the area)
+    box = (max(1, radius), max(1, radius), min(1 + w, 40 - radius), min(1 + h, 40 - radius))
     try:
         placed = len(expand_robots(scenario))
     except ScenarioError as err:
         assert "found room for" in str(err) or "can fit" in str(err)
         if "can fit" in str(err):           # refused by the bound: then the grid must not place them all
-            box = (1 + radius, 1 + radius, 1 + w - radius, 1 + h - radius)
             assert count > room_bound(box, radius)
         return
-    box = (1 + radius, 1 + radius, 1 + w - radius, 1 + h - radius)
     assert placed == count <= room_bound(box, radius)
 
 

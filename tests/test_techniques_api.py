@@ -107,7 +107,7 @@ def test_a_plugin_is_listed_and_runs(write_plugin, tmp_path):
     missing = robpath_cli("run", str(scenario), "--steps", "40", "--quiet", site=tmp_path)
     assert missing.returncode == 2
     assert missing.stderr == (f"robpath: {scenario}:28: technique: expected a known technique "
-                              "(classic | modified | modified-escape), got 'straight-line'\n")
+                              "(classic | modified | modified-escape | wavefront), got 'straight-line'\n")
 
 
 def test_a_plugin_taking_a_builtin_name_is_an_error(write_plugin, tmp_path):

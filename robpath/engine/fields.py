@@ -214,7 +214,26 @@ def vortex_force(force: np.ndarray, normal: np.ndarray, weight) -> np.ndarray:
     For a robot heading at the other (motion along −n) +90° of n is its right-hand side, and the other robot's
     normal is −n, so both veer to their own right: every pair passes on the same side and a crowd circulates
     like a roundabout instead of meeting head-on. The term is perpendicular to the line of centres, so it does
-    no work against the repulsion and adds no equilibrium on that line.
+    no work against the repulsion and adds no equilibrium on that line (``docs/crowds.md`` §2).
+
+    Parameters
+    ----------
+    force : (P, 2) float
+        The repulsive forces.
+    normal : (P, 2) float
+        Unit vectors away from the other robot.
+    weight : float or (P,) float
+        The rotational weight (``field.robot_vortex``); 0 gives no rotation.
+
+    Returns
+    -------
+    (P, 2) float
+        The rotational part, to be added to ``force``.
+
+    Examples
+    --------
+    >>> vortex_force(np.array([[2.0, 0.0]]), np.array([[1.0, 0.0]]), 4.0)
+    array([[-0.,  8.]])
     """
     push = force[:, 0] * normal[:, 0] + force[:, 1] * normal[:, 1]
     push = np.maximum(push, 0.0) * weight

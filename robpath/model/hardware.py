@@ -274,7 +274,29 @@ def _trust(mapping: Mapping[str, Any], path: str, link: str, base: str | Path | 
 
 
 def read_key_file(file: Path, path: str = "hardware.key_file") -> bytes:
-    """The shared key in ``file``: its content without surrounding white space. Raises ScenarioError(path)."""
+    """The shared key in ``file``: its content without surrounding white space.
+
+    Parameters
+    ----------
+    file : Path
+        The key file.
+    path : str
+        The scenario field a ScenarioError names.
+
+    Returns
+    -------
+    bytes
+        The key; a ScenarioError when the file cannot be read, is too large or holds too short a key.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> with tempfile.NamedTemporaryFile("wb", suffix=".key", delete=False) as f:
+    ...     _ = f.write(b"0123456789abcdef0123456789abcdef  ")
+    >>> read_key_file(Path(f.name))
+    b'0123456789abcdef0123456789abcdef'
+    >>> os.unlink(f.name)
+    """
     try:
         with open(file, "rb") as handle:
             data = handle.read(MAX_KEY_LENGTH + 1)

@@ -131,16 +131,37 @@ def room_bound(box, radius: float) -> float:
     """The most robots of ``radius`` whose centres can lie in box (x0, y0, x1, y1) without overlapping.
 
     Oler's inequality: points at least d = 2·radius apart in a convex region of area A and perimeter P number at
-    most 2A / (√3 d²) + P / (2d) + 1. Infinite for mass points (radius 0); 0 for an empty box.
+    most 2A / (√3 d²) + P / (2d) + 1.
+
+    Parameters
+    ----------
+    box : (x0, y0, x1, y1) float [m]
+        Where the centres may lie.
+    radius : float [m]
+        The robots' radius.
+
+    Returns
+    -------
+    float
+        The bound, a whole number; infinite for mass points (radius 0, or so small that d² underflows), 0 for an
+        empty box.
+
+    Examples
+    --------
+    >>> room_bound((0.0, 0.0, 10.0, 10.0), 0.5)
+    136
+    >>> room_bound((0.0, 0.0, 1.0, 1.0), 1e-300)
+    inf
     """
     x0, y0, x1, y1 = box
     w, h = x1 - x0, y1 - y0
     if w < 0 or h < 0:
         return 0.0
-    if radius <= 0:
-        return math.inf
     d = 2.0 * radius
-    return math.floor(2.0 * w * h / (math.sqrt(3.0) * d * d) + (w + h) / d + 1.0)
+    if d * d <= 0.0:
+        return math.inf
+    bound = 2.0 * w * h / (math.sqrt(3.0) * d * d) + (w + h) / d + 1.0
+    return math.floor(bound) if math.isfinite(bound) else math.inf
 
 
 def _check_room(group: RobotGroup, radius: float, scenario: Scenario, taken: _Taken, index: int) -> None:
@@ -280,7 +301,8 @@ def _random_positions(group: RobotGroup, radius, regions, scenario, existing, rn
     accepted = np.empty((0, 2))
     # about one dart per disc of radius 2·radius in the area, so the pairs of darts stay about as many as the
     # darts (twice the count of a large group in a small area would give billions of pairs)
-    fill = (x1 - x0) * (y1 - y0) / (math.pi * 4 * radius * radius) if radius > 0 else math.inf
+    disc = math.pi * 4 * radius * radius            # 0 for mass points, and for radii so small it underflows
+    fill = (x1 - x0) * (y1 - y0) / disc if disc > 0 else math.inf
     batch = max(RANDOM_BATCH, int(min(2 * group.count, fill)))
     idle = 0
     for _ in range(RANDOM_MAX_ROUNDS):

@@ -110,3 +110,12 @@ def test_group_targets_are_the_nearest_as_for_single_robots():
     txy = np.array([t.position for t in targets])
     nearest = np.argmin(((xy[:, None] - txy[None]) ** 2).sum(-1), axis=1)
     assert [r.target for r in robots] == [targets[k].id for k in nearest]
+
+
+def test_a_radius_so_small_that_its_square_underflows_places_like_a_mass_point():
+    """Found by the round-trip property: a radius of 3e-242 m made d² exactly 0 in the room bound and the
+    random group's fill, a ZeroDivisionError instead of a placement."""
+    from robpath.io import parse_scenario
+    text = ("{version: 1, world: {width: 90, height: 70}, robot_defaults: {radius: 3.3e-242},"
+            " robots: [{group: grid, count: 3, area: [2, 22, 40, 30]}, {group: random, count: 3, area: [50, 5, 80, 20]}]}")
+    assert len(expand_robots(parse_scenario(text))) == 6

@@ -79,7 +79,8 @@ def test_every_attack_lands_where_it_must_and_the_robots_keep_being_driven():
             until(lambda: (link.poll(0.01), link.stats.received == total)[1])
             run.tick()
             assert run.state_names() == ["connected", "implausible", "connected", "connected", "connected"]
-            assert np.all(run.commands[[0, 2, 3, 4], 0] > 0)
+            # driven: each gets a command that moves or turns it (a robot facing away turns in place first)
+            assert np.all(np.abs(run.commands[[0, 2, 3, 4]]).sum(axis=1) > 0)
     finally:
         for sock in [*sockets.values(), stranger]:
             sock.close()

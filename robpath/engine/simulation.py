@@ -118,6 +118,11 @@ class Simulation:
         self.technique.bind(self)
         self._arrive()
 
+    def rng_for(self, rows: np.ndarray) -> np.random.Generator:
+        """The random stream that draws for the robots ``rows`` (ascending), one draw each, in row order: the
+        run's one stream. A batch of worlds (``engine/batch.py``) draws each world's share from its own stream."""
+        return self.rng
+
     @property
     def path_length(self) -> np.ndarray:
         return self.metrics.path_length

@@ -158,7 +158,7 @@ class ModifiedEscape(Technique):
         tangent = _rot90(n_out)
         goal = _unit(ctx.to_goal[idx])
         gap = np.einsum("ij,ij->i", tangent, goal)        # cos to the goal of +tangent; −tangent has −gap
-        coin = np.where(sim.rng.random(len(idx)) < 0.5, 1.0, -1.0)
+        coin = np.where(sim.rng_for(idx).random(len(idx)) < 0.5, 1.0, -1.0)
         choose = np.where(np.abs(gap) < TIE_COS, coin, np.sign(gap))
         if new_hit:
             self.follow_dir[idx] = choose
@@ -244,7 +244,7 @@ class ModifiedEscape(Technique):
         self.mode[idx] = MODE_RANDOM_WALK
         self.walk_left[idx] = self.walk_length[idx]
         self.walk_length[idx] = np.minimum(2 * self.walk_length[idx], WALK_MAX_STEPS)
-        self.walk_heading[idx] = sim.rng.uniform(-np.pi, np.pi, len(idx))
+        self.walk_heading[idx] = sim.rng_for(idx).uniform(-np.pi, np.pi, len(idx))
         self.failed_cycles[idx] = 0
         self.followed[idx] = -1
 
@@ -257,7 +257,8 @@ class ModifiedEscape(Technique):
         self._descend(done)
         redraw = walk & ~done & (self.walk_left % WALK_SEGMENT == 0)
         if redraw.any():
-            self.walk_heading[redraw] = sim.rng.uniform(-np.pi, np.pi, int(redraw.sum()))
+            rows = np.flatnonzero(redraw)
+            self.walk_heading[rows] = sim.rng_for(rows).uniform(-np.pi, np.pi, len(rows))
 
     def _walk_vector(self, sim: "Simulation", ctx: StepContext, walk: np.ndarray) -> np.ndarray:
         """(R, 2) [m/s]: the random heading, pushed off a wall closer than ρ*."""

@@ -133,7 +133,7 @@ class WorldBatch(Simulation):
 
     def world_view(self, k: int) -> SimpleNamespace:
         """World k as ``metrics_dict`` reads a Simulation."""
-        rows = slice(self.starts[k], self.starts[k + 1])
+        rows = slice(int(self.starts[k]), int(self.starts[k + 1]))
         t0 = k * self.n_targets_per_world
         index = self.target_index[rows]
         counters = self.conflicts.world_counters(k) if self.conflicts is not None else None

@@ -1,0 +1,98 @@
+"""Experiments: a sweep file's runs (scenarios × techniques × varied values × seeds), their table, summary and plots.
+
+    import robpath
+    rows = robpath.sweep("dead_ends.sweep.yaml", out="results/dead-ends")   # a list of dicts, one per run
+
+``robpath.sweep`` is this module, and calling it calls ``run_sweep``. The command line's ``robpath sweep`` is the
+same function. Modules: ``spec`` (sweep files), ``runner`` (chunks and where they run), ``store`` (the folder and
+the table), ``summary`` (aggregates) and ``plots``.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import types
+from pathlib import Path
+from typing import Any
+
+from robpath.sweep.runner import DEFAULT_BATCH
+
+__all__ = ["run_sweep", "DEFAULT_BATCH"]
+
+
+def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *, workers: int | None = None,
+              scheduler: str | None = None, batch: int = DEFAULT_BATCH, progress: bool = False,
+              report: list | None = None) -> list[dict[str, Any]]:
+    """Run the sweep file ``sweep`` and return its table: one dict per run, in the sweep's order.
+
+    out : the sweep's folder (``results.csv``, ``summary.md``, ``plots/``, ``runs/<key>.json``); runs already
+    there are not computed again. None keeps nothing on disk.
+    workers : local worker processes (default: one per core; 0: run here, one after another); scheduler : the
+    address of an existing Dask scheduler instead. batch : worlds of one configuration stepped together at most
+    (1: one at a time). progress : show a progress bar on stderr. report : if given, gets appended
+    ``{"runs": ..., "computed": ..., "reused": ...}``.
+    Raises ScenarioError for a bad sweep file (file, line and key), RobpathError for an unreachable scheduler.
+    """
+    from tqdm import tqdm
+
+    from robpath.engine.techniques import technique_names
+    from robpath.errors import RobpathError
+    from robpath.sweep.plots import write_plots
+    from robpath.sweep.runner import chunks, execute
+    from robpath.sweep.spec import load_sweep
+    from robpath.sweep.store import Store, row, write_table
+    from robpath.sweep.summary import summary_markdown
+    from robpath.io.atomic import atomic_write_text
+
+    if batch < 1:
+        raise RobpathError(f"batch: expected a positive number of worlds, got {batch}")
+    if workers is not None and workers < 0:
+        raise RobpathError(f"workers: expected a number of processes >= 0, got {workers}")
+    spec, runs = load_sweep(sweep, known_techniques=technique_names())
+    store = Store(out) if out is not None else None
+    on_disk = store.done() if store is not None else set()
+    reports: dict[str, dict] = {}
+    todo = list({r.key: r for r in runs if r.key not in on_disk}.values())
+    bar = tqdm(total=len(runs), initial=len(runs) - len(todo), unit="run", file=sys.stderr, disable=not progress,
+               dynamic_ncols=True)
+
+    def finished(results) -> None:
+        for run, result in results:
+            if store is not None:
+                store.save(run, result)
+            reports[run.key] = result
+        bar.update(len(results))
+
+    complete = False
+    try:
+        execute(chunks(todo, batch), finished, workers=os.cpu_count() or 1 if workers is None else workers,
+                scheduler=scheduler)
+        complete = True
+    finally:
+        bar.close()
+        rows = []
+        for run in runs:
+            if run.key in reports:
+                rows.append(row(run, reports[run.key]))
+            elif run.key in on_disk:
+                rows.append(row(run, store.load(run.key)))
+        if store is not None:
+            write_table(store.root, rows)       # also when interrupted: the finished rows
+    if store is not None and complete and rows:
+        atomic_write_text(store.root / "summary.md",
+                          summary_markdown(rows, spec.varied, f"Sweep {Path(spec.path).name}"))
+        write_plots(store.root, rows, spec.varied)
+    if report is not None:
+        report.append({"runs": len(runs), "computed": len(todo), "reused": len(runs) - len(todo)})
+    return rows
+
+
+class _CallableModule(types.ModuleType):
+    """``robpath.sweep(...)``: the package, called, runs a sweep."""
+
+    def __call__(self, *args, **kwargs):
+        return run_sweep(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

@@ -84,6 +84,20 @@ def _cmd_run(args) -> int:
     return EXIT_OK
 
 
+def _cmd_sweep(args) -> int:
+    from robpath.sweep import run_sweep
+
+    done: list[dict] = []
+    rows = run_sweep(args.sweep, args.out, workers=args.workers, scheduler=args.scheduler, batch=args.batch,
+                     progress=sys.stderr.isatty() and not args.quiet, report=done)
+    counts = done[0]
+    print(f"{counts['runs']} runs ({counts['computed']} computed, {counts['reused']} already in {args.out}); "
+          f"{sum(1 for r in rows if r['all_arrived'])} with every robot arrived")
+    print(f"table: {os.path.join(args.out, 'results.csv')}; summary: {os.path.join(args.out, 'summary.md')}; "
+          f"plots: {os.path.join(args.out, 'plots')}")
+    return EXIT_OK
+
+
 def _summary_table(r: dict) -> str:
     def fmt(x):
         return "-" if x is None else f"{x:.3f}"
@@ -276,6 +290,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("sweep", help="run a sweep file's runs (scenarios x techniques x values x seeds) and "
+                                     "write their table, summary and plots")
+    p.add_argument("sweep", metavar="SWEEP", help="the sweep file (YAML)")
+    p.add_argument("--out", required=True, metavar="DIR", help="the sweep's folder; runs already there are reused")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="local worker processes (default: one per core; 0: in this process)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run on an existing Dask cluster (tcp://host:8786) instead of local workers")
+    p.add_argument("--batch", type=int, default=None, metavar="N",
+                   help="worlds of one configuration stepped together at most (default 32; 1: one at a time)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("field", help="plot the total potential one robot sees (classic and modified side by side)")
     p.add_argument("scenario", metavar="SCENARIO")

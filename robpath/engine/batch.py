@@ -220,6 +220,16 @@ class WorldBatch(Simulation):
         return np.concatenate(out_a), np.concatenate(out_b), np.concatenate(out_d)
 
 
+def step_to_end(batch: WorldBatch, max_steps: int) -> None:
+    """``run_to_end`` for every world: each steps until its robots have arrived or ``max_steps`` are spent."""
+    while True:
+        batch.stop_worlds(batch.world_all_arrived() | (batch.step_count >= max_steps))
+        if not batch.live.any():
+            break
+        batch.step()
+    batch.measure()
+
+
 def run_batch(scenario: Scenario, seeds: Sequence[int], technique: str | None = None, max_steps: int | None = None,
               name: str = "") -> list[dict]:
     """The ``robpath run --json`` report of ``scenario`` under each seed (its ``sim.seed``), stepped together.
@@ -230,12 +240,7 @@ def run_batch(scenario: Scenario, seeds: Sequence[int], technique: str | None = 
     budget = scenario.sim.max_steps if max_steps is None else int(max_steps)
     start = time.perf_counter()
     batch = WorldBatch(scenario, seeds, technique)
-    while True:
-        batch.stop_worlds(batch.world_all_arrived() | (batch.step_count >= budget))
-        if not batch.live.any():
-            break
-        batch.step()
-    batch.measure()
+    step_to_end(batch, budget)
     wall = time.perf_counter() - start
     steps = np.maximum(batch.world_steps, 0)
     share = steps / steps.sum() if steps.sum() else np.full(batch.n_worlds, 1.0 / batch.n_worlds)

@@ -22,7 +22,7 @@ __all__ = ["run_sweep", "DEFAULT_BATCH"]
 
 
 def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *, workers: int | None = None,
-              scheduler: str | None = None, batch: int = DEFAULT_BATCH, progress: bool = False,
+              scheduler: str | None = None, batch: int | None = None, progress: bool = False,
               report: list | None = None) -> list[dict[str, Any]]:
     """Run the sweep file ``sweep`` and return its table: one dict per run, in the sweep's order.
 
@@ -30,7 +30,7 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
     there are not computed again. None keeps nothing on disk.
     workers : local worker processes (default: one per core; 0: run here, one after another); scheduler : the
     address of an existing Dask scheduler instead. batch : worlds of one configuration stepped together at most
-    (1: one at a time). progress : show a progress bar on stderr. report : if given, gets appended
+    (default DEFAULT_BATCH; 1: one at a time). progress : show a progress bar on stderr. report : if given, gets appended
     ``{"runs": ..., "computed": ..., "reused": ...}``.
     Raises ScenarioError for a bad sweep file (file, line and key), RobpathError for an unreachable scheduler.
     """
@@ -45,6 +45,7 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
     from robpath.sweep.summary import summary_markdown
     from robpath.io.atomic import atomic_write_text
 
+    batch = DEFAULT_BATCH if batch is None else batch
     if batch < 1:
         raise RobpathError(f"batch: expected a positive number of worlds, got {batch}")
     if workers is not None and workers < 0:

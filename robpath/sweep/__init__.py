@@ -38,12 +38,10 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
 
     from robpath.engine.techniques import technique_names
     from robpath.errors import RobpathError
-    from robpath.sweep.plots import write_plots
+    from robpath.io.atomic import atomic_write_text
     from robpath.sweep.runner import chunks, execute
     from robpath.sweep.spec import load_sweep
     from robpath.sweep.store import Store, row, write_table
-    from robpath.sweep.summary import summary_markdown
-    from robpath.io.atomic import atomic_write_text
 
     batch = DEFAULT_BATCH if batch is None else batch
     if batch < 1:
@@ -73,14 +71,17 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
     finally:
         bar.close()
         rows = []
+        saved = store.done() if store is not None else set()     # an interrupt may fall between save and here
         for run in runs:
             if run.key in reports:
                 rows.append(row(run, reports[run.key]))
-            elif run.key in on_disk:
+            elif run.key in saved:
                 rows.append(row(run, store.load(run.key)))
         if store is not None:
             write_table(store.root, rows)       # also when interrupted: the finished rows
     if store is not None and complete and rows:
+        from robpath.sweep.plots import write_plots        # matplotlib and scipy.stats: seconds to import
+        from robpath.sweep.summary import summary_markdown
         atomic_write_text(store.root / "summary.md",
                           summary_markdown(rows, spec.varied, f"Sweep {Path(spec.path).name}"))
         write_plots(store.root, rows, spec.varied)

@@ -65,7 +65,7 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
 
     complete = False
     try:
-        execute(chunks(todo, batch), finished, workers=os.cpu_count() or 1 if workers is None else workers,
+        execute(chunks(todo, batch), finished, workers=(os.cpu_count() or 1) if workers is None else workers,
                 scheduler=scheduler)
         complete = True
     finally:

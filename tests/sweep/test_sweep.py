@@ -231,3 +231,15 @@ def test_a_bad_value_in_a_combination_names_the_sweep_line(tmp_path):
         load_sweep(sweep)
     assert str(err.value).startswith(f"{sweep}:")
     assert "robot_defaults.radius = 40" in str(err.value) or "vary.robot_defaults.radius[1]" in str(err.value)
+
+
+def test_workers_0_runs_in_this_process(tmp_path, monkeypatch):
+    from robpath.sweep import runner
+
+    calls = []
+    real = runner.run_chunk
+    monkeypatch.setattr(runner, "run_chunk", lambda task: calls.append(len(task)) or real(task))
+    sweep = _write_sweep(tmp_path, TINY.replace("count: 8", "count: 2"))
+    rows = robpath.sweep(sweep, None, workers=0)
+    assert calls == [2, 2]                 # one chunk per technique, both seeds stepped together
+    assert len(rows) == 4 and not (tmp_path / "runs").exists()

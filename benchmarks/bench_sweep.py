@@ -86,7 +86,7 @@ def main() -> None:
                     rows.append((robots, name, len(runs), steps, statistics.median(w), min(w), max(w), work))
     finally:
         cluster.close()
-    print(f"\n| robots | mode | runs × steps | runs per minute | robot-steps per second (range) | vs serial |")
+    print("\n| robots | mode | runs × steps | runs per minute | robot-steps per second (range) | vs serial |")
     print("|---:|---|---:|---:|---:|---:|")
     serial = {}
     for robots, name, n_runs, steps, median, low, high, work in rows:

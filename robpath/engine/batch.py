@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import replace
 from types import SimpleNamespace
-from typing import Sequence
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -151,7 +151,7 @@ class WorldBatch(Simulation):
             all_arrived=bool(np.all(arrived[reachable])) and bool(reachable.any()))
 
     # ------------------------------------------------------------- per-world overrides
-    def rng_for(self, rows: np.ndarray) -> "_RowStreams":
+    def rng_for(self, rows: np.ndarray) -> _RowStreams:
         return _RowStreams(self._rngs, np.bincount(self.world_of.take(rows), minlength=self.n_worlds))
 
     @property

@@ -18,7 +18,7 @@ from typing import Any
 
 from robpath.sweep.runner import DEFAULT_BATCH
 
-__all__ = ["run_sweep", "DEFAULT_BATCH"]
+__all__ = ["DEFAULT_BATCH", "run_sweep"]
 
 
 def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *, workers: int | None = None,
@@ -80,7 +80,7 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
         if store is not None:
             write_table(store.root, rows)       # also when interrupted: the finished rows
     if store is not None and complete and rows:
-        from robpath.sweep.plots import write_plots        # matplotlib and scipy.stats: seconds to import
+        from robpath.sweep.plots import write_plots  # matplotlib and scipy.stats: seconds to import
         from robpath.sweep.summary import summary_markdown
         atomic_write_text(store.root / "summary.md",
                           summary_markdown(rows, spec.varied, f"Sweep {Path(spec.path).name}"))

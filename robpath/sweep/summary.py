@@ -83,10 +83,10 @@ def markdown_table(groups: list[dict[str, Any]], by: tuple[str, ...]) -> str:
 def summary_markdown(rows: list[dict[str, Any]], varied: tuple[str, ...], title: str) -> str:
     """summary.md: the aggregates by scenario, technique and every varied value, then by technique and each
     varied key alone (over everything else)."""
-    parts = [f"# {title}", "",
-             f"{len(rows)} runs. Success: every robot arrived. Arrival time: until the last robot arrived, over the "
-             f"successful runs. Path length: the mean over a run's robots. Intervals: {CONFIDENCE:.0%}, Wilson for "
-             f"rates, Student t for means.", "",
+    legend = (f"{len(rows)} runs. Success: every robot arrived. Arrival time: until the last robot arrived, over "
+              f"the successful runs. Path length: the mean over a run's robots. Intervals: {CONFIDENCE:.0%}, Wilson "
+              f"for rates, Student t for means.")
+    parts = [f"# {title}", "", legend, "",
              "## By scenario, technique" + "".join(f", {v}" for v in varied), "",
              markdown_table(aggregate(rows, ("scenario", "technique", *varied)), ("scenario", "technique", *varied))]
     for name in varied:

@@ -175,7 +175,7 @@ def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_computes_the_rest(tmp_path):
 
 
 def test_summary_and_plots_are_written(serial_table):
-    rows, _, out = serial_table
+    _, _, out = serial_table
     summary = (out / "summary.md").read_text()
     assert "## By technique and field.n" in summary and "## By technique and robot_defaults.max_speed" in summary
     # conflict_crossing arrives in every run, fig3's single robot too: 8 of 8 for each technique and n;
@@ -188,7 +188,7 @@ def test_summary_and_plots_are_written(serial_table):
 def test_cli_prints_a_summary_line(tmp_path):
     sweep = _write_sweep(tmp_path, TINY.replace("count: 8", "count: 1"))
     result = subprocess.run([sys.executable, "-m", "robpath", "sweep", str(sweep), "--out", str(tmp_path / "o"),
-                             "--workers", "0"], capture_output=True, text=True, timeout=TIMEOUT)
+                             "--workers", "0"], capture_output=True, text=True, timeout=TIMEOUT, check=False)
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("2 runs (2 computed, 0 already in"), result.stdout
     assert "2 with every robot arrived" in result.stdout
@@ -200,8 +200,8 @@ BAD = [
     ("sweep: 1\n", ":1: missing required key 'scenarios'"),
     ("sweep: 1\nscenarios: [nowhere.yaml]\n", ":2: scenarios[0]: cannot read the file"),
     ("sweep: 1\nscenarios: [{ok}]\nvary:\n  field.q: [1]\n", ":4: vary.field.q: unknown key 'q' of field"),
-    ("sweep: 1\nscenarios: [{ok}]\nvary:\n  feild.n: [1]\n", ":4: vary.feild.n: unknown scenario key 'feild.n'; "
-                                                            "did you mean 'field'?"),
+    ("sweep: 1\nscenarios: [{ok}]\nvary:\n  feild.n: [1]\n",
+     ":4: vary.feild.n: unknown scenario key 'feild.n'; did you mean 'field'?"),
     ("sweep: 1\nscenarios: [{ok}]\nvary:\n  sim.seed: [1]\n", ":4: vary.sim.seed: a sweep does not vary 'sim.seed'"),
     ("sweep: 1\nscenarios: [{ok}]\nvary:\n  field.n:\n    - 1\n    - -2\n",
      ":6: vary.field.n[1]: expected a number >= 0, got -2"),

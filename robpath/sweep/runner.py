@@ -87,7 +87,7 @@ def execute(tasks: list[list[Run]], done: Done, workers: int = 2, scheduler: str
         if scheduler is not None:
             try:
                 client = Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError) as err:
+            except (OSError, TimeoutError, ValueError) as err:
                 raise RobpathError(f"--scheduler: cannot reach the Dask scheduler at {scheduler}: {err}") from None
         else:
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,

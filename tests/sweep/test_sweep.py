@@ -243,3 +243,11 @@ def test_workers_0_runs_in_this_process(tmp_path, monkeypatch):
     rows = robpath.sweep(sweep, None, workers=0)
     assert calls == [2, 2]                 # one chunk per technique, both seeds stepped together
     assert len(rows) == 4 and not (tmp_path / "runs").exists()
+
+
+def test_a_bad_scheduler_address_is_one_line(tmp_path, capsys):
+    sweep = _write_sweep(tmp_path, TINY.replace("count: 8", "count: 1"))
+    code = main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--scheduler", "nonsense"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith("robpath: --scheduler: cannot reach the Dask scheduler at nonsense: "), err

@@ -78,7 +78,7 @@ def execute(tasks: list[list[Run]], done: Done, workers: int = 2, scheduler: str
             done(run_chunk(task))
         return
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, KilledWorker, LocalCluster, as_completed
     except ImportError:
         raise RobpathError("running on worker processes needs dask.distributed: pip install 'dask[distributed]'"
                            ) from None
@@ -98,7 +98,11 @@ def execute(tasks: list[list[Run]], done: Done, workers: int = 2, scheduler: str
                        for task in tasks]
             try:
                 for future in as_completed(futures):
-                    done(future.result())
+                    try:
+                        done(future.result())
+                    except KilledWorker as err:
+                        raise RobpathError(f"the workers running one chunk of runs died too often, so the "
+                                           f"scheduler gave it up: {err}") from None
                     future.release()
             except BaseException:
                 client.cancel(futures)

@@ -251,3 +251,12 @@ def test_a_bad_scheduler_address_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1
     assert err.startswith("robpath: --scheduler: cannot reach the Dask scheduler at nonsense: "), err
+
+
+def test_moving_obstacles_run_one_at_a_time_with_the_same_rows(tmp_path):
+    body = (f"sweep: 1\nscenarios: [{SCENARIOS / 'moving_obstacles.yaml'}]\nseeds: {{first: 0, count: 2}}\n"
+            f"max_steps: 60\n")
+    sweep = _write_sweep(tmp_path, body)
+    together = robpath.sweep(sweep, None, workers=0)             # a chunk of two, which cannot be batched
+    alone = robpath.sweep(sweep, None, workers=0, batch=1)
+    assert together == alone and [r["steps"] for r in alone] == [60, 60]

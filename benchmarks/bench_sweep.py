@@ -23,7 +23,7 @@ from pathlib import Path
 
 from robpath.engine.benchworld import bench_scenario
 from robpath.io import save_scenario
-from robpath.sweep.runner import chunks, execute
+from robpath.sweep.runner import execute
 from robpath.sweep.spec import load_sweep
 
 # (robots, runs, steps per run): about the same serial time for each size
@@ -50,7 +50,7 @@ def timed(runs, workers: int, batch: int, scheduler: str | None) -> tuple[float,
             reports[run.key] = {k: v for k, v in report.items() if k not in WALL_CLOCK}
 
     start = time.perf_counter()
-    execute(chunks(runs, batch), done, workers=workers, scheduler=scheduler if workers else None)
+    execute(runs, done, batch=batch, workers=workers, scheduler=scheduler if workers else None)
     return time.perf_counter() - start, reports
 
 

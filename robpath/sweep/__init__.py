@@ -39,7 +39,7 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
     from robpath.engine.techniques import technique_names
     from robpath.errors import RobpathError
     from robpath.io.atomic import atomic_write_text
-    from robpath.sweep.runner import chunks, execute
+    from robpath.sweep.runner import execute
     from robpath.sweep.spec import load_sweep
     from robpath.sweep.store import Store, row, write_table
 
@@ -65,7 +65,7 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
 
     complete = False
     try:
-        execute(chunks(todo, batch), finished, workers=(os.cpu_count() or 1) if workers is None else workers,
+        execute(todo, finished, batch=batch, workers=(os.cpu_count() or 1) if workers is None else workers,
                 scheduler=scheduler)
         complete = True
     finally:

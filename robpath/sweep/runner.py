@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import logging
+import math
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -22,19 +23,22 @@ from robpath.sweep.spec import Run
 DEFAULT_BATCH = 32        # worlds stepped together at most
 BATCH_ROBOTS = 640        # robots stepped together at most: about where a step's time starts to grow with them
 RETRIES = 2
+TASKS_PER_WORKER = 2      # tasks cut at least this many per worker, so that none waits while another works
 
 Done = Callable[[list[tuple[Run, dict]]], None]
 
 
-def chunks(runs: list[Run], batch: int = DEFAULT_BATCH) -> list[list[Run]]:
+def chunks(runs: list[Run], batch: int = DEFAULT_BATCH, workers: int = 1) -> list[list[Run]]:
     """The runs cut into tasks: runs of one configuration (differing by seed) in pieces of at most ``batch``
-    worlds and BATCH_ROBOTS robots, in the sweep's order. A function of the runs alone, not of the workers."""
+    worlds and BATCH_ROBOTS robots, in the sweep's order, and small enough to give ``workers`` workers two
+    tasks each. (Every world's report is the one it gives alone, so no cut changes a result.)"""
     groups: dict[tuple, list[Run]] = {}
     for run in runs:
         groups.setdefault(run.config, []).append(run)
+    share = math.ceil(len(runs) / (TASKS_PER_WORKER * workers)) if workers > 1 else len(runs)
     out = []
     for group in groups.values():
-        size = max(1, min(batch, BATCH_ROBOTS // max(1, _robot_count(group[0]))))
+        size = max(1, min(batch, share, BATCH_ROBOTS // max(1, _robot_count(group[0]))))
         out += [group[k:k + size] for k in range(0, len(group), size)]
     return out
 
@@ -65,16 +69,18 @@ def run_chunk(runs: list[Run]) -> list[tuple[Run, dict]]:
     return out
 
 
-def execute(tasks: list[list[Run]], done: Done, workers: int = 2, scheduler: str | None = None) -> None:
-    """Run every task and call ``done`` with each task's results as it finishes (in the order they finish).
+def execute(runs: list[Run], done: Done, batch: int = DEFAULT_BATCH, workers: int = 2,
+            scheduler: str | None = None) -> None:
+    """Run every run, in ``chunks``, and call ``done`` with each chunk's results as it finishes (in the order
+    they finish).
 
-    workers : local worker processes (0: run the tasks here, one after another); scheduler : the address of an
-    existing Dask scheduler (``tcp://host:8786``), which then decides where the tasks run.
+    workers : local worker processes (0: run the chunks here, one after another); scheduler : the address of an
+    existing Dask scheduler (``tcp://host:8786``), which then decides where the chunks run.
     """
-    if not tasks:
+    if not runs:
         return
     if scheduler is None and workers == 0:
-        for task in tasks:
+        for task in chunks(runs, batch):
             done(run_chunk(task))
         return
     try:
@@ -94,6 +100,7 @@ def execute(tasks: list[list[Run]], done: Done, workers: int = 2, scheduler: str
                                    dashboard_address=None, silence_logs=logging.ERROR)
             client = Client(cluster)
         try:
+            tasks = chunks(runs, batch, workers=max(1, sum(client.nthreads().values())))
             futures = [client.submit(run_chunk, task, key=_task_key(task), retries=RETRIES, pure=False)
                        for task in tasks]
             try:

@@ -260,3 +260,17 @@ def test_moving_obstacles_run_one_at_a_time_with_the_same_rows(tmp_path):
     together = robpath.sweep(sweep, None, workers=0)             # a chunk of two, which cannot be batched
     alone = robpath.sweep(sweep, None, workers=0, batch=1)
     assert together == alone and [r["steps"] for r in alone] == [60, 60]
+
+
+def test_chunks_keep_every_worker_busy_and_small_worlds_together(tmp_path):
+    from robpath.sweep.runner import chunks
+
+    _, runs = load_sweep(_write_sweep(tmp_path, TINY.replace("count: 8", "count: 24")))   # 2 techniques × 24
+    assert [len(c) for c in chunks(runs)] == [24, 24]                       # one worker: whole configurations
+    assert [len(c) for c in chunks(runs, batch=10)] == [10, 10, 4, 10, 10, 4]
+    assert [len(c) for c in chunks(runs, workers=4)] == [6] * 8            # two tasks per worker
+    assert all(len({r.config for r in c}) == 1 for c in chunks(runs, workers=3))
+    assert [r for c in chunks(runs, workers=3) for r in c] == runs
+    _, big = load_sweep(_write_sweep(tmp_path, f"sweep: 1\nscenarios: [{SCENARIOS / 'fig10_thousand_robots.yaml'}]\n"
+                                               f"seeds: {{count: 3}}\n"))
+    assert [len(c) for c in chunks(big)] == [1, 1, 1]                       # 1,000 robots: one world a task

@@ -16,18 +16,44 @@ from collections.abc import Iterable
 from robpath.errors import RobpathError, ScenarioError
 from robpath.io.atomic import atomic_write_text
 from robpath.io.checks import check_scenario
-from robpath.io.scenario_file import dump_scenario, scenario_from_data, scenario_to_dict
+from robpath.io.scenario_file import dump_scenario, rounded, scenario_from_data, scenario_to_dict
 from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast, gc_paused
 from robpath.model import Scenario
 
-__all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario"]
+__all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario",
+           "as_written"]
 
 
 def parse_scenario(text: str, filename: str = "<string>", known_techniques: Iterable[str] | None = None) -> Scenario:
-    """The scenario that the YAML ``text`` describes, checked; ``filename`` is only used in messages.
+    """The scenario that the YAML ``text`` describes, checked.
 
-    known_techniques : the registered technique names; when given, ``technique`` must be one of them.
-    Raises ScenarioError naming the file, line and path of the first problem.
+    Parameters
+    ----------
+    text : str
+        YAML in the scenario format (``docs/scenario-format.md``).
+    filename : str
+        Only used in messages.
+    known_techniques : iterable of str, optional
+        The registered technique names; when given, ``technique`` must be one of them.
+
+    Returns
+    -------
+    Scenario
+        Checked in full: types and keys, then ids, overlaps and the placement of groups.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file, line and path of the first problem.
+
+    Examples
+    --------
+    >>> parse_scenario("version: 1\\nworld: {width: 10, height: 5}\\n").world
+    World(width=10.0, height=5.0, walls=True)
+    >>> parse_scenario("version: 1\\nworld: {width: -1, height: 5}\\n", "bad.yaml")
+    Traceback (most recent call last):
+    ...
+    robpath.errors.ScenarioError: bad.yaml:2: world.width: expected a number > 0, got -1
     """
     known = None if known_techniques is None else tuple(known_techniques)    # read twice on a bad file
     with gc_paused():
@@ -52,8 +78,77 @@ def _parse(text: str, filename: str, known_techniques: tuple[str, ...] | None, *
     return scenario
 
 
+def _checked_parts(scenario: Scenario) -> tuple:
+    """What the semantic checks read (``check_scenario`` without known techniques)."""
+    return (scenario.robots, scenario.obstacles, scenario.targets, scenario.world, scenario.robot_defaults,
+            scenario.sim)
+
+
+def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None,
+               checked: Scenario | None = None) -> Scenario:
+    """A scenario made in memory (an editor's) as its file should hold it: its numbers rounded as a person would
+    type them (to a micrometre), then read and checked by the loader; saving and loading it gives it back.
+
+    Raises the loader's ScenarioError for anything a file could not hold, naming the path
+    (``field.rho0: expected a number > 0, got 0``) without file or line.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario as the editor holds it.
+    known_techniques : iterable of str, optional
+        Technique names to accept; by default the checks do not look at the technique.
+    checked : Scenario, optional
+        A scenario that passed these checks before (the editor's previous state); when ``scenario`` differs
+        from it only in what the semantic checks do not read (name, field parameters, ...), they are not run
+        again, which spares the placement of every robot group on each such edit.
+
+    Returns
+    -------
+    Scenario
+        The scenario as a file would give it back.
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> s = parse_scenario("{version: 1, world: {width: 10, height: 5}}")
+    >>> as_written(replace(s, name="a" * 3)).name
+    'aaa'
+    """
+    src = Source("", LineMap())
+    written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)
+    if known_techniques is not None or checked is None or _checked_parts(written) != _checked_parts(checked):
+        check_scenario(written, src, known_techniques)
+    return written
+
+
 def load_scenario(path: str | os.PathLike, known_techniques: Iterable[str] | None = None) -> Scenario:
-    """The scenario in the file at ``path`` (UTF-8 YAML), checked like ``parse_scenario``."""
+    """The scenario in the file at ``path`` (UTF-8 YAML), checked like ``parse_scenario``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    known_techniques : iterable of str, optional
+        As for ``parse_scenario``.
+
+    Returns
+    -------
+    Scenario
+        As ``parse_scenario`` returns it.
+
+    Raises
+    ------
+    ScenarioError
+        When the file cannot be read, is not UTF-8, or is not a valid scenario.
+
+    Examples
+    --------
+    >>> from importlib.resources import files
+    >>> scenario = load_scenario(files("robpath.scenarios") / "default.yaml")
+    >>> scenario.name, len(scenario.robots), scenario.technique
+    ('A small yard', 10, 'modified-escape')
+    """
     filename = os.fspath(path)
     try:
         with open(filename, "rb") as handle:
@@ -73,7 +168,27 @@ def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:
     """Write ``scenario`` to ``path`` atomically (a temporary file in the same folder, then a rename).
 
     The scenario is written as it is, without validation, so that an editor can save work in progress.
-    Raises RobpathError when the file cannot be written; the old file, if any, is then unchanged.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    path : str or os.PathLike
+
+    Raises
+    ------
+    RobpathError
+        When the file cannot be written; the old file, if any, is then unchanged.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from robpath.model import Scenario, World
+    >>> scenario = Scenario(world=World(10.0, 5.0), name="yard")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     save_scenario(scenario, Path(folder) / "yard.yaml")
+    ...     load_scenario(Path(folder) / "yard.yaml") == scenario
+    True
     """
     text = dump_scenario(scenario)
     try:

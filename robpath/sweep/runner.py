@@ -23,15 +23,17 @@ from robpath.sweep.spec import Run
 DEFAULT_BATCH = 32        # worlds stepped together at most
 BATCH_ROBOTS = 640        # robots stepped together at most: about where a step's time starts to grow with them
 RETRIES = 2
-TASKS_PER_WORKER = 2      # tasks cut at least this many per worker, so that none waits while another works
+TASKS_PER_WORKER = 1      # tasks cut at least this many per worker, so that none idles while another works;
+                          # more, smaller batches would cost more steps in all (a batch step costs about the same
+                          # for 12 worlds as for 24)
 
 Done = Callable[[list[tuple[Run, dict]]], None]
 
 
 def chunks(runs: list[Run], batch: int = DEFAULT_BATCH, workers: int = 1) -> list[list[Run]]:
     """The runs cut into tasks: runs of one configuration (differing by seed) in pieces of at most ``batch``
-    worlds and BATCH_ROBOTS robots, in the sweep's order, and small enough to give ``workers`` workers two
-    tasks each. (Every world's report is the one it gives alone, so no cut changes a result.)"""
+    worlds and BATCH_ROBOTS robots, in the sweep's order, and small enough to give each of ``workers`` workers
+    a task. (Every world's report is the one it gives alone, so no cut changes a result.)"""
     groups: dict[tuple, list[Run]] = {}
     for run in runs:
         groups.setdefault(run.config, []).append(run)

@@ -268,7 +268,7 @@ def test_chunks_keep_every_worker_busy_and_small_worlds_together(tmp_path):
     _, runs = load_sweep(_write_sweep(tmp_path, TINY.replace("count: 8", "count: 24")))   # 2 techniques × 24
     assert [len(c) for c in chunks(runs)] == [24, 24]                       # one worker: whole configurations
     assert [len(c) for c in chunks(runs, batch=10)] == [10, 10, 4, 10, 10, 4]
-    assert [len(c) for c in chunks(runs, workers=4)] == [6] * 8            # two tasks per worker
+    assert [len(c) for c in chunks(runs, workers=4)] == [12] * 4           # a task for every worker
     assert all(len({r.config for r in c}) == 1 for c in chunks(runs, workers=3))
     assert [r for c in chunks(runs, workers=3) for r in c] == runs
     _, big = load_sweep(_write_sweep(tmp_path, f"sweep: 1\nscenarios: [{SCENARIOS / 'fig10_thousand_robots.yaml'}]\n"

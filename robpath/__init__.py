@@ -1,7 +1,7 @@
 """RobPath: navigate many mobile robots with potential fields.
 
 The public API (``docs/api.md``): ``load_scenario``, ``parse_scenario``, ``save_scenario``, ``Scenario``,
-``Simulation``, ``run_to_end`` and the ``techniques`` package. They are imported on first use, so importing this
+``Simulation``, ``run_to_end``, the ``techniques`` package and ``sweep`` (call it to run a sweep file). They are imported on first use, so importing this
 package stays cheap, has no side effects and does not import Qt (nor NumPy).
 """
 
@@ -25,10 +25,10 @@ _LAZY = {
 }
 
 __all__ = ["load_scenario", "parse_scenario", "save_scenario", "Scenario", "Simulation", "run_to_end", "RobpathError",
-           "ScenarioError", "techniques", "__version__"]
+           "ScenarioError", "sweep", "techniques", "__version__"]
 
 if TYPE_CHECKING:
-    from robpath import techniques
+    from robpath import sweep, techniques
     from robpath.engine.report import run_to_end
     from robpath.engine.simulation import Simulation
     from robpath.errors import RobpathError, ScenarioError
@@ -37,8 +37,8 @@ if TYPE_CHECKING:
 
 
 def __getattr__(name: str):
-    if name == "techniques":
-        return importlib.import_module("robpath.techniques")
+    if name in ("techniques", "sweep"):          # robpath.sweep is a package that can be called: robpath.sweep(...)
+        return importlib.import_module(f"robpath.{name}")
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'robpath' has no attribute '{name}'")

@@ -16,11 +16,13 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
+from robpath.engine.budget import check_robot_pairs
 from robpath.engine.constants import PROGRESS_WINDOW
-from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
+from robpath.engine.geometry import (DTYPE, ObstaclePairs, build_geometry, length, max_moved,
                                      unit_rows)
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
+from robpath.engine.raster import obstacle_index
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, make_technique
 from robpath.model.obstacles import translated
@@ -78,6 +80,7 @@ class Simulation:
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, step_reach)
+        check_robot_pairs(self._initial_pos, self.robot_pair_reach() + NEIGHBOUR_SKIN)   # before any pair list
         self.technique = make_technique(self.technique_name)
         self.notes: list[str] = []
         self.set_obstacles(scenario.obstacles)
@@ -118,6 +121,11 @@ class Simulation:
             self.conflicts.start()
         self.technique.bind(self)
         self._arrive()
+
+    def rng_for(self, rows: np.ndarray) -> np.random.Generator:
+        """The random stream that draws for the robots ``rows`` (ascending), one draw each, in row order: the
+        run's one stream. A batch of worlds (``engine/batch.py``) draws each world's share from its own stream."""
+        return self.rng
 
     @property
     def path_length(self) -> np.ndarray:
@@ -165,7 +173,10 @@ class Simulation:
         self._motion_ids = self.obstacles
         reach = float(np.max(self.radius + np.maximum(self.safety_range, 0), initial=0.0))
         reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
-        self.index = ObstacleIndex(self.geometry, reach)
+        # maps measure exactly within what a robot's rim may cover in a step (the speed cap's clearance)
+        self._map_exact = float(np.max(self.radius + 2 * self.max_speed * self.dt, initial=0.0)) + 1e-6
+        self._map_precise = f.rho0 + float(np.max(self.radius, initial=0.0))     # where the repulsion acts
+        self.index = obstacle_index(self.geometry, reach, self._map_exact, self._map_precise)
         self.technique.obstacles_changed(self)
 
     def set_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
@@ -250,7 +261,7 @@ class Simulation:
             self.geometry.translate(k, dx, dy)
             self._obstacle_velocity[k] = (dx / self.dt, dy / self.dt)
         if moved:      # the index keeps the edges it found near each robot: find them again
-            self.index = ObstacleIndex(self.geometry, self.index.reach)
+            self.index = obstacle_index(self.geometry, self.index.reach, self._map_exact, self._map_precise)
             self.technique.obstacles_changed(self)
         v, omega = self.plan()
         return self.advance(v, omega, heading_unit=self._planned_heading_unit)
@@ -463,6 +474,12 @@ class Simulation:
             self._tree_step = (self.step_count, id(self.pos))
         return self._tree
 
+    def robot_pair_reach(self) -> float:
+        """The reach [m] of the robot pairs a step needs: that of the field, the conflict predicate or one step."""
+        r_max = float(self.radius.max(initial=0.0))
+        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
+        return 2 * r_max + max(self.scenario.field.robot_rho0, step_reach) + 1e-9
+
     def _robot_pairs(self, reach: float):
         """Robot pairs i < j with centres within ``reach`` [m]: (i, j, p_i − p_j (P, 2), distance (P,)).
 
@@ -517,14 +534,11 @@ class Simulation:
             to_goal = np.zeros((n, 2), DTYPE)
         rho_g = length(to_goal[:, 0], to_goal[:, 1])
         goal_unit = unit_rows(to_goal, rho_g)
+        to_goal, rho_g, goal_unit = self.technique.goal_frame(self, to_goal, rho_g, goal_unit)
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
-        # robot pairs within reach of either the field, the conflict predicate or one step
-        r_max = float(self.radius.max(initial=0.0))
-        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
-        reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
-        i, j, d_ij, dist_ij = self._robot_pairs(reach)
+        i, j, d_ij, dist_ij = self._robot_pairs(self.robot_pair_reach())
         pairs = np.array((i, j))
         rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
 
@@ -568,7 +582,7 @@ class Simulation:
                                          rho_g=self._goal_distance_past(a_seen, other, rho_g),
                                          goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
                                          length_scale=f.length_scale)
-            if f.robot_vortex:
+            if f.robot_vortex and self.technique.robot_vortex:
                 # round each other, not round a robot already home: circling a parked robot only orbits it
                 rep = rep + fields.vortex_force(rep, away, f.robot_vortex * ~self.arrived.take(other))
             force += _scatter_sum(a_seen, rep, n)

@@ -9,6 +9,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
+from robpath.gui import map_layer
 from robpath.gui.canvas import EditorScene, EditorView
 from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
@@ -69,6 +70,7 @@ class MainWindow(QMainWindow):
         self.toolbar = MainToolBar(self)
         self.addToolBar(self.toolbar)
         self.view.spaceTapped.connect(self.live_actions.start_or_pause)
+        map_layer.install(self)              # File ▸ Import Map… and the maps drawn under everything
         self._make_status_bar()
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)

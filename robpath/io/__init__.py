@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable
+from dataclasses import replace
 
 from robpath.errors import RobpathError, ScenarioError
 from robpath.io.atomic import atomic_write_text
@@ -19,6 +20,7 @@ from robpath.io.checks import check_scenario
 from robpath.io.scenario_file import dump_scenario, rounded, scenario_from_data, scenario_to_dict
 from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast, gc_paused
 from robpath.model import Scenario
+from robpath.model.obstacles import MapObstacle
 
 __all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario",
            "as_written"]
@@ -116,7 +118,14 @@ def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None
     'aaa'
     """
     src = Source("", LineMap())
-    written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)
+    data = rounded(scenario_to_dict(scenario))
+    loaded_maps = {k: o for k, o in enumerate(scenario.obstacles) if isinstance(o, MapObstacle) and o.grid is not None}
+    for k, obstacle in loaded_maps.items():      # a scenario in memory has no folder: read its maps where they are
+        data["obstacles"][k]["file"] = obstacle.grid.source or obstacle.file
+    written = scenario_from_data(data, src)
+    if loaded_maps:                              # ... and keep their paths as the document wrote them
+        written = written.with_(obstacles=tuple(replace(o, file=loaded_maps[k].file) if k in loaded_maps else o
+                                                for k, o in enumerate(written.obstacles)))
     if known_techniques is not None or checked is None or _checked_parts(written) != _checked_parts(checked):
         check_scenario(written, src, known_techniques)
     return written
@@ -190,6 +199,9 @@ def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:
     ...     load_scenario(Path(folder) / "yard.yaml") == scenario
     True
     """
+    if any(o.type == "map" for o in scenario.obstacles):
+        from robpath.io.maps import relocate_maps     # a map's file is relative to the scenario's folder
+        scenario = relocate_maps(scenario, path)
     text = dump_scenario(scenario)
     try:
         atomic_write_text(path, text)

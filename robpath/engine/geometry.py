@@ -14,9 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robpath.model.obstacles import CircleObstacle, Obstacle
+from robpath.model.obstacles import Obstacle
 from robpath.model.params import World
-from robpath.model.shapes import obstacle_rings
 
 DTYPE = np.float64
 TINY = 1e-12              # below this a length is zero: no direction, no interaction
@@ -205,16 +204,9 @@ def build_geometry(obstacles: tuple[Obstacle, ...] | list[Obstacle], world: Worl
     for k, obstacle in enumerate(obstacles):
         alpha.append(default_alpha if obstacle.alpha is None else obstacle.alpha)
         ids.append(obstacle.id)
-        if isinstance(obstacle, CircleObstacle):
-            c = np.asarray(obstacle.center, dtype=DTYPE)
-            a.append(c[None]), b.append(c[None]), cap.append([obstacle.radius]), owner.append([k])
-            solid.append(False)
-            continue
-        rings = obstacle_rings(obstacle)
-        for ring in rings:
-            a.append(ring[:-1]), b.append(ring[1:])
-            cap.append(np.zeros(len(ring) - 1)), owner.append(np.full(len(ring) - 1, k))
-        solid.append(len(rings[0]) > 2)
+        capsules = obstacle.capsules()        # each kind knows its boundary (a circle is one capsule)
+        a.append(capsules.a), b.append(capsules.b), cap.append(capsules.radius)
+        owner.append(np.full(len(capsules.a), k)), solid.append(capsules.solid)
     n_user = len(ids)
     if world.walls:
         w, h = world.width, world.height

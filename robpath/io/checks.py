@@ -6,20 +6,17 @@ entries clash (duplicate ids, overlapping robots), the later one in the file is 
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable, Sequence
 from typing import NamedTuple
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon, box
+from shapely.geometry import box
 
 from robpath.errors import ScenarioError
 from robpath.io.schema import did_you_mean
 from robpath.io.yamlnodes import LineMap, Source, child_path, describe, item_path
-from robpath.model import (
-    LObstacle, PolygonObstacle, RobotGroup, RobotSpec, Scenario, UObstacle, WallObstacle,
-)
+from robpath.model import RobotGroup, RobotSpec, Scenario
 from robpath.model.shapes import obstacle_region
 
 MAX_GROUP_COUNT = 1_000_000    # robots in one group; beyond this, placement alone would exhaust memory
@@ -62,41 +59,15 @@ def _duplicate_message(kind: str, ident: str, first_path: str, later_path: str, 
     return f"expected a unique {kind} id, got {ident!r}{chosen} again, first used by {first_path}"
 
 
-_VALIDITY_POINT = re.compile(r"^(?P<what>[^\[]+)\[(?P<x>\S+) (?P<y>\S+)\]$")
-
-
-def _polygon_problem(points) -> str | None:
-    polygon = Polygon(points)
-    if polygon.is_valid and polygon.area > 0:
-        return None
-    reason = shapely.is_valid_reason(polygon)
-    found = _VALIDITY_POINT.match(reason)
-    if found:
-        return f"{found['what'].lower()} near ({float(found['x']):g}, {float(found['y']):g})"
-    return reason.lower() if reason != "Valid Geometry" else "no area"
-
-
 def _check_obstacles(scenario: Scenario, src: Source) -> list:
     seen: dict[str, str] = {}
     regions = []
     for index, obstacle in enumerate(scenario.obstacles):
         path = item_path("obstacles", index)
-        if isinstance(obstacle, PolygonObstacle):
-            problem = _polygon_problem(obstacle.points)
-            if problem:
-                raise src.error(child_path(path, "points"), f"expected a simple polygon (edges that do not "
-                                                             f"cross, non-zero area), got {problem}")
-        if isinstance(obstacle, (UObstacle, LObstacle)):
-            limit = min(obstacle.size) / 2
-            if obstacle.thickness >= limit:
-                raise src.error(child_path(path, "thickness"),
-                                f"expected a thickness smaller than half the size ({limit:g}) of the "
-                                f"{obstacle.type}, got {obstacle.thickness:g}")
-        region = obstacle_region(obstacle)
-        if isinstance(obstacle, WallObstacle) and region.area == 0:
-            raise src.error(child_path(path, "points"), "expected a wall of non-zero length, got points that "
-                                                         "all coincide")
-        regions.append(region)
+        problem = obstacle.problem()       # each kind's own checks (a polygon's crossing edges, ...)
+        if problem is not None:
+            raise src.error(child_path(path, problem.key), problem.message)
+        regions.append(obstacle_region(obstacle))
         if obstacle.id in seen:
             raise src.error(_id_path(path, src),
                             _duplicate_message("obstacle", obstacle.id, seen[obstacle.id], path, src))

@@ -20,6 +20,8 @@ import numpy as np
 
 from robpath.io.yamlnodes import Source, child_path, describe, item_path
 from robpath.model import FORMAT_VERSION, GROUP_KINDS, PRIORITY_RULES
+from robpath.model.obstacles import KINDS
+from robpath.model.obstacles.base import Field as ObstacleField
 
 SUPPORTED_VERSIONS = (FORMAT_VERSION,)
 # Every number of the file stays within this magnitude, so that areas, squared distances and buffered outlines
@@ -540,16 +542,24 @@ OBSTACLE_HEAD_KEYS = (
     Key("type", TEXT, required=True, attr=None),     # checked against OBSTACLE_KEYS by the obstacle reader
     Key("id", ID),
 )
+
+
+def obstacle_key(field: ObstacleField) -> Key:
+    """The schema's Key for one field of an obstacle kind (``robpath.model.obstacles.base.Field``)."""
+    if field.value == "points":
+        kind = PointList(field.min_points)
+    elif field.value == "text":
+        kind = Text(blank_ok=False, label=field.what)
+    elif field.value == "choice":
+        kind = Choice(field.choices)
+    else:
+        kind = {"pair": PAIR, "size": SIZE, "number": NUMBER, "positive": POSITIVE}[field.value]
+    return Key(field.name, Nullable(kind) if field.optional else kind, required=field.required)
+
+
+# every kind's own keys, from the registry (saving writes them in the kind's order)
 OBSTACLE_KEYS: dict[str, tuple[Key, ...]] = {
-    "rect": (Key("center", PAIR, required=True), Key("size", SIZE, required=True), Key("angle", NUMBER)),
-    "circle": (Key("center", PAIR, required=True), Key("radius", POSITIVE, required=True)),
-    "point": (Key("position", PAIR, required=True),),
-    "polygon": (Key("points", PointList(3), required=True),),
-    "wall": (Key("points", PointList(2), required=True), Key("thickness", POSITIVE)),
-    "u": (Key("center", PAIR, required=True), Key("size", SIZE, required=True), Key("thickness", POSITIVE),
-          Key("angle", NUMBER)),
-    "l": (Key("center", PAIR, required=True), Key("size", SIZE, required=True), Key("thickness", POSITIVE),
-          Key("angle", NUMBER)),
+    name: tuple(obstacle_key(field) for field in kind.FIELDS) for name, kind in KINDS.items()
 }
 
 ROBOT_KEYS = (

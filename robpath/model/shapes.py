@@ -1,29 +1,18 @@
-"""Obstacle shapes as shapely geometry: the one place that turns an obstacle's parameters into a region.
+"""Obstacle shapes as shapely geometry, for overlap tests, placement and drawing; each kind gives its own.
 
-The engine takes boundary edges from these polygons; validation and placement use them for overlap tests.
+The engine takes boundary edges from these polygons (``ObstacleBase.capsules``); validation and placement use
+them for overlap tests.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import shapely
-from shapely import affinity
-from shapely.geometry import LineString, Point, Polygon, box
-from shapely.geometry.polygon import orient
 
-from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, Obstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
-)
+from robpath.model.obstacles import Obstacle
+from robpath.model.obstacles.circle import CIRCLE_QUAD_SEGMENTS
 
-CIRCLE_QUAD_SEGMENTS = 16   # only for overlap tests; the engine treats circles exactly
-
-
-def _rotated(geom, angle_deg: float, center) -> Polygon:
-    if angle_deg == 0:
-        return geom
-    return affinity.rotate(geom, angle_deg, origin=center, use_radians=False)
+__all__ = ["CIRCLE_QUAD_SEGMENTS", "obstacle_region", "obstacle_rings", "bounding_box", "clear_discs"]
 
 
 def obstacle_region(obstacle: Obstacle):
@@ -44,46 +33,18 @@ def obstacle_region(obstacle: Obstacle):
     >>> obstacle_region(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0))).area
     2.0
     """
-    if isinstance(obstacle, RectObstacle):
-        (cx, cy), (w, h) = obstacle.center, obstacle.size
-        return _rotated(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), obstacle.angle, (cx, cy))
-    if isinstance(obstacle, CircleObstacle):
-        # circumscribed, so that "clear of the polygon" implies clear of the true circle
-        grown = obstacle.radius / math.cos(math.pi / (4 * CIRCLE_QUAD_SEGMENTS))
-        return Point(obstacle.center).buffer(grown, quad_segs=CIRCLE_QUAD_SEGMENTS)
-    if isinstance(obstacle, PointObstacle):
-        return Point(obstacle.position)
-    if isinstance(obstacle, PolygonObstacle):
-        return orient(Polygon(obstacle.points), sign=1.0)
-    if isinstance(obstacle, WallObstacle):
-        return LineString(obstacle.points).buffer(obstacle.thickness / 2, cap_style="flat", join_style="mitre",
-                                                  mitre_limit=4.0)
-    if isinstance(obstacle, (UObstacle, LObstacle)):
-        return _rotated(_letter(obstacle), obstacle.angle, obstacle.center)
-    raise TypeError(f"unknown obstacle {obstacle!r}")
-
-
-def _letter(obstacle: UObstacle | LObstacle) -> Polygon:
-    """U or L at angle 0 as one simple polygon (counter-clockwise), so that it is one repulsive term."""
-    (cx, cy), (w, h), t = obstacle.center, obstacle.size, obstacle.thickness
-    x0, y0, x1, y1 = cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2
-    if isinstance(obstacle, UObstacle):
-        pts = [(x0, y0), (x1, y0), (x1, y1), (x1 - t, y1), (x1 - t, y0 + t), (x0 + t, y0 + t), (x0 + t, y1),
-               (x0, y1)]
-    else:
-        pts = [(x0, y0), (x1, y0), (x1, y0 + t), (x0 + t, y0 + t), (x0 + t, y1), (x0, y1)]
-    return Polygon(pts)
+    return obstacle.region()
 
 
 def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
-    """The boundary rings of a non-circle obstacle, each a closed ``(k, 2)`` float array (first == last).
+    """The boundary rings of an obstacle, each a closed ``(k, 2)`` float array (first == last).
 
     A point obstacle is one ring of a single repeated point: one zero-length edge, whose distance is to the point.
 
     Parameters
     ----------
     obstacle : Obstacle
-        Not a CircleObstacle (the engine treats circles exactly, as one capsule).
+        (The engine treats circles exactly, as one capsule: see ``CircleObstacle.capsules``.)
 
     Returns
     -------
@@ -95,16 +56,7 @@ def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
     >>> obstacle_rings(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0)))[0].tolist()
     [[6.0, 4.5], [6.0, 5.5], [4.0, 5.5], [4.0, 4.5], [6.0, 4.5]]
     """
-    if isinstance(obstacle, PointObstacle):
-        p = np.asarray(obstacle.position, dtype=float)
-        return [np.stack([p, p])]
-    region = obstacle_region(obstacle)
-    polygons = list(region.geoms) if hasattr(region, "geoms") else [region]
-    rings = []
-    for poly in polygons:
-        rings.append(np.asarray(poly.exterior.coords, dtype=float))
-        rings.extend(np.asarray(r.coords, dtype=float) for r in poly.interiors)
-    return rings
+    return obstacle.rings()
 
 
 def bounding_box(obstacle: Obstacle) -> tuple[float, float, float, float]:
@@ -124,10 +76,7 @@ def bounding_box(obstacle: Obstacle) -> tuple[float, float, float, float]:
     >>> bounding_box(CircleObstacle(id="c", center=(1.0, 2.0), radius=0.5))
     (0.5, 1.5, 1.5, 2.5)
     """
-    if isinstance(obstacle, CircleObstacle):
-        (cx, cy), r = obstacle.center, obstacle.radius
-        return (cx - r, cy - r, cx + r, cy + r)
-    return obstacle_region(obstacle).bounds
+    return obstacle.bounds()
 
 
 def clear_discs(regions, xy: np.ndarray, radius: np.ndarray | float) -> np.ndarray:

@@ -18,32 +18,31 @@ from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
 from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_path
 from robpath.gui.robots_item import DEFAULT_PALETTE, RobotsItem
 from robpath.gui.targets_item import TargetsItem
-from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
-)
+from robpath.model.obstacles import KINDS
 from robpath.model.params import World
 
-
-class Mode(enum.Enum):
-    SELECT = "select"
-    RECT = "rect"
-    CIRCLE = "circle"
-    POINT = "point"
-    POLYGON = "polygon"
-    WALL = "wall"
-    U = "u"
-    L = "l"
-    ROBOT = "robot"
-    ROBOT_AREA = "robot-area"
-    TARGET = "target"
+# The editor's modes: selecting, one drawing mode per obstacle kind that has a drawing tool (Mode.RECT for "rect"),
+# and placing robots and targets. Each kind's value is its type name.
+DRAWN_KINDS = {name: kind for name, kind in KINDS.items() if kind.TOOL is not None}
+Mode = enum.Enum("Mode", [("SELECT", "select"), *((name.upper(), name) for name in DRAWN_KINDS),
+                          ("ROBOT", "robot"), ("ROBOT_AREA", "robot-area"), ("TARGET", "target")])
 
 
-DRAG_MODES = {Mode.RECT, Mode.CIRCLE, Mode.U, Mode.L, Mode.ROBOT_AREA}
-POLYLINE_MODES = {Mode.POLYGON, Mode.WALL}
+def kind_of(mode: Mode):
+    """The obstacle kind that ``mode`` draws, or None for the other modes."""
+    return DRAWN_KINDS.get(mode.value)
+
+
+def _modes_of_gesture(gesture: str) -> set:
+    return {mode for mode in Mode if kind_of(mode) is not None and kind_of(mode).TOOL.gesture == gesture}
+
+
+# one drawing tool per gesture: drag out (a kind's from_drag), click (from_click), click points (from_points)
+DRAG_MODES = _modes_of_gesture("drag") | {Mode.ROBOT_AREA}
+CLICK_MODES = _modes_of_gesture("click")
+POLYLINE_MODES = _modes_of_gesture("polyline")
 MIN_DRAG_PIXELS = 3.0        # a press and release closer than this is a click, not a shape
 PICK_PIXELS = 4.0            # a robot is hit when the click is this close to its rim
-DEFAULT_WALL_THICKNESS = 0.3     # [m], as in the file format
-DEFAULT_BAR_THICKNESS = 0.5      # [m] of a drawn U or L, at most a third of its smaller side
 TARGET_LABEL_LIMIT = 100     # more targets than this are drawn without their ids (the tooltip still names them)
 MIN_GRID_PIXELS = 14.0       # grid lines closer than this on screen are too dense to read
 WORLD_FILL = QColor("#fbfbf8")
@@ -267,8 +266,10 @@ class EditorScene(QGraphicsScene):
         if self.mode in DRAG_MODES:
             self._drag_start = q
             self._update_drag_preview(q)
-        elif self.mode == Mode.POINT:
-            self.obstacleDrawn.emit(PointObstacle(position=(q.x(), q.y())))
+        elif self.mode in CLICK_MODES:
+            shape = kind_of(self.mode).from_click((q.x(), q.y()))
+            if shape is not None:
+                self.obstacleDrawn.emit(shape)
         elif self.mode == Mode.ROBOT:
             self.robotRequested.emit(q.x(), q.y())
         elif self.mode == Mode.TARGET:
@@ -350,19 +351,17 @@ class EditorScene(QGraphicsScene):
             super().keyPressEvent(event)
 
     def finish_polyline(self):
-        """End the polygon (at least 3 vertices) or wall (at least 2) being drawn and emit it."""
+        """End the polyline being drawn (a polygon needs 3 vertices, a wall 2) and emit its obstacle."""
         points = tuple((p.x(), p.y()) for p in self._points)
         self.cancel_drawing()
-        if self.mode == Mode.POLYGON:
-            if len(points) >= 3:
-                self.obstacleDrawn.emit(PolygonObstacle(points=points))
-            else:
-                self.statusMessage.emit("A polygon needs at least 3 points")
-        elif self.mode == Mode.WALL:
-            if len(points) >= 2:
-                self.obstacleDrawn.emit(WallObstacle(points=points, thickness=DEFAULT_WALL_THICKNESS))
-            else:
-                self.statusMessage.emit("A wall needs at least 2 points")
+        if self.mode not in POLYLINE_MODES:
+            return
+        kind = kind_of(self.mode)
+        shape = kind.from_points(points) if len(points) >= kind.TOOL.min_points else None
+        if shape is not None:
+            self.obstacleDrawn.emit(shape)
+        else:
+            self.statusMessage.emit(f"A {kind.TOOL.name.lower()} needs at least {kind.TOOL.min_points} points")
 
     # --- helpers ----------------------------------------------------------------------------------------------
     def _press_select(self, event, p: QPointF):
@@ -446,21 +445,8 @@ class EditorScene(QGraphicsScene):
         return math.hypot(a.x() - b.x(), a.y() - b.y()) / max(self.pixel_size, 1e-12)
 
     def _shape_from_drag(self, start: QPointF, end: QPointF):
-        x0, y0, x1, y1 = start.x(), start.y(), end.x(), end.y()
-        centre = ((x0 + x1) / 2, (y0 + y1) / 2)
-        size = (abs(x1 - x0), abs(y1 - y0))
-        if self.mode == Mode.RECT:
-            return RectObstacle(center=centre, size=size) if min(size) > 0 else None
-        if self.mode == Mode.CIRCLE:
-            radius = math.hypot(x1 - x0, y1 - y0)
-            return CircleObstacle(center=(x0, y0), radius=radius) if radius > 0 else None
-        if self.mode in (Mode.U, Mode.L):
-            if min(size) <= 0:
-                return None
-            thickness = min(DEFAULT_BAR_THICKNESS, min(size) / 3)
-            cls = UObstacle if self.mode == Mode.U else LObstacle
-            return cls(center=centre, size=size, thickness=thickness)
-        return None
+        kind = kind_of(self.mode)
+        return None if kind is None else kind.from_drag((start.x(), start.y()), (end.x(), end.y()))
 
     def _emit_dragged(self, start: QPointF, end: QPointF):
         if self.mode == Mode.ROBOT_AREA:
@@ -492,7 +478,7 @@ class EditorScene(QGraphicsScene):
             path.moveTo(points[0])
             for p in points[1:]:
                 path.lineTo(p)
-            if self.mode == Mode.POLYGON and len(points) >= 3:
+            if kind_of(self.mode).TOOL.closed and len(points) >= 3:
                 path.closeSubpath()
         self._preview.setPath(path)
         self._preview.setVisible(bool(points))

@@ -7,31 +7,18 @@ from __future__ import annotations
 
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
-from robpath.gui.canvas import Mode
+from robpath.gui.canvas import DRAWN_KINDS, Mode
 from robpath.gui.live_tools import Tool
-from robpath.gui.shortcuts import SHORTCUTS
+from robpath.gui.shortcuts import SHORTCUTS, draw_action_name
 
-OBSTACLE_ACTIONS = (          # (object name, text, mode)
-    ("drawRectAction", "&Rectangle", Mode.RECT),
-    ("drawCircleAction", "&Circle", Mode.CIRCLE),
-    ("drawPointAction", "&Point", Mode.POINT),
-    ("drawPolygonAction", "Pol&ygon", Mode.POLYGON),
-    ("drawWallAction", "&Wall", Mode.WALL),
-    ("drawUAction", "&U Shape", Mode.U),
-    ("drawLAction", "&L Shape", Mode.L),
-)
+# (object name, text, mode) of the Obstacle menu, one a drawn kind of the registry, in its order
+OBSTACLE_ACTIONS = tuple((draw_action_name(name), kind.TOOL.label, Mode(name)) for name, kind in DRAWN_KINDS.items())
 
 
 # what each tool is called and how it is used, for the status bar's mode label
 MODE_HINTS = {
     Mode.SELECT: ("Select", "click; drag to move"),
-    Mode.RECT: ("Rectangle", "drag it out"),
-    Mode.CIRCLE: ("Circle", "drag from the centre"),
-    Mode.POINT: ("Point", "click to place"),
-    Mode.POLYGON: ("Polygon", "click the vertices; double-click or Enter to finish"),
-    Mode.WALL: ("Wall", "click the points; double-click or Enter to finish"),
-    Mode.U: ("U shape", "drag it out"),
-    Mode.L: ("L shape", "drag it out"),
+    **{Mode(name): (kind.TOOL.name, kind.TOOL.hint) for name, kind in DRAWN_KINDS.items()},
     Mode.ROBOT: ("Robot", "click to place"),
     Mode.ROBOT_AREA: ("Robots in area", "drag the area"),
     Mode.TARGET: ("Target", "click to place"),

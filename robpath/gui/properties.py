@@ -16,9 +16,7 @@ from PySide6.QtWidgets import (
 from robpath.errors import ScenarioError
 from robpath.gui import edits
 from robpath.model.entities import GROUP_KINDS, RobotGroup, RobotSpec, Target
-from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle, translated,
-)
+from robpath.model.obstacles import KINDS, translated
 from robpath.model.placement import expand_robots
 
 BIG = 1e6            # [m] spin-box bound: large enough for any world, finite so the box stays usable
@@ -58,22 +56,45 @@ def _attr(attr: str, label: str, **kw) -> FieldSpec:
     return FieldSpec(attr, label, lambda e: getattr(e, attr), lambda e, v: replace(e, **{attr: v}), **kw)
 
 
-def _first_vertex(i: int, label: str) -> FieldSpec:
+def _first_vertex(attr: str, i: int, label: str) -> FieldSpec:
+    """A coordinate of a point list's first vertex; editing it moves the whole obstacle."""
+    def get(e):
+        return getattr(e, attr)[0][i]
+
     def set_(e, v):
-        delta = v - e.points[0][i]
+        delta = v - get(e)
         return translated(e, delta if i == 0 else 0.0, delta if i == 1 else 0.0)
-    return FieldSpec(f"points.0.{i}", label, lambda e: e.points[0][i], set_, suffix=" m")
+    return FieldSpec(f"{attr}.0.{i}", label, get, set_, suffix=" m")
 
 
-_CENTRE = [_coord("center", 0, "Centre x", suffix=" m", tip="x of the shape's centre"),
-           _coord("center", 1, "Centre y", suffix=" m", tip="y of the shape's centre")]
-_SIZE = [_coord("size", 0, "Width", minimum=1e-3, suffix=" m", tip="Width along the shape's own x axis"),
-         _coord("size", 1, "Height", minimum=1e-3, suffix=" m", tip="Height along the shape's own y axis")]
-_ANGLE = _attr("angle", "Angle", minimum=-360, maximum=360, decimals=1, suffix="°",
-               tip="Rotation about the centre, counter-clockwise")
-_THICK = _attr("thickness", "Thickness", minimum=1e-3, suffix=" m", tip="Thickness of the bars")
 _POSITION = [_coord("position", 0, "x", suffix=" m", tip="x of the centre"),
              _coord("position", 1, "y", suffix=" m", tip="y of the centre")]
+SMALLEST_SIZE = 1e-3         # [m] the least a size, radius or thickness box goes down to
+SUFFIXES = {"m": " m", "deg": "°", "": ""}
+
+
+def kind_fields(kind) -> list[FieldSpec]:
+    """The panel's fields of an obstacle kind, from its ``FIELDS`` (``robpath.model.obstacles.base.Field``)."""
+    specs = []
+    for field in kind.FIELDS:
+        if field.value in ("text", "choice"):
+            continue                     # set in the file, not in the panel
+        tips = field.tips or ("",) * len(field.labels)
+        bounds = {"suffix": SUFFIXES[field.unit]}
+        if field.unit == "deg":
+            bounds.update(minimum=-360, maximum=360, decimals=1)
+        elif field.value in ("size", "positive"):
+            bounds.update(minimum=SMALLEST_SIZE)
+        if field.value == "points":
+            specs += [_first_vertex(field.name, i, label) for i, label in enumerate(field.labels)]
+        elif len(field.labels) == 2:
+            specs += [_coord(field.name, i, label, tip=tip, **bounds)
+                      for i, (label, tip) in enumerate(zip(field.labels, tips))]
+        else:
+            specs.append(_attr(field.name, field.labels[0], tip=tips[0], **bounds))
+    return specs
+
+
 _ROBOT_COMMON = [
     _attr("heading", "Heading", minimum=-360, maximum=360, decimals=1, suffix="°",
           tip="Initial heading, counter-clockwise from +x"),
@@ -85,14 +106,7 @@ _ROBOT_COMMON = [
 ]
 
 FIELDS: dict[type, list[FieldSpec]] = {
-    RectObstacle: _CENTRE + _SIZE + [_ANGLE],
-    CircleObstacle: _CENTRE + [_attr("radius", "Radius", minimum=1e-3, suffix=" m", tip="Radius of the circle")],
-    PointObstacle: _POSITION,
-    PolygonObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y")],
-    WallObstacle: [_first_vertex(0, "First vertex x"), _first_vertex(1, "First vertex y"),
-                   replace(_THICK, tip="Thickness of the wall")],
-    UObstacle: _CENTRE + _SIZE + [_THICK, _ANGLE],
-    LObstacle: _CENTRE + _SIZE + [_THICK, _ANGLE],
+    **{kind: kind_fields(kind) for kind in KINDS.values()},
     Target: _POSITION + [_attr("radius", "Radius", minimum=1e-3, suffix=" m",
                                tip="Radius of the region a robot must reach; the arrived robots park in it")],
     RobotSpec: _POSITION + _ROBOT_COMMON,

@@ -3,6 +3,14 @@
 Keys the canvas handles itself are listed in CANVAS_KEYS so that no action is given one of them.
 """
 
+from robpath.model.obstacles import KINDS
+
+
+def draw_action_name(type_name: str) -> str:
+    """The object name of the action that draws the obstacle kind ``type_name`` ("rect" → "drawRectAction")."""
+    return f"draw{type_name.capitalize()}Action"
+
+
 SHORTCUTS: dict[str, str] = {
     # File
     "newAction": "Ctrl+N",
@@ -22,14 +30,8 @@ SHORTCUTS: dict[str, str] = {
     "zoomOutAction": "Ctrl+-",
     "showGridAction": "Ctrl+G",
     "snapToGridAction": "Ctrl+Shift+G",
-    # Obstacle
-    "drawRectAction": "R",
-    "drawCircleAction": "C",
-    "drawPointAction": "P",
-    "drawPolygonAction": "G",
-    "drawWallAction": "W",
-    "drawUAction": "U",
-    "drawLAction": "L",
+    # Obstacle: each drawn kind's own key (its Tool's), from the registry
+    **{draw_action_name(name): kind.TOOL.key for name, kind in KINDS.items() if kind.TOOL and kind.TOOL.key},
     # Number of Robots
     "placeRobotAction": "B",
     "placeRobotsInAreaAction": "Shift+B",

@@ -1,16 +1,21 @@
 """The main toolbar: the menus' own QActions (the same objects, with their object names) with icons, and the speed.
 
 File and run commands take the style's standard icons; the editor's tools take the SVG icons shipped in
-``robpath.assets`` (``tool-*.svg``). The toolbar only shows actions; the menus own them.
+``robpath.assets`` (``tool-*.svg``), and the obstacle kinds' drawing tools the icons their kinds describe
+(``Tool.icon``). The toolbar only shows actions; the menus own them.
 """
 
 from __future__ import annotations
 
 from importlib.resources import files
 
-from PySide6.QtCore import QSize
-from PySide6.QtGui import QIcon, QKeySequence
+from PySide6.QtCore import QByteArray, QSize, Qt
+from PySide6.QtGui import QIcon, QKeySequence, QPainter, QPixmap
+from PySide6.QtSvg import QSvgRenderer
 from PySide6.QtWidgets import QLabel, QStyle, QToolBar
+
+from robpath.gui.canvas import DRAWN_KINDS
+from robpath.gui.shortcuts import draw_action_name
 
 
 # action object name -> the style's standard icon
@@ -27,20 +32,35 @@ PLAY_ICON, PAUSE_ICON = QStyle.StandardPixmap.SP_MediaPlay, QStyle.StandardPixma
 
 # action object name -> assets/tool-NAME.svg
 SVG_ICONS = {
-    "selectModeAction": "select", "drawRectAction": "rect", "drawCircleAction": "circle",
-    "drawPointAction": "point", "drawPolygonAction": "polygon", "drawWallAction": "wall", "drawUAction": "u",
-    "drawLAction": "l", "placeRobotAction": "robot", "placeRobotsInAreaAction": "robots-area",
+    "selectModeAction": "select", "placeRobotAction": "robot", "placeRobotsInAreaAction": "robots-area",
     "placeTargetAction": "target",
 }
+# action object name -> the SVG document of an obstacle kind's drawing tool, one a drawn kind of the registry
+KIND_ICONS = {draw_action_name(name): kind.TOOL.svg for name, kind in DRAWN_KINDS.items()}
+ICON_SIDES = (24, 48)     # [px] the sizes each kind's icon is rendered at (48 for high-density screens)
 
 LAYOUT = ("newAction", "openAction", "saveAction", "-",
-          "selectModeAction", "drawRectAction", "drawCircleAction", "drawPointAction", "drawPolygonAction",
-          "drawWallAction", "drawUAction", "drawLAction", "placeRobotAction", "placeRobotsInAreaAction",
+          "selectModeAction", *KIND_ICONS, "placeRobotAction", "placeRobotsInAreaAction",
           "placeTargetAction", "-",
           "startPauseAction", "stepAction", "startAgainAction", "-", "slowerAction", "speed", "fasterAction")
 
+
 def svg_icon(name: str) -> QIcon:
     return QIcon(str(files("robpath.assets") / f"tool-{name}.svg"))
+
+
+def markup_icon(svg: str) -> QIcon:
+    """An icon drawn from an SVG document (an obstacle kind's)."""
+    renderer = QSvgRenderer(QByteArray(svg.encode()))
+    icon = QIcon()
+    for side in ICON_SIDES:
+        pixmap = QPixmap(side, side)
+        pixmap.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(pixmap)
+        renderer.render(painter)
+        painter.end()
+        icon.addPixmap(pixmap)
+    return icon
 
 
 class MainToolBar(QToolBar):
@@ -72,6 +92,8 @@ class MainToolBar(QToolBar):
                 action.setIcon(style.standardIcon(STYLE_ICONS[name]))
             elif name in SVG_ICONS:
                 action.setIcon(svg_icon(SVG_ICONS[name]))
+            elif name in KIND_ICONS:
+                action.setIcon(markup_icon(KIND_ICONS[name]))
             self.addAction(action)
             key = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
             text = action.text().replace("&", "").rstrip(".")

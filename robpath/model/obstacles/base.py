@@ -112,6 +112,7 @@ class Tool:
     key : its keyboard shortcut ("R")
     icon : the body of its 24 × 24 SVG toolbar icon (``svg`` wraps it in the common stroke and size)
     min_points : for "polyline", how many points it needs
+    closed : for "polyline", whether the outline being drawn closes back to the first point (a polygon's does)
     """
 
     gesture: str
@@ -121,6 +122,7 @@ class Tool:
     key: str = ""
     icon: str = ""
     min_points: int = 1
+    closed: bool = False
 
     def __post_init__(self):
         if self.gesture not in GESTURES:

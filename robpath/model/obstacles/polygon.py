@@ -33,7 +33,8 @@ class PolygonObstacle(ObstacleBase):
     type = "polygon"
     FIELDS = (Field("points", "points", FIRST_VERTEX, required=True, min_points=3),)
     TOOL = Tool("polyline", "Pol&ygon", "Polygon", "click the vertices; double-click or Enter to finish", key="G",
-                icon='<path d="M5 18 L4 9 L11 4 L20 8 L17 19 Z" fill="#9aa3ad"/>', min_points=3)
+                icon='<path d="M5 18 L4 9 L11 4 L20 8 L17 19 Z" fill="#9aa3ad"/>', min_points=3,
+                closed=True)
 
     def region(self):
         return orient(Polygon(self.points), sign=1.0)

@@ -3,6 +3,7 @@
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QMenu
 
+from robpath.gui.canvas import DRAWN_KINDS
 from robpath.gui.shortcuts import CANVAS_KEYS, SHORTCUTS
 
 
@@ -31,4 +32,4 @@ def test_menus_and_their_actions_have_object_names(window):
         for action in menu.actions():
             assert action.isSeparator() or action.menu() is not None or action.objectName(), action.text()
     obstacle_menu = window.findChild(QMenu, "obstacleMenu")
-    assert len(obstacle_menu.actions()) == 7
+    assert len(obstacle_menu.actions()) == len(DRAWN_KINDS)         # one entry per drawn obstacle kind

@@ -24,6 +24,7 @@ _KIND_MODULES = (
     "wall",
     "u",
     "l",
+    "ellipse",
 )
 
 

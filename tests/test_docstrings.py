@@ -10,7 +10,8 @@ import pytest
 
 MODULES = ["robpath.engine.fields", "robpath.engine.geometry", "robpath.engine.steering", "robpath.io",
            "robpath.io.scenario_file", "robpath.model.entities", "robpath.model.hardware",
-           "robpath.model.obstacles", "robpath.model.params", "robpath.model.placement", "robpath.model.scenario",
+           "robpath.model.obstacles", "robpath.model.obstacles.base", "robpath.model.obstacles.polygon",
+           "robpath.model.obstacles.ellipse", "robpath.model.params", "robpath.model.placement", "robpath.model.scenario",
            "robpath.model.shapes"]
 
 

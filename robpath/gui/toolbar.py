@@ -1,7 +1,7 @@
 """The main toolbar: the menus' own QActions (the same objects, with their object names) with icons, and the speed.
 
 File and run commands take the style's standard icons; the editor's tools take the SVG icons shipped in
-``robpath.assets`` (``tool-*.svg``), and the obstacle kinds' drawing tools the icons their kinds describe
+``robpath.gui.icons`` (``tool-*.svg``), and the obstacle kinds' drawing tools the icons their kinds describe
 (``Tool.icon``). The toolbar only shows actions; the menus own them.
 """
 
@@ -30,7 +30,7 @@ STYLE_ICONS = {
 }
 PLAY_ICON, PAUSE_ICON = QStyle.StandardPixmap.SP_MediaPlay, QStyle.StandardPixmap.SP_MediaPause
 
-# action object name -> assets/tool-NAME.svg
+# action object name -> robpath/gui/icons/tool-NAME.svg
 SVG_ICONS = {
     "selectModeAction": "select", "placeRobotAction": "robot", "placeRobotsInAreaAction": "robots-area",
     "placeTargetAction": "target",
@@ -46,7 +46,7 @@ LAYOUT = ("newAction", "openAction", "saveAction", "-",
 
 
 def svg_icon(name: str) -> QIcon:
-    return QIcon(str(files("robpath.assets") / f"tool-{name}.svg"))
+    return QIcon(str(files("robpath.gui.icons") / f"tool-{name}.svg"))
 
 
 def markup_icon(svg: str) -> QIcon:

@@ -92,9 +92,25 @@ def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None
     Raises the loader's ScenarioError for anything a file could not hold, naming the path
     (``field.rho0: expected a number > 0, got 0``) without file or line.
 
-    checked : a scenario that passed these checks before (the editor's previous state); when ``scenario`` differs
-    from it only in what the semantic checks do not read (name, field parameters, ...), they are not run again,
-    which spares the placement of every robot group on each such edit.
+    Parameters
+    ----------
+    scenario : Scenario
+    known_techniques : iterable of str, optional
+        As for ``parse_scenario``.
+    checked : Scenario, optional
+        A scenario that passed these checks before (the editor's previous state); when ``scenario`` differs from it
+        only in what the semantic checks do not read (name, field parameters, ...), they are not run again, which
+        spares the placement of every robot group on each such edit.
+
+    Returns
+    -------
+    Scenario
+
+    Examples
+    --------
+    >>> from robpath.model import World
+    >>> as_written(Scenario(world=World(10.123456789, 5.0))).world.width
+    10.123457
     """
     src = Source("", LineMap())
     written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)

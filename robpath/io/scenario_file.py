@@ -264,7 +264,23 @@ def rounded(value: Any) -> Any:
     """Plain data with every float rounded as a person would type it (``48.19712345678901`` → ``48.197123``).
 
     The editor keeps its scenario rounded so (``as_written``); ``dump_scenario`` itself writes every float as it is,
-    so that any scenario survives a save and a load unchanged."""
+    so that any scenario survives a save and a load unchanged.
+
+    Parameters
+    ----------
+    value : plain data
+        Floats, and dicts, lists and tuples of them (anything else is kept).
+
+    Returns
+    -------
+    plain data
+        Tuples become lists.
+
+    Examples
+    --------
+    >>> rounded({"x": 48.19712345678901, "y": [0.000123456789, 2]})
+    {'x': 48.197123, 'y': [0.000123457, 2]}
+    """
     if isinstance(value, float):
         if not math.isfinite(value) or value == 0.0:
             return value

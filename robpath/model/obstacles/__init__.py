@@ -31,6 +31,20 @@ _KIND_MODULES = (
 def registry(kinds) -> dict[str, type[ObstacleBase]]:
     """``{type name: kind}`` of ``kinds``, in their order; a name given twice is an error.
 
+    Parameters
+    ----------
+    kinds : iterable of ObstacleBase subclasses
+        Each with its ``type`` name.
+
+    Returns
+    -------
+    dict of str to type
+
+    Raises
+    ------
+    ValueError
+        When a kind has no type name, or a name is given twice.
+
     Examples
     --------
     >>> list(registry([RectObstacle, CircleObstacle]))

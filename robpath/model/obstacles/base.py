@@ -156,7 +156,26 @@ class Capsules(NamedTuple):
 
 
 def rotated(geom, angle_deg: float, center):
-    """``geom`` rotated counter-clockwise by ``angle_deg`` about ``center`` (itself when the angle is 0)."""
+    """``geom`` rotated counter-clockwise by ``angle_deg`` about ``center`` (itself when the angle is 0).
+
+    Parameters
+    ----------
+    geom : shapely geometry
+    angle_deg : float
+        [deg] counter-clockwise.
+    center : (float, float)
+        [m].
+
+    Returns
+    -------
+    shapely geometry
+
+    Examples
+    --------
+    >>> from shapely.geometry import Point
+    >>> [round(v, 9) + 0.0 for v in rotated(Point(1.0, 0.0), 90.0, (0.0, 0.0)).coords[0]]
+    [0.0, 1.0]
+    """
     if angle_deg == 0:
         return geom
     return affinity.rotate(geom, angle_deg, origin=center, use_radians=False)
@@ -247,7 +266,23 @@ class ObstacleBase:
 
 
 def box_of_drag(start: Vec2, end: Vec2) -> tuple[Vec2, Vec2]:
-    """The centre and the size (w, h) [m] of the box dragged from ``start`` to ``end``."""
+    """The centre and the size (w, h) [m] of the box dragged from ``start`` to ``end``.
+
+    Parameters
+    ----------
+    start, end : (float, float)
+        Opposite corners [m], in any order.
+
+    Returns
+    -------
+    ((float, float), (float, float))
+        The centre and the size, both [m].
+
+    Examples
+    --------
+    >>> box_of_drag((4.0, 6.0), (0.0, 5.0))
+    ((2.0, 5.5), (4.0, 1.0))
+    """
     (x0, y0), (x1, y1) = start, end
     return ((x0 + x1) / 2, (y0 + y1) / 2), (abs(x1 - x0), abs(y1 - y0))
 

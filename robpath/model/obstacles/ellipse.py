@@ -24,7 +24,17 @@ MAX_SEGMENTS = 1024       # beyond about 2 km semi-axes the gap grows as max(a, 
 
 
 def segments_for(largest_semi_axis: float) -> int:
-    """How many edges keep the outline within TOLERANCE of an ellipse of this largest semi-axis [m].
+    """How many edges keep the outline within TOLERANCE of an ellipse of this largest semi-axis.
+
+    Parameters
+    ----------
+    largest_semi_axis : float
+        max(a, b) [m], > 0.
+
+    Returns
+    -------
+    int
+        A multiple of 4 from MIN_SEGMENTS to MAX_SEGMENTS.
 
     Examples
     --------

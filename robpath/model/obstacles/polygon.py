@@ -16,7 +16,24 @@ FIRST_VERTEX = ("First vertex x", "First vertex y")
 
 
 def polygon_problem(points) -> str | None:
-    """Why ``points`` are not a simple polygon with an area ("self-intersection near (2, 2)"), or None."""
+    """Why ``points`` are not a simple polygon with an area, or None.
+
+    Parameters
+    ----------
+    points : sequence of (float, float)
+        The vertices [m].
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> polygon_problem([(0, 0), (2, 2), (2, 0), (0, 2)])
+    'self-intersection near (1, 1)'
+    >>> polygon_problem([(0, 0), (2, 0), (0, 2)]) is None
+    True
+    """
     polygon = Polygon(points)
     if polygon.is_valid and polygon.area > 0:
         return None

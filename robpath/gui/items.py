@@ -6,7 +6,7 @@ from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainterPath, QPen, QPolygonF
 from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsSimpleTextItem, QStyle
 
-from robpath.model.obstacles import CircleObstacle, PointObstacle, reference_point
+from robpath.model.obstacles import reference_point
 from robpath.model.shapes import obstacle_region
 
 OBSTACLE_FILL = QColor("#59606b")
@@ -38,14 +38,16 @@ def polygon_path(geometry) -> QPainterPath:
 
 
 def obstacle_path(obstacle, pixel_size: float = 0.1) -> QPainterPath:
-    """The obstacle's outline [m]; circles are exact and points get a disc of a few screen pixels."""
+    """The obstacle's outline [m] as its kind draws itself (``outline()``): its region, an exact circle, or a marker
+    of a few screen pixels."""
     path = QPainterPath()
-    if isinstance(obstacle, CircleObstacle):
-        path.addEllipse(QPointF(*obstacle.center), obstacle.radius, obstacle.radius)
-    elif isinstance(obstacle, PointObstacle):
+    outline = obstacle.outline()
+    if outline.shape == "circle":
+        path.addEllipse(QPointF(*outline.center), outline.radius, outline.radius)
+    elif outline.shape == "marker":
         # A diamond, so that a point obstacle is not mistaken for a robot.
         r = POINT_PIXEL_RADIUS * pixel_size
-        x, y = obstacle.position
+        x, y = outline.center
         path.addPolygon(QPolygonF([QPointF(x + r, y), QPointF(x, y + r), QPointF(x - r, y), QPointF(x, y - r)]))
         path.closeSubpath()
     else:
@@ -117,7 +119,7 @@ class ObstacleItem(_EntryItem):
 
     def set_pixel_size(self, pixel_size: float):
         """Rescale a point obstacle's marker after a zoom (other shapes have a real size)."""
-        if isinstance(self.obstacle, PointObstacle):
+        if self.obstacle.outline().shape == "marker":
             self.setPath(obstacle_path(self.obstacle, pixel_size))
 
 

@@ -25,7 +25,6 @@ from matplotlib.patches import Circle, Polygon as PolygonPatch, Rectangle
 
 from robpath.engine import fieldmap, fields
 from robpath.errors import RobpathError
-from robpath.model.obstacles import CircleObstacle, PointObstacle
 from robpath.model.scenario import Scenario
 
 PLOT_KINDS = ("contour", "surface", "line")
@@ -187,11 +186,12 @@ def _draw_scene(ax, scenario: Scenario, view: fieldmap.Viewpoint, box) -> None:
 
     points = []
     for obstacle in scenario.obstacles:
-        if isinstance(obstacle, PointObstacle):
-            points.append(obstacle.position)
+        outline = obstacle.outline()
+        if outline.shape == "marker":
+            points.append(outline.center)
             continue
-        if isinstance(obstacle, CircleObstacle):
-            ax.add_patch(Circle(obstacle.center, obstacle.radius, fc="0.45", ec="k", lw=0.8, zorder=4))
+        if outline.shape == "circle":
+            ax.add_patch(Circle(outline.center, outline.radius, fc="0.45", ec="k", lw=0.8, zorder=4))
             continue
         region = obstacle_region(obstacle)
         for poly in getattr(region, "geoms", [region]):
@@ -307,9 +307,10 @@ def _obstacles_on_line(scenario: Scenario, y: float, radius: float) -> list[floa
     xs = []
     w = scenario.world.width
     for obstacle in scenario.obstacles:
-        if isinstance(obstacle, PointObstacle):
-            if abs(obstacle.position[1] - y) <= max(radius, 1e-9):
-                xs.append(float(obstacle.position[0]))
+        outline = obstacle.outline()
+        if outline.shape == "marker":
+            if abs(outline.center[1] - y) <= max(radius, 1e-9):
+                xs.append(float(outline.center[0]))
             continue
         region = obstacle_region(obstacle)
         hit = region.intersection(LineString([(-10 * w - 1, y), (10 * w + 1, y)]))

@@ -12,7 +12,7 @@ from __future__ import annotations
 from importlib import import_module
 
 from robpath.model.obstacles.base import (
-    Capsules, Field, Motion, ObstacleBase, PathMotion, Problem, Tool, Vec2, VelocityMotion,
+    Capsules, Field, Motion, ObstacleBase, Outline, PathMotion, Problem, Tool, Vec2, VelocityMotion,
 )
 
 # The registry: one module a kind, each naming its class ``KIND``, in the order of the Obstacle menu and toolbar.
@@ -115,7 +115,7 @@ def translated(obstacle: Obstacle, dx: float, dy: float) -> Obstacle:
 
 
 __all__ = [
-    "KINDS", "OBSTACLE_TYPES", "Obstacle", "ObstacleBase", "Field", "Tool", "Problem", "Capsules", "Vec2",
+    "KINDS", "OBSTACLE_TYPES", "Obstacle", "ObstacleBase", "Field", "Tool", "Problem", "Capsules", "Outline", "Vec2",
     "Motion", "VelocityMotion", "PathMotion", "registry", "reference_point", "translated",
     *(kind.__name__ for kind in KINDS.values()),
 ]

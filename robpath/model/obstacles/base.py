@@ -9,7 +9,8 @@ An obstacle kind is a frozen dataclass deriving from ``ObstacleBase`` that says,
   and the constructor the gesture calls (``from_drag``, ``from_click`` or ``from_points``);
 - ``region()``: the closed region it occupies, as shapely geometry (overlap tests, placement, drawing); the engine
   takes its boundary as capsules from ``capsules()``, derived from the region unless the kind knows better;
-- ``problem()``: what the format refuses beyond the value types (a polygon whose edges cross), or None.
+- ``problem()``: what the format refuses beyond the value types (a polygon whose edges cross), or None;
+- ``outline()``: how it is drawn, when not as its region's polygons (an exact circle, a marker).
 
 Its reference point and translation follow from its fields: every ``pair`` or ``points`` field is a position that
 moves with the obstacle. Nothing here imports Qt or the file format: the GUI and ``robpath.io`` read these
@@ -143,6 +144,16 @@ class Problem(NamedTuple):
     message: str
 
 
+class Outline(NamedTuple):
+    """How an obstacle is drawn (on the canvas and in plots): ``"region"``, the polygons of its region;
+    ``"circle"``, an exact circle of ``radius`` about ``center``; ``"marker"``, a point at ``center`` drawn at a
+    fixed size on the screen (it has no size of its own). [m]"""
+
+    shape: str
+    center: Vec2 = (0.0, 0.0)
+    radius: float = 0.0
+
+
 class Capsules(NamedTuple):
     """An obstacle's boundary for the engine: segments [a, b] grown by ``radius``, all float64 [m].
 
@@ -224,6 +235,10 @@ class ObstacleBase:
     def problem(self) -> Problem | None:
         """What the format refuses in it beyond its values' types, or None."""
         return None
+
+    def outline(self) -> Outline:
+        """How it is drawn: by default the polygons of its region."""
+        return Outline("region")
 
     # --- position ---------------------------------------------------------------------------------------------
     def reference_point(self) -> Vec2:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import Point
 
-from robpath.model.obstacles.base import CENTRE, Capsules, Field, ObstacleBase, Tool, Vec2
+from robpath.model.obstacles.base import CENTRE, Capsules, Field, ObstacleBase, Outline, Tool, Vec2
 
 CIRCLE_QUAD_SEGMENTS = 16   # only for overlap tests; the engine treats circles exactly
 
@@ -30,6 +30,9 @@ class CircleObstacle(ObstacleBase):
     def capsules(self) -> Capsules:
         c = np.asarray(self.center, dtype=np.float64)
         return Capsules(c[None], c[None], np.array([self.radius], dtype=np.float64), False)
+
+    def outline(self):
+        return Outline("circle", self.center, self.radius)
 
     def bounds(self):
         (cx, cy), r = self.center, self.radius

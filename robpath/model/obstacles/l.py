@@ -16,7 +16,7 @@ class LObstacle(LetterObstacle):
     TOOL = Tool("drag", "&L Shape", "L shape", "drag it out", key="L",
                 icon='<path d="M5 4 H9 V16 H20 V20 H5 Z" fill="#9aa3ad"/>')
 
-    def outline(self, x0, y0, x1, y1, t):
+    def vertices(self, x0, y0, x1, y1, t):
         return [(x0, y0), (x1, y0), (x1, y0 + t), (x0 + t, y0 + t), (x0 + t, y1), (x0, y1)]
 
 

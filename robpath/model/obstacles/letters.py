@@ -16,7 +16,7 @@ THICKNESS = Field("thickness", "positive", ("Thickness",), ("Thickness of the ba
 
 @dataclass(frozen=True)
 class LetterObstacle(ObstacleBase):
-    """A letter of outer ``size`` and bar ``thickness``; a kind gives its outline at angle 0 (``outline``)."""
+    """A letter of outer ``size`` and bar ``thickness``; a kind gives its vertices at angle 0 (``vertices``)."""
 
     center: Vec2 = (0.0, 0.0)
     size: Vec2 = (4.0, 4.0)
@@ -24,14 +24,14 @@ class LetterObstacle(ObstacleBase):
     angle: float = 0.0
     FIELDS = (CENTRE, SIZE, THICKNESS, ANGLE)
 
-    def outline(self, x0: float, y0: float, x1: float, y1: float, t: float) -> list[Vec2]:
+    def vertices(self, x0: float, y0: float, x1: float, y1: float, t: float) -> list[Vec2]:
         """The counter-clockwise vertices at angle 0 within the box (x0, y0)–(x1, y1), bars ``t`` thick."""
         raise NotImplementedError
 
     def region(self):
         # one simple polygon, so that the letter is one repulsive term
         (cx, cy), (w, h), t = self.center, self.size, self.thickness
-        outline = Polygon(self.outline(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2, t))
+        outline = Polygon(self.vertices(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2, t))
         return rotated(outline, self.angle, self.center)
 
     def problem(self):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import Point
 
-from robpath.model.obstacles.base import Field, ObstacleBase, Tool, Vec2
+from robpath.model.obstacles.base import Field, ObstacleBase, Outline, Tool, Vec2
 
 
 @dataclass(frozen=True)
@@ -20,6 +20,9 @@ class PointObstacle(ObstacleBase):
 
     def region(self):
         return Point(self.position)
+
+    def outline(self):
+        return Outline("marker", self.position)
 
     def rings(self):
         p = np.asarray(self.position, dtype=float)

@@ -85,7 +85,7 @@ def test_a_plugin_is_listed_and_runs(write_plugin, tmp_path):
     listed = robpath_cli("techniques", site=site)
     assert listed.returncode == 0, listed.stderr
     names = [line.split()[0] for line in listed.stdout.splitlines()]
-    assert names == ["classic", "modified", "modified-escape", "straight-line"]
+    assert names == ["classic", "modified", "modified-escape", "wavefront", "straight-line"]
     assert "steers by the attraction alone (a plug-in)" in listed.stdout
 
     ran = robpath_cli("run", "scenarios/fig1_classic_trap.yaml", "--technique", "straight-line", "--steps", "40",
@@ -107,7 +107,7 @@ def test_a_plugin_is_listed_and_runs(write_plugin, tmp_path):
     missing = robpath_cli("run", str(scenario), "--steps", "40", "--quiet", site=tmp_path)
     assert missing.returncode == 2
     assert missing.stderr == (f"robpath: {scenario}:28: technique: expected a known technique "
-                              "(classic | modified | modified-escape), got 'straight-line'\n")
+                              "(classic | modified | modified-escape | wavefront), got 'straight-line'\n")
 
 
 def test_a_plugin_taking_a_builtin_name_is_an_error(write_plugin, tmp_path):

@@ -77,7 +77,7 @@ def kind_fields(kind) -> list[FieldSpec]:
     """The panel's fields of an obstacle kind, from its ``FIELDS`` (``robpath.model.obstacles.base.Field``)."""
     specs = []
     for field in kind.FIELDS:
-        if field.value in ("text", "choice"):
+        if field.value in ("text", "choice") or not field.panel:
             continue                     # set in the file, not in the panel
         tips = field.tips or ("",) * len(field.labels)
         bounds = {"suffix": SUFFIXES[field.unit]}

@@ -113,6 +113,8 @@ def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None
     10.123457
     """
     src = Source("", LineMap())
+    src.loaded_maps.update({(o.file, o.cell_size, o.unknown): o.grid for o in scenario.obstacles
+                            if o.type == "map" and o.grid is not None})
     written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)
     if known_techniques is not None or checked is None or _checked_parts(written) != _checked_parts(checked):
         check_scenario(written, src, known_techniques)
@@ -187,6 +189,9 @@ def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:
     ...     load_scenario(Path(folder) / "yard.yaml") == scenario
     True
     """
+    if any(o.type == "map" for o in scenario.obstacles):
+        from robpath.io.maps import relocate_maps     # a map's file is relative to the scenario's folder
+        scenario = relocate_maps(scenario, path)
     text = dump_scenario(scenario)
     try:
         atomic_write_text(path, text)

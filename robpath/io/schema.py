@@ -554,7 +554,7 @@ def obstacle_key(field: ObstacleField) -> Key:
         kind = Choice(field.choices)
     else:
         kind = {"pair": PAIR, "size": SIZE, "number": NUMBER, "positive": POSITIVE}[field.value]
-    return Key(field.name, Nullable(kind) if field.optional else kind, required=field.required)
+    return Key(field.name, kind, required=field.required)
 
 
 # every kind's own keys, from the registry (saving writes them in the kind's order)

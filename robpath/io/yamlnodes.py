@@ -82,6 +82,9 @@ class Source:
     filename: str
     lines: LineMap
     defaulted_ids: set[str] = field(default_factory=set)    # paths of entries whose id the loader chose
+    # (file, cell_size, unknown) -> the grid of a map already loaded: an editor's scenario, read again by
+    # as_written, keeps its maps (whose files are relative to a folder it does not know) without reading them again
+    loaded_maps: dict = field(default_factory=dict)
 
     def error(self, path: str, message: str, *, at_key: bool = False, line: int | None = None) -> ScenarioError:
         """The error at ``path``, on its value's line (``at_key``: its key's line; ``line``: that line)."""

@@ -25,6 +25,7 @@ _KIND_MODULES = (
     "u",
     "l",
     "ellipse",
+    "map",
 )
 
 

@@ -71,8 +71,8 @@ class Field:
     required : whether the file must give it (else the dataclass default applies)
     unit : "m", "deg" or "" (the panel's suffix; an angle's box spans ±360°)
     min_points : for ``points``, how many the file must give at least
-    optional : the value may be null (a ``positive`` or ``pair`` that defaults to None)
     what, choices : for ``text`` and ``choice``
+    panel : whether the property panel shows it (a number that may be None, like a map's cell size, is not)
     """
 
     name: str
@@ -82,9 +82,9 @@ class Field:
     required: bool = False
     unit: str = "m"
     min_points: int = 1
-    optional: bool = False
     what: str = ""
     choices: tuple[str, ...] = ()
+    panel: bool = True
 
     def __post_init__(self):
         if self.value not in VALUES:

@@ -67,10 +67,10 @@ class MainWindow(QMainWindow):
         self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
+        map_layer.install(self)              # File ▸ Import Map… and the maps drawn under everything
         self.toolbar = MainToolBar(self)
         self.addToolBar(self.toolbar)
         self.view.spaceTapped.connect(self.live_actions.start_or_pause)
-        map_layer.install(self)              # File ▸ Import Map… and the maps drawn under everything
         self._make_status_bar()
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)

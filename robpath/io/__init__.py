@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable
-from dataclasses import replace
 
 from robpath.errors import RobpathError, ScenarioError
 from robpath.io.atomic import atomic_write_text
@@ -20,7 +19,6 @@ from robpath.io.checks import check_scenario
 from robpath.io.scenario_file import dump_scenario, rounded, scenario_from_data, scenario_to_dict
 from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast, gc_paused
 from robpath.model import Scenario
-from robpath.model.obstacles import MapObstacle
 
 __all__ = ["load_scenario", "parse_scenario", "scenario_to_dict", "dump_scenario", "save_scenario",
            "as_written"]
@@ -97,35 +95,27 @@ def as_written(scenario: Scenario, known_techniques: Iterable[str] | None = None
     Parameters
     ----------
     scenario : Scenario
-        The scenario as the editor holds it.
     known_techniques : iterable of str, optional
-        Technique names to accept; by default the checks do not look at the technique.
+        As for ``parse_scenario``.
     checked : Scenario, optional
-        A scenario that passed these checks before (the editor's previous state); when ``scenario`` differs
-        from it only in what the semantic checks do not read (name, field parameters, ...), they are not run
-        again, which spares the placement of every robot group on each such edit.
+        A scenario that passed these checks before (the editor's previous state); when ``scenario`` differs from it
+        only in what the semantic checks do not read (name, field parameters, ...), they are not run again, which
+        spares the placement of every robot group on each such edit.
 
     Returns
     -------
     Scenario
-        The scenario as a file would give it back.
 
     Examples
     --------
-    >>> from dataclasses import replace
-    >>> s = parse_scenario("{version: 1, world: {width: 10, height: 5}}")
-    >>> as_written(replace(s, name="a" * 3)).name
-    'aaa'
+    >>> from robpath.model import World
+    >>> as_written(Scenario(world=World(10.123456789, 5.0))).world.width
+    10.123457
     """
     src = Source("", LineMap())
-    data = rounded(scenario_to_dict(scenario))
-    loaded_maps = {k: o for k, o in enumerate(scenario.obstacles) if isinstance(o, MapObstacle) and o.grid is not None}
-    for k, obstacle in loaded_maps.items():      # a scenario in memory has no folder: read its maps where they are
-        data["obstacles"][k]["file"] = obstacle.grid.source or obstacle.file
-    written = scenario_from_data(data, src)
-    if loaded_maps:                              # ... and keep their paths as the document wrote them
-        written = written.with_(obstacles=tuple(replace(o, file=loaded_maps[k].file) if k in loaded_maps else o
-                                                for k, o in enumerate(written.obstacles)))
+    src.loaded_maps.update({(o.file, o.cell_size, o.unknown): o.grid for o in scenario.obstacles
+                            if o.type == "map" and o.grid is not None})
+    written = scenario_from_data(rounded(scenario_to_dict(scenario)), src)
     if known_techniques is not None or checked is None or _checked_parts(written) != _checked_parts(checked):
         check_scenario(written, src, known_techniques)
     return written

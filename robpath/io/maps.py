@@ -125,6 +125,9 @@ def read_map_obstacle(obstacle: MapObstacle, path: str, src) -> MapObstacle:
     """The loader's step for a map entry: load its grid, or refuse the entry with the map file's own message."""
     from robpath.io.yamlnodes import child_path
 
+    grid = src.loaded_maps.get((obstacle.file, obstacle.cell_size, obstacle.unknown))
+    if grid is not None:
+        return replace(obstacle, grid=grid)
     try:
         return with_grid(obstacle, src.filename)
     except ScenarioError as err:

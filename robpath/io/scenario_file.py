@@ -272,19 +272,18 @@ def rounded(value: Any) -> Any:
 
     Parameters
     ----------
-    value : Any
-        Plain data: dicts, lists, tuples (written back as lists), floats and anything else, which is kept.
+    value : plain data
+        Floats, and dicts, lists and tuples of them (anything else is kept).
 
     Returns
     -------
-    Any
-        The same structure with floats of magnitude ≥ 1e-3 rounded to a micrometre and smaller ones to their
-        leading significant digits; zero, infinities and NaN unchanged.
+    plain data
+        Tuples become lists.
 
     Examples
     --------
-    >>> rounded({"center": [48.19712345678901, 3.0], "n": 2})
-    {'center': [48.197123, 3.0], 'n': 2}
+    >>> rounded({"x": 48.19712345678901, "y": [0.000123456789, 2]})
+    {'x': 48.197123, 'y': [0.000123457, 2]}
     """
     if isinstance(value, float):
         if not math.isfinite(value) or value == 0.0:

@@ -1,1 +1,2 @@
-"""The toolbar's SVG icons (package data loaded by ``robpath.gui.toolbar``)."""
+"""The toolbar icons of the editor tools that are not obstacle kinds (``tool-*.svg``); each obstacle kind carries
+its own (``robpath.model.obstacles``)."""

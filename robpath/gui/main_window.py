@@ -17,6 +17,7 @@ from robpath.gui.live_menus import LiveActions
 from robpath.gui.live_tools import LiveTools
 from robpath.gui.menus import EditorActions
 from robpath.gui.properties import PropertyPanel
+from robpath.gui.run_summary import RunSummaryDock
 from robpath.gui.simulation_controller import SimulationController
 from robpath.model.scenario import Scenario
 
@@ -51,6 +52,7 @@ class MainWindow(QMainWindow):
         self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
+        self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
         self._sim_label = QLabel()
         self._sim_label.setObjectName("simulationLabel")
         self.statusBar().addPermanentWidget(self._sim_label)

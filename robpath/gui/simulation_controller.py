@@ -185,6 +185,8 @@ class SimulationController(QObject):
         self._set_live(True)
         self._advance(1)
         self._frame()
+        if self.run_ended():
+            self._end_run()
 
     def faster(self):
         if self.timer.interval() > TICK_MS:
@@ -212,11 +214,29 @@ class SimulationController(QObject):
             return
         self._advance(self.steps_per_tick)
         self._frame()
-        if self.sim.all_arrived and not self.sim.manual.any():
-            self.pause()
-            self.statusMessage.emit(f"Every robot arrived after {self.sim.step_count} steps "
-                                    f"({self.sim.time:.1f} s)")
-            self.finished.emit()
+        if self.run_ended():
+            self._end_run()
+
+    def run_ended(self) -> bool:
+        """Every robot has arrived (and none is driven by hand), or a simulated run's step count is the scenario's
+        step budget (``sim.max_steps``, where ``robpath run`` stops); Start goes on past the budget."""
+        sim = self.sim
+        if sim is None:
+            return False
+        if sim.all_arrived and not sim.manual.any():
+            return True
+        return self.stepper.name == SimulatedStepper.name and sim.step_count == self.document.scenario.sim.max_steps
+
+    def _end_run(self):
+        """Pause and say so: the status bar, and ``finished`` for the run summary."""
+        self.pause()
+        sim = self.sim
+        if sim.all_arrived:
+            self.statusMessage.emit(f"Every robot arrived after {sim.step_count} steps ({sim.time:.1f} s)")
+        else:
+            self.statusMessage.emit(f"Step budget of {sim.step_count} steps spent ({sim.time:.1f} s): "
+                                    f"{int(np.count_nonzero(sim.arrived))} of {sim.n_robots} arrived")
+        self.finished.emit()
 
     def _advance(self, steps: int):
         sim = self.sim
@@ -227,6 +247,8 @@ class SimulationController(QObject):
             self.stepper.advance(sim)
             if self.trails_on:
                 self.trails.stamp(sim.pos, colours)
+            if self.run_ended():          # a fast run stops where `robpath run` would, not a few steps later
+                break
         self.tick_count += 1
         self._samples.append((time.perf_counter(), sim.time))
         self.stepped.emit(sim.step_count)

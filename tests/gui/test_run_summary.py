@@ -1,0 +1,93 @@
+"""The end of a run says so: the run pauses, the status bar says why, the summary panel equals ``robpath run``."""
+
+import json
+import re
+from pathlib import Path
+
+from PySide6.QtWidgets import QDockWidget, QLabel
+
+from robpath.cli import main as cli_main
+from robpath.gui import dialogs
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+RUN_MS = 120_000
+NOT_COMPARED = ("wall_time", "steps_per_second")     # how fast, not what happened
+
+
+def cli_report(path, capsys) -> dict:
+    capsys.readouterr()
+    assert cli_main(["run", str(path), "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def without_timing(report: dict) -> dict:
+    return {k: v for k, v in report.items() if k not in NOT_COMPARED}
+
+
+def open_through_the_menu(window, ui, monkeypatch, path):
+    monkeypatch.setattr(dialogs.FileDialogs, "open_path", classmethod(lambda cls, parent, start="": str(path)))
+    ui.trigger("openAction")
+    assert window.document.path == Path(path)
+
+
+def run_to_the_end(window, ui, qtbot, faster: int):
+    ctl = window.simulation
+    for _ in range(faster):              # many steps per frame: the run must still stop at the same step
+        ui.trigger("fasterAction")
+    with qtbot.waitSignal(ctl.finished, timeout=RUN_MS):
+        ui.trigger("startAction")
+    assert not ctl.running
+    return ctl
+
+
+def test_every_robot_arrived_pauses_says_so_and_the_summary_equals_robpath_run(window, ui, qtbot, monkeypatch,
+                                                                                capsys):
+    path = SCENARIOS / "conflict_head_on.yaml"
+    expected = cli_report(path, capsys)
+    assert expected["all_arrived"] and expected["conflicts"]["negotiated"] == 1
+    open_through_the_menu(window, ui, monkeypatch, path)
+    dock = window.findChild(QDockWidget, "runSummaryDock")
+    assert dock is not None and not dock.isVisible()
+    ctl = run_to_the_end(window, ui, qtbot, faster=5)          # 32 steps a frame; 255 is no multiple of 32
+    assert ctl.sim.step_count == expected["steps"]
+    assert window.statusBar().currentMessage() == f"Every robot arrived after {expected['steps']} steps " \
+                                                   f"({expected['sim_time']:.1f} s)"
+    assert dock.isVisible()
+    assert without_timing(dock.report) == without_timing(expected)
+    assert window.findChild(QLabel, "summary_arrivedLabel").text() == "2 of 2"
+    k = expected["conflicts"]
+    assert window.findChild(QLabel, "summary_conflictsLabel").text() == \
+        f"{k['detected']} detected · 1 negotiated · {k['waits']} waits"
+    assert window.findChild(QLabel, "summary_timeLabel").text() == f"{expected['sim_time']:.2f} s (255 steps)"
+    ui.trigger("startAgainAction")                   # a fresh run has no summary yet
+    assert dock.report is None and window.findChild(QLabel, "summary_arrivedLabel").text() == "—"
+
+
+def test_the_step_budget_ends_a_run_where_robpath_run_stops(window, ui, qtbot, monkeypatch, capsys, tmp_path):
+    text = (SCENARIOS / "dead_ends.yaml").read_text()
+    text, count = re.subn(r"max_steps: *\d+", "max_steps: 150", text)
+    assert count == 1
+    path = tmp_path / "dead_ends_short.yaml"
+    path.write_text(text)
+    expected = cli_report(path, capsys)
+    assert expected["steps"] == 150 and not expected["all_arrived"]
+    open_through_the_menu(window, ui, monkeypatch, path)
+    ctl = run_to_the_end(window, ui, qtbot, faster=3)           # 8 steps a frame; 150 is no multiple of 8
+    assert ctl.sim.step_count == 150
+    assert window.statusBar().currentMessage().startswith("Step budget of 150 steps spent (7.5 s): ")
+    dock = window.findChild(QDockWidget, "runSummaryDock")
+    assert without_timing(dock.report) == without_timing(expected)
+    assert window.findChild(QLabel, "summary_outcomeLabel").text() == "Step budget spent before every robot arrived"
+    with qtbot.waitSignal(ctl.stepped, timeout=RUN_MS):        # Start goes on past the budget
+        ui.trigger("startAction")
+    qtbot.waitUntil(lambda: ctl.sim.step_count > 160, timeout=RUN_MS)
+    assert ctl.running
+    ui.trigger("pauseAction")
+
+
+def test_the_summary_can_be_shown_and_hidden_from_the_view_menu(window, ui):
+    dock = window.findChild(QDockWidget, "runSummaryDock")
+    ui.trigger("showRunSummaryAction")
+    assert dock.isVisible()
+    ui.trigger("showRunSummaryAction")
+    assert not dock.isVisible()

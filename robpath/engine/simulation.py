@@ -379,6 +379,13 @@ class Simulation:
         ctx = getattr(self, "_ctx", None)
         return None if ctx is None else ctx.force
 
+    @property
+    def last_clearance(self) -> np.ndarray | None:
+        """(N,) each robot's smallest sensed clearance [m] in the last planned step (inf: nothing sensed; None
+        before the first): what the live clearance chart reads."""
+        ctx = getattr(self, "_ctx", None)
+        return None if ctx is None else ctx.clearance
+
     def stuck_steps(self) -> np.ndarray:
         """(N,) steps since each robot last moved more than the progress threshold."""
         return self.step_count - self._anchor_step

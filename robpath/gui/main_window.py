@@ -10,6 +10,7 @@ from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
 from robpath.gui.canvas import EditorScene, EditorView
+from robpath.gui.charts import ChartsDock
 from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import FileDialogs, MessageBox, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
@@ -53,6 +54,7 @@ class MainWindow(QMainWindow):
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
         self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
+        self.charts = ChartsDock(self)                   # View ▸ Live Charts
         self._sim_label = QLabel()
         self._sim_label.setObjectName("simulationLabel")
         self.statusBar().addPermanentWidget(self._sim_label)

@@ -79,6 +79,9 @@ def run_gui(args) -> int:
         window.close()
         raise RobpathError(f"--record: cannot record to {record}")
     if not batch:
+        from robpath.gui.autosave import offer_recovery
+
+        offer_recovery(window)                # after a crash or a kill: the unsaved work of last time
         if getattr(args, "run", False):
             simulation.start()
         return int(app.exec())

@@ -147,15 +147,15 @@ class ChartsDock(QDockWidget):
         graphics.setBackground("w")
         graphics.setObjectName("chartsView")
         graphics.setMinimumHeight(150)
-        pen = pg.mkPen("#333333", width=2)
+        pen = pg.mkPen("#333333", width=1)
         arrivals = graphics.addPlot(row=0, col=0)
         self.curves["arrived"] = arrivals.plot(pen=pen)
         clearance = graphics.addPlot(row=0, col=1)
-        self.curves["clearance"] = clearance.plot(pen=pg.mkPen("#9467bd", width=2), connect="finite")
+        self.curves["clearance"] = clearance.plot(pen=pg.mkPen("#9467bd", width=1), connect="finite")
         conflicts = graphics.addPlot(row=0, col=2)
         conflicts.addLegend(offset=(5, 5), labelTextColor="#222222")
         for column, name, colour in CONFLICT_CURVES:
-            self.curves[column] = conflicts.plot(pen=pg.mkPen(colour, width=2), name=name)
+            self.curves[column] = conflicts.plot(pen=pg.mkPen(colour, width=1), name=name)
         self.plots = [arrivals, clearance, conflicts]
         titles = ("robots arrived", "min clearance of moving robots [m]", "conflicts (cumulative)")
         for plot, title in zip(self.plots, titles):

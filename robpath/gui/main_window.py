@@ -9,6 +9,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
+from robpath.gui.autosave import Autosave
 from robpath.gui.canvas import EditorScene, EditorView
 from robpath.gui.charts import ChartsDock
 from robpath.gui.controller import EditorController
@@ -55,6 +56,7 @@ class MainWindow(QMainWindow):
         self.live_actions = LiveActions(self)
         self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
         self.charts = ChartsDock(self)                   # View ▸ Live Charts
+        self.autosave = Autosave(self)                   # a recovery file while there are unsaved changes
         self._sim_label = QLabel()
         self._sim_label.setObjectName("simulationLabel")
         self.statusBar().addPermanentWidget(self._sim_label)
@@ -145,6 +147,7 @@ class MainWindow(QMainWindow):
             self.live_actions.real_mode.leave(message=False)     # stop commands, then the link is closed
             self.simulation.pause()
             self.live_actions.stop_recording()
+            self.autosave.stop()                             # a clean close leaves no recovery behind
             event.accept()
         else:
             event.ignore()

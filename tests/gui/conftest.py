@@ -9,7 +9,7 @@ from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
 from robpath.gui import MainWindow
-from robpath.gui import dialogs
+from robpath.gui import autosave, dialogs
 
 
 # The offscreen platform cannot resize native windows and says so; nothing else Qt says is expected.
@@ -27,6 +27,13 @@ def no_qt_warnings(qtlog):
     assert bad == [], f"Qt warned: {bad}"
 
 
+@pytest.fixture(autouse=True)
+def private_recovery_folder(tmp_path, monkeypatch):
+    """Autosaves and recovery offers use a folder of the test's own, never the user's (Qt reads XDG_DATA_HOME)."""
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "xdg-data"))
+    return tmp_path / "xdg-data" / "RobPath" / "recovery"
+
+
 class DialogLog:
     """What the replaced dialogs were asked and will answer."""
 
@@ -39,6 +46,8 @@ class DialogLog:
         self.infos: list[str] = []
         self.parameters = None              # what the Parameters dialog answers (FieldParams or None)
         self.record_path: str | None = None
+        self.recovery_answer = "later"      # what the recovery offer answers: "restore", "discard" or "later"
+        self.recoveries: list = []          # the recoveries it was offered
 
 
 @pytest.fixture
@@ -79,6 +88,12 @@ def dialog_log(monkeypatch):
     monkeypatch.setattr(dialogs.MessageBox, "show_info", classmethod(show_info))
     monkeypatch.setattr(dialogs.ParametersDialog, "ask", classmethod(ask_parameters))
     monkeypatch.setattr(dialogs.FileDialogs, "record_path", classmethod(ask_record_path))
+
+    def ask_recovery(cls, parent, recovery):
+        log.recoveries.append(recovery)
+        return log.recovery_answer
+
+    monkeypatch.setattr(autosave.RecoveryDialog, "ask", classmethod(ask_recovery))
     return log
 
 

@@ -17,6 +17,7 @@ from PySide6.QtWidgets import QDockWidget, QLabel, QMenu, QVBoxLayout, QWidget
 
 CAPACITY = 4096               # rows kept of a run, whatever its length
 REDRAW_S = 0.25               # [s] of wall time between two redraws while running
+DOCK_HEIGHT = 230             # [px] when first shown: the canvas keeps most of the window
 COLUMNS = ("time", "arrived", "clearance", "detected", "negotiated", "waits")
 CONFLICT_CURVES = (("detected", "detected", "#d62728"), ("negotiated", "negotiated", "#1f77b4"),
                    ("waits", "waits", "#2ca02c"))
@@ -79,6 +80,7 @@ class ChartsDock(QDockWidget):
         super().__init__("Live Charts", window)
         self.setObjectName("chartsDock")
         self.simulation = window.simulation
+        self.window_ = window
         self.history = RunHistory()
         self.plots: list = []
         self.curves: dict = {}
@@ -137,6 +139,8 @@ class ChartsDock(QDockWidget):
     def _on_visibility(self, visible: bool):
         if visible and not self.curves:
             self._make_plots()
+            if not self.isFloating():
+                self.window_.resizeDocks([self], [DOCK_HEIGHT], Qt.Orientation.Vertical)
         if visible and self.curves:
             self.redraw()
 
@@ -146,7 +150,7 @@ class ChartsDock(QDockWidget):
         graphics = pg.GraphicsLayoutWidget()
         graphics.setBackground("w")
         graphics.setObjectName("chartsView")
-        graphics.setMinimumHeight(150)
+        graphics.setMinimumHeight(120)
         pen = pg.mkPen("#333333", width=1)
         arrivals = graphics.addPlot(row=0, col=0)
         self.curves["arrived"] = arrivals.plot(pen=pen)
@@ -182,3 +186,10 @@ class ChartsDock(QDockWidget):
         t = self.history.column("time").copy()      # copies: the buffer changes under a kept view
         for column, curve in self.curves.items():
             curve.setData(t, self.history.column(column).copy())
+        # arrivals from none to all, clearance from zero: a glance tells how far along and how close it is
+        sim = self.simulation.sim
+        reachable = int(np.count_nonzero(sim.target_index >= 0)) if sim is not None else 0
+        self.plots[0].setYRange(0, max(1, reachable), padding=0.05)
+        clearance = self.history.column("clearance")
+        finite = clearance[np.isfinite(clearance)]
+        self.plots[1].setYRange(0, float(finite.max()) if len(finite) else 1.0, padding=0.05)

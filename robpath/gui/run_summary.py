@@ -83,6 +83,7 @@ class RunSummaryDock(QDockWidget):
         toggle.setStatusTip("What the last run achieved: arrivals, collisions, time, path lengths, conflicts")
         view_menu = window.findChild(QMenu, "viewMenu")
         if view_menu is not None:
+            view_menu.addSeparator()                  # the run's panels, below the drawing options
             view_menu.addAction(toggle)
         simulation = window.simulation
         simulation.finished.connect(self.on_finished)

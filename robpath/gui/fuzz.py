@@ -14,6 +14,7 @@ where PySide reports exceptions in slots and event handlers), Qt warnings, actio
 
 from __future__ import annotations
 
+import os
 import random
 import sys
 import time
@@ -35,6 +36,10 @@ RUN_WAIT_S = 2.0              # ... or this long
 # A GIF recording holds every frame in memory until it is closed (about 3 MB a frame at this window size): the
 # fuzzer stops a recording after this many frames, or a long random run would take gigabytes.
 MAX_RECORDED_FRAMES = 30
+ROBOT_RADIUS_FIELDS = ("property_radius", "property_robot_defaults.radius")   # see _number_text
+KNOWN_RADIUS_LIMIT = 20.0     # [m]
+MEMORY_STEP_MB = 300          # one action that grows the process by more than this is reported
+MEMORY_LIMIT_MB = 4000        # beyond this the run stops (the machine is shared)
 SMALL_SCENARIOS = ("default.yaml", "conflict_head_on.yaml", "dead_ends.yaml", "fig1_classic_trap.yaml",
                    "moving_obstacles.yaml", "corridor.yaml", "conflict_three_way.yaml")
 SKIPPED_ACTIONS = {"quitAction"}          # closes the window: the sequence would end; a close is tried apart
@@ -57,7 +62,7 @@ BUTTONS = (Qt.MouseButton.LeftButton,) * 4 + (Qt.MouseButton.RightButton, Qt.Mou
 
 @dataclass
 class Finding:
-    kind: str                 # "exception" | "qt-warning" | "slow" | "round-trip" | "refused"
+    kind: str                 # "exception" | "qt-warning" | "slow" | "memory" | "round-trip" | "refused"
     action: str               # what the fuzzer was doing
     text: str                 # the last line of the traceback, the warning, ...
     detail: str = ""          # the whole traceback
@@ -119,6 +124,9 @@ class Fuzzer:
         try:
             for k in range(actions):
                 self._one_action(k)
+                if self.resident_mb() > MEMORY_LIMIT_MB:
+                    self._report(Finding("memory", self.current, f"over {MEMORY_LIMIT_MB} MB: the run stops"))
+                    break
                 if (k + 1) % check_every == 0 or k + 1 == actions:
                     self.check_round_trip(k)
         finally:
@@ -128,10 +136,19 @@ class Fuzzer:
             qInstallMessageHandler(previous_handler)
         return self.findings
 
+    @staticmethod
+    def resident_mb() -> float:
+        """The process's resident memory [MB] (Linux; 0 elsewhere)."""
+        try:
+            with open("/proc/self/statm") as handle:
+                return int(handle.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+        except (OSError, ValueError, IndexError):
+            return 0.0
+
     def _one_action(self, k: int):
         _, act = self.rng.choices(self._choices, weights=self._weights)[0]
         self.current = f"#{k} {act.__name__}"
-        began = time.perf_counter()
+        began, memory = time.perf_counter(), self.resident_mb()
         before = len(self.findings), len(self.ignored)
         try:
             detail = act()
@@ -147,6 +164,9 @@ class Fuzzer:
                 finding.action = self.current
         self.stats.actions += 1
         self.stats.by_kind[act.__name__] = self.stats.by_kind.get(act.__name__, 0) + 1
+        grown = self.resident_mb() - memory
+        if grown > MEMORY_STEP_MB:
+            self._report(Finding("memory", self.current, f"{act.__name__} took {grown:.0f} MB more memory"))
         if took > SLOW_S:
             self._report(Finding("slow", self.current, f"{act.__name__} took {took:.1f} s"))
         recorder = self.window.live_actions.recorder
@@ -317,6 +337,11 @@ class Fuzzer:
         return repr(text)
 
     def _number_text(self, box) -> str:
+        if box.objectName() in ROBOT_RADIUS_FIELDS and isinstance(box, QDoubleSpinBox) and box.maximum() <= 1e3:
+            # Issue 17, defect 11 (fixed on another branch; remove this exception once merged): a robot radius of
+            # 1000 m makes the robot sprite 40,000 px wide: QPainter warns, and the window takes 10 GB and a
+            # minute. Until then robot radii stay below KNOWN_RADIUS_LIMIT.
+            return self.rng.choice(("0", "0.001", "0.25", "2.5", "-1", "abc", "", f"{KNOWN_RADIUS_LIMIT:g}"))
         if isinstance(box, (QDoubleSpinBox, QSpinBox)) and self.rng.random() < 0.5:
             low, high = box.minimum(), box.maximum()
             value = self.rng.choice((low, high, low + (high - low) * self.rng.random() ** 6,

@@ -104,6 +104,8 @@ class RunSummaryDock(QDockWidget):
         self.show_report(run_report(sim, self.scenario_name()))
         self.show()
         self.raise_()
+        bar = self.window_.statusBar()
+        bar.showMessage(bar.currentMessage())     # the end-of-run message stays (others fade after 5 s)
 
     def show_report(self, report: dict):
         self.report = report

@@ -5,7 +5,7 @@ A ``Fuzzer`` drives a shown MainWindow as a careless user would: every enabled Q
 on the canvas, keys, typing into the Properties panel and the Robot Behaviour dialog, runs left running for a
 few ticks. Modal dialogs are answered by a watchdog timer that fills in random values and clicks a random button
 (so every dialog, also a new one, is opened and closed for real); only the file dialogs are replaced, by random
-choices among small bundled scenarios, a broken file, a missing one and cancel.
+choices among copies of small bundled scenarios, a broken file, a missing one and cancel.
 
 What goes wrong is collected in ``findings`` instead of raised: Python exceptions (through ``sys.excepthook``,
 where PySide reports exceptions in slots and event handlers), Qt warnings, actions that take longer than
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 import random
+import shutil
 import sys
 import time
 import traceback
@@ -425,7 +426,10 @@ class Fuzzer:
         from robpath.gui import dialogs
 
         rng, workdir, broken = self.rng, self.workdir, self._broken
-        folder = scenario_folder()
+        folder = workdir / "scenarios"            # copies: File ▸ Save must never write over a bundled file
+        folder.mkdir(exist_ok=True)
+        for name in SMALL_SCENARIOS:
+            shutil.copyfile(scenario_folder() / name, folder / name)
         saved = {name: dialogs.FileDialogs.__dict__[name] for name in ("open_path", "save_path", "record_path")}
 
         def open_path(cls, parent, directory=""):

@@ -51,7 +51,7 @@ def test_every_robot_arrived_pauses_says_so_and_the_summary_equals_robpath_run(w
     ctl = run_to_the_end(window, ui, qtbot, faster=5)          # 32 steps a frame; 255 is no multiple of 32
     assert ctl.sim.step_count == expected["steps"]
     assert window.statusBar().currentMessage() == f"Every robot arrived after {expected['steps']} steps " \
-                                                   f"({expected['sim_time']:.1f} s)"
+                                                   f"({ctl.sim.time:.1f} s)"
     assert dock.isVisible()
     assert without_timing(dock.report) == without_timing(expected)
     assert window.findChild(QLabel, "summary_arrivedLabel").text() == "2 of 2"

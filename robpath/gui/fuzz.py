@@ -27,8 +27,20 @@ from PySide6.QtCore import QEvent, QPoint, QPointF, Qt, QTimer, QtMsgType, qInst
 from PySide6.QtGui import QAction, QMouseEvent, QWheelEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import (
-    QAbstractButton, QAbstractSpinBox, QApplication, QCheckBox, QComboBox, QDialog, QDoubleSpinBox, QFileDialog,
-    QLineEdit, QMenu, QMessageBox, QPushButton, QSpinBox, QToolBar, QWidget,
+    QAbstractSpinBox,
+    QApplication,
+    QCheckBox,
+    QComboBox,
+    QDialog,
+    QDoubleSpinBox,
+    QFileDialog,
+    QLineEdit,
+    QMenu,
+    QMessageBox,
+    QPushButton,
+    QSpinBox,
+    QToolBar,
+    QWidget,
 )
 
 SLOW_S = 20.0                 # [s] one action taking longer than this is reported as a hang

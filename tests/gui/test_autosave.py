@@ -13,10 +13,10 @@ from pathlib import Path
 import pytest
 from PySide6.QtWidgets import QApplication
 
+from robpath.errors import RobpathError
 from robpath.gui import autosave
 from robpath.gui.main_window import MainWindow
 from robpath.io import load_scenario, save_scenario
-from robpath.errors import RobpathError
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
 from robpath.model.scenario import Scenario

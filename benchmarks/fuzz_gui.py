@@ -30,6 +30,7 @@ def main(argv=None) -> int:
     parser.add_argument("--actions", type=int, default=3000)
     parser.add_argument("--check-every", type=int, default=100)
     parser.add_argument("--verbose", action="store_true", help="print every finding's traceback")
+    parser.add_argument("--trace", default=None, metavar="FILE", help="write every action to FILE as it is done")
     args = parser.parse_args(argv)
     app = QApplication.instance() or QApplication([])
     from robpath.gui import autosave
@@ -42,13 +43,14 @@ def main(argv=None) -> int:
     os.environ["XDG_DATA_HOME"] = str(tmp / "xdg")          # autosaves of the fuzzed windows stay here
     autosave.RecoveryDialog.ask = classmethod(lambda cls, parent, recovery: cls.LATER)
     findings, total, began = [], 0, time.perf_counter()
+    trace = open(args.trace, "w", encoding="utf-8") if args.trace else None
     for seed in range(args.first_seed, args.first_seed + args.seeds):
         settings = QSettings(str(tmp / f"settings-{seed}.ini"), QSettings.Format.IniFormat)
         window = MainWindow(load_scenario(default_scenario_path()), settings=settings)
         window.resize(1100, 760)
         window.show()
         window.view.fit_world()
-        fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}")
+        fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}", trace=trace)
         t0 = time.perf_counter()
         found = fuzzer.run(args.actions, args.check_every)
         total += fuzzer.stats.actions

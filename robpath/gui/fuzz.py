@@ -104,8 +104,9 @@ class Fuzzer:
     every ``check_every`` (and at the end) saves the document and loads it back. ``ignore(finding) -> bool``
     may set aside findings that are known and fixed elsewhere."""
 
-    def __init__(self, window, seed: int, workdir: Path, ignore=None):
+    def __init__(self, window, seed: int, workdir: Path, ignore=None, trace=None):
         self.window = window
+        self.trace = trace                    # a text file: every action as it is done (to find a crash)
         self.rng = random.Random(seed)
         self.seed = seed
         self.workdir = Path(workdir)
@@ -172,6 +173,9 @@ class Fuzzer:
         took = time.perf_counter() - began
         self.current = f"#{k} {act.__name__} {detail or ''}".strip()
         self.log.append(self.current)
+        if self.trace is not None:
+            self.trace.write(self.current + "\n")
+            self.trace.flush()
         for found, start in zip((self.findings, self.ignored), before):     # name the whole action in its findings
             for finding in found[start:]:
                 finding.action = self.current

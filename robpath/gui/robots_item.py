@@ -21,7 +21,8 @@ DEFAULT_PALETTE = ("#8a8f98", "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f
                    "#8c564b", "#bcbd22")
 MIN_PIXEL_RADIUS = 4.0      # [px] a robot never shrinks below this on screen, or a zoomed-out swarm vanishes
 RADIUS_STEP = 0.5           # [px] on-screen radii are rounded to this, so zooming reuses a handful of pixmaps
-PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; each is at most a few kB
+PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; most are a few kB ...
+PIXMAP_CACHE_BYTES = 64 << 20  # ... but zoomed far in one is megabytes: the cache holds at most this many bytes
 HEADING_BINS = 64           # heading markers are pre-drawn every 5.6° (a power of two: see RobotsItem._blit)
 SHEET_MAX_RADIUS = 24.0     # [px] up to this on-screen radius all headings share one sheet pixmap (≤ 3.4k px wide)
 SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond this only the first ones
@@ -30,15 +31,24 @@ _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy
 
 
 class PixmapCache(dict):
-    """Pixmaps drawn once per key, emptied whole when full (each is at most a few kB)."""
+    """Pixmaps drawn once per key, emptied whole when full: PIXMAP_CACHE_LIMIT pixmaps or PIXMAP_CACHE_BYTES."""
+
+    bytes = 0
 
     def get_or_draw(self, key, draw) -> QPixmap:
         pixmap = self.get(key)
         if pixmap is None:
-            if len(self) >= PIXMAP_CACHE_LIMIT:
+            pixmap = draw()
+            size = 4 * pixmap.width() * pixmap.height()
+            if len(self) >= PIXMAP_CACHE_LIMIT or self.bytes + size > PIXMAP_CACHE_BYTES:
                 self.clear()
-            pixmap = self[key] = draw()
+            self[key] = pixmap
+            self.bytes += size
         return pixmap
+
+    def clear(self):
+        super().clear()
+        self.bytes = 0
 
 
 def fragment_rows(dx: np.ndarray, dy: np.ndarray, dpr: float) -> np.ndarray:

@@ -117,8 +117,8 @@ class TrailsItem(QGraphicsItem):
 
     def _allocate(self, pixels_per_metre: float):
         width, height = self._rect.width(), self._rect.height()
-        density = max(TRAIL_MIN_DENSITY, min(float(pixels_per_metre),
-                                             math.sqrt(TRAIL_MAX_PIXELS / max(width * height, 1e-9))))
+        budget = math.sqrt(TRAIL_MAX_PIXELS / max(width * height, 1e-9))     # the pixel budget wins, also over
+        density = min(max(TRAIL_MIN_DENSITY, float(pixels_per_metre)), budget)   # the minimum density
         w, h = max(1, int(math.ceil(width * density))), max(1, int(math.ceil(height * density)))
         if (h, w) == self._pixels.shape and density == self._density:
             return

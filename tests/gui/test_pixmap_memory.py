@@ -39,3 +39,16 @@ def test_zoomed_in_on_a_turning_robot_the_sprites_stay_within_the_byte_budget(wi
         window.view.viewport().repaint()
     assert len(item._pixmaps) >= 1
     assert cached_bytes(item._pixmaps) <= robots_item.PIXMAP_CACHE_BYTES
+
+
+def test_the_trails_of_a_huge_world_stay_within_their_pixel_budget(qapp):
+    """Found by the GUI fuzz test: a world typed 1,000,000 m wide took 480 MB of trail pixels at the minimum
+    density; the pixel budget wins over the minimum density."""
+    from robpath.gui.live_layers import TRAIL_MAX_PIXELS, TrailsItem
+
+    trails = TrailsItem()
+    trails.set_density(20.0)
+    trails.set_world(1e6, 30.0)
+    assert trails._pixels.size <= TRAIL_MAX_PIXELS * 1.01
+    trails.set_world(60.0, 40.0)                       # an ordinary world keeps the view's density
+    assert trails._pixels.shape == (800, 1200)

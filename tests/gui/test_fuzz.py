@@ -12,7 +12,7 @@ from robpath.gui.fuzz import Fuzzer
 from robpath.io import load_scenario
 
 SEEDS = (0, 1, 2, 3)
-ACTIONS = 200               # a seed; the whole test stays under a minute
+ACTIONS = 300               # a seed; the whole test stays under a minute
 CHECK_EVERY = 50
 
 

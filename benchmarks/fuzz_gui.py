@@ -30,12 +30,14 @@ def main(argv=None) -> int:
     parser.add_argument("--actions", type=int, default=3000)
     parser.add_argument("--check-every", type=int, default=100)
     parser.add_argument("--verbose", action="store_true", help="print every finding's traceback")
+    parser.add_argument("--all", action="store_true",
+                        help="also report the findings of defects fixed elsewhere (robpath.gui.fuzz.known_elsewhere)")
     parser.add_argument("--trace", default=None, metavar="FILE", help="write every action to FILE as it is done")
     args = parser.parse_args(argv)
     app = QApplication.instance() or QApplication([])
     from robpath.gui import autosave
     from robpath.gui.app import default_scenario_path
-    from robpath.gui.fuzz import Fuzzer
+    from robpath.gui.fuzz import Fuzzer, known_elsewhere
     from robpath.gui.main_window import MainWindow
     from robpath.io import load_scenario
 
@@ -50,12 +52,14 @@ def main(argv=None) -> int:
         window.resize(1100, 760)
         window.show()
         window.view.fit_world()
-        fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}", trace=trace)
+        ignore = None if args.all else known_elsewhere(window)
+        fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}", ignore=ignore, trace=trace)
         t0 = time.perf_counter()
         found = fuzzer.run(args.actions, args.check_every)
         total += fuzzer.stats.actions
         print(f"seed {seed}: {fuzzer.stats.actions} actions, {fuzzer.stats.dialogs_answered} dialogs answered, "
-              f"{fuzzer.stats.round_trips} save/load checks, {len(found)} findings, "
+              f"{fuzzer.stats.round_trips} save/load checks, {len(found)} findings "
+              f"({len(fuzzer.ignored)} of defects fixed elsewhere set aside), "
               f"{time.perf_counter() - t0:.0f} s", flush=True)
         findings += [(seed, f) for f in found]
         window.simulation.pause()

@@ -4,38 +4,15 @@ Qt warning, no hang, and the document saves and loads back equal after every seq
 ``benchmarks/fuzz_gui.py --seeds 10 --actions 3000`` runs the same with many more actions.
 """
 
-import numpy as np
 import pytest
 
 from robpath.gui.app import default_scenario_path
-from robpath.gui.fuzz import Fuzzer
+from robpath.gui.fuzz import Fuzzer, known_elsewhere
 from robpath.io import load_scenario
 
 SEEDS = (0, 1, 2, 3)
 ACTIONS = 300               # a seed; the whole test stays under a minute
 CHECK_EVERY = 50
-
-
-def known_elsewhere(window):
-    """Findings of defects that are fixed on another branch (issue 17, defect 11); remove each exclusion when that
-    fix is merged. Each names its exact case."""
-
-    def ignore(finding) -> bool:
-        scenario = window.document.scenario
-        sim = window.simulation.sim
-        radii = [scenario.robot_defaults.radius] + [r.radius for r in scenario.robots if r.radius is not None]
-        if sim is not None and sim.n_robots:
-            radii.append(float(np.max(sim.radius)))
-        # defect 11: a robot radius of 1000 m makes QPainter warn (a robot sprite too large to allocate)
-        if finding.kind == "qt-warning" and finding.text.startswith("QPainter::") and max(radii) > 100.0:
-            return True
-        # defect 11: the editor accepts what the file format refuses ("the editor accepts only what the file
-        # format accepts, with the same message"): an entry typed or a world resized out of bounds
-        if finding.kind == "refused":
-            return True
-        return False
-
-    return ignore
 
 
 @pytest.mark.parametrize("seed", SEEDS)

@@ -359,8 +359,12 @@ class Fuzzer:
         if key == Qt.Key.Key_Q or (key == Qt.Key.Key_W and mods & Qt.KeyboardModifier.ControlModifier):
             key = Qt.Key.Key_Escape
         focus = QApplication.focusWidget()
-        target = self.rng.choice([w for w in (self.window.view, self.window.view.viewport(), self.window, focus)
-                                  if w is not None and w.isVisible()])
+        targets = [w for w in (self.window.view, self.window.view.viewport(), self.window, focus)
+                   if w is not None and w.isVisible()]
+        if self._manual_dialog_is_stale():           # see _manual_dialog_is_stale: no key may reach the dialog
+            dialog = self.window.live_actions.manual_dialog
+            targets = [w for w in targets if w is not dialog and not dialog.isAncestorOf(w)]
+        target = self.rng.choice(targets)
         QTest.keyClick(target, key, mods)
         return f"{key.name}+{mods.name if hasattr(mods, 'name') else int(mods)} to {target.objectName()}"
 
@@ -435,12 +439,24 @@ class Fuzzer:
             QTest.keyClicks(dialog.id_edit, text)
             QTest.keyClick(dialog.id_edit, Qt.Key.Key_Return)
             return f"id {text!r}"
-        if choice < 0.9:
+        if choice < 0.9 and not self._manual_dialog_is_stale():
             key = self.rng.choice((Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_Up, Qt.Key.Key_Down))
             QTest.keyClick(dialog, key)
             return key.name
         dialog.close()
         return "closed"
+
+    def _manual_dialog_is_stale(self) -> bool:
+        """Issue 17, defect 11 (fixed on another branch; remove this once merged): the Robot Behaviour dialog keeps
+        the index of a robot that the rebuilt simulation no longer has, and the IndexError it raises in its
+        keyPressEvent crashes PySide 6.12 (a segmentation fault, not an exception). While that is so, no key is
+        sent to the dialog (its buttons raise a plain exception, which the fuzzer reports and sets aside)."""
+        dialog = self.window.live_actions.manual_dialog
+        if dialog is None or dialog.robot < 0:
+            return False
+        sim = self.window.simulation.sim
+        robots = sim.n_robots if sim is not None else len(self.window.controller.expanded_robots()[0])
+        return dialog.robot >= robots
 
     # --- dialogs ------------------------------------------------------------------------------------------------
     def _answer_modal(self):

@@ -35,6 +35,16 @@ def entry(scenario: Scenario, key: Key):
     return entries(scenario, key[0])[key[1]]
 
 
+def check_group_area(scenario: Scenario, key: Key):
+    """Refuse a robot group's area as the file loader does (x0 < x1 and y0 < y1), with its message: a ScenarioError.
+    Placing robots in an area typed upside down would fail with a bare ValueError."""
+    from robpath.io.schema import Area
+    from robpath.io.yamlnodes import LineMap, Source
+
+    group = entry(scenario, key)
+    Area().read([float(v) for v in group.area], f"{_field_of(key[0])}[{key[1]}].area", Source(None, LineMap()))
+
+
 def group_robot_ids(scenario: Scenario) -> list[str]:
     """The ids every group will give its robots, computed without placing them."""
     ids, number = [], 0

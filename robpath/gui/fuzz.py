@@ -120,9 +120,10 @@ def known_elsewhere(window):
                 and ("self.manual[robot]" in finding.detail or "Simulation.drive" in finding.detail
                      or "in drive" in finding.detail or "in go_to" in finding.detail):
             return True
-        # issue 17, defect 11: a self-intersecting polygon fails every refresh; ρ0 = 0 divides by zero
+        # issue 17, defect 11: a self-intersecting polygon fails every refresh; ρ0 = 0 divides by zero (a
+        # ZeroDivisionError, or NumPy's RuntimeWarning, an error under the test suite's filterwarnings)
         if finding.kind == "exception" and ("TopologyException" in finding.text
-                                            or (finding.text.startswith("ZeroDivisionError")
+                                            or (finding.text.startswith(("ZeroDivisionError", "RuntimeWarning"))
                                                 and 0.0 in (scenario.field.rho0, scenario.field.robot_rho0))):
             return True
         # issue 17, defect 11: the editor accepts what the file format refuses ("the editor accepts only what

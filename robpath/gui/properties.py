@@ -266,6 +266,7 @@ class PropertyPanel(QDockWidget):
         if self._key is not None and self._key[0] == edits.ROBOT and isinstance(edits.entry(after, self._key),
                                                                                RobotGroup):
             try:
+                edits.check_group_area(after, self._key)
                 expand_robots(after)
             except ScenarioError as err:
                 self.statusMessage.emit(str(err))

@@ -12,6 +12,7 @@ from robpath.errors import RobpathError
 EXIT_OK = 0
 EXIT_NOT_ARRIVED = 1
 EXIT_BAD_INPUT = 2
+EXIT_BROKEN_PIPE = 141        # 128 + SIGPIPE, what a shell reports for a command whose reader went away
 
 
 class _Parser(argparse.ArgumentParser):
@@ -22,7 +23,23 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(f"robpath: error: {message}") from None
 
 
+NO_DISPLAY_MESSAGE = ("robpath: no display found (neither DISPLAY nor WAYLAND_DISPLAY is set): run it on a desktop, "
+                      "or take a picture with 'QT_QPA_PLATFORM=offscreen robpath gui SCENARIO --steps N --screenshot "
+                      "FILE.png', or run headless with 'robpath run SCENARIO'")
+
+
+def _no_display() -> bool:
+    """True on Linux (and other X11 systems) when Qt would find no display: it would abort with a misleading line
+    about libxcb-cursor0. A chosen platform (QT_QPA_PLATFORM, e.g. offscreen) is Qt's business."""
+    if sys.platform in ("win32", "darwin") or os.environ.get("QT_QPA_PLATFORM"):
+        return False
+    return not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 def _cmd_gui(args) -> int:
+    if _no_display():
+        print(NO_DISPLAY_MESSAGE, file=sys.stderr)
+        return EXIT_BAD_INPUT
     from robpath.gui.app import run_gui     # Qt is imported only for this command
 
     return run_gui(args)
@@ -31,15 +48,19 @@ def _cmd_gui(args) -> int:
 def _cmd_validate(args) -> int:
     from robpath.io import load_scenario
 
+    from robpath.io.advice import file_warnings
+
     known = _technique_names()
     failed = False
     for path in args.scenarios:
         try:
-            load_scenario(path, known_techniques=known)
+            scenario = load_scenario(path, known_techniques=known)
         except RobpathError as err:
             failed = True
             print(str(err), file=sys.stderr)
         else:
+            for warning in file_warnings(path, scenario):      # valid all the same: exit 0
+                print(warning, file=sys.stderr)
             print(f"{path}: ok")
     return EXIT_BAD_INPUT if failed else EXIT_OK
 
@@ -52,6 +73,7 @@ def _cmd_run(args) -> int:
     from robpath.engine.simulation import Simulation
     from robpath.io import load_scenario
 
+    _check_outputs(args, ("out", "trajectory"))     # before the run, so that its result is not lost at the end
     scenario = load_scenario(args.scenario, known_techniques=_technique_names())
     if args.technique is not None:
         _check_technique(args.technique)
@@ -72,16 +94,56 @@ def _cmd_run(args) -> int:
     report = metrics_dict(sim, Path(args.scenario).name, wall)
     if args.trajectory:
         from robpath.io.trajectory import write_trajectory
-        write_trajectory(args.trajectory, trajectory_arrays(sim, record))
+        with _output_errors("--trajectory", args.trajectory):
+            write_trajectory(args.trajectory, trajectory_arrays(sim, record))
     text = json.dumps(report, indent=2) if args.json else _summary_table(report)
     if args.out:
         from robpath.io.atomic import atomic_write_text
-        atomic_write_text(args.out, text + "\n")
+        with _output_errors("--out", args.out):
+            atomic_write_text(args.out, text + "\n")
     else:
         print(text)
     if args.require_arrival and not report["all_arrived"]:
         return EXIT_NOT_ARRIVED
     return EXIT_OK
+
+
+def _check_outputs(args, names) -> None:
+    """Refuse (RobpathError) an output option whose file cannot be written, naming the option and the file."""
+    from robpath.io.atomic import output_problem
+
+    for name in names:
+        path = getattr(args, name, None)
+        if path:
+            problem = output_problem(path)
+            if problem:
+                raise RobpathError(f"--{name} {path}: cannot write there: {problem}")
+
+
+class _output_errors:
+    """Turn an OSError while writing an output file into one line naming the option and the file."""
+
+    def __init__(self, option: str, path):
+        self.option, self.path = option, path
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, err, _trace):
+        if kind is not None and issubclass(kind, OSError):
+            raise RobpathError(f"{self.option} {self.path}: cannot write there: {err.strerror or err}") from None
+        return False
+
+
+def _non_negative_int(text: str) -> int:
+    """argparse type of --seed: an integer >= 0 (NumPy's generators take no negative seed)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
+    return value
 
 
 def _summary_table(r: dict) -> str:
@@ -111,6 +173,17 @@ def _check_technique(name: str) -> None:
         make_technique(name)
     except RobpathError as err:
         raise RobpathError(f"--technique: {err.message if hasattr(err, 'message') else err}") from None
+
+
+def _cmd_import(args) -> int:
+    from robpath.io.map_import import import_map, write_import
+
+    scenario = import_map(args.map, args.out, scen=args.scen, agents=args.agents, cell_size=args.cell_size,
+                          robot_radius=args.robot_radius, unknown=args.unknown)
+    write_import(scenario, args.out)
+    print(f"{args.out}: {len(scenario.robots)} robots, {len(scenario.targets)} targets on a "
+          f"{scenario.world.width:g} × {scenario.world.height:g} m map")
+    return EXIT_OK
 
 
 def _cmd_techniques(args) -> int:
@@ -155,6 +228,8 @@ def _cmd_bench(args) -> int:
     for flag, value in (("--steps", args.steps), ("--frames", args.frames)):
         if value < 1:
             raise RobpathError(f"{flag}: expected a positive number, got {value}")
+    if args.crowds is not None:
+        return _bench_crowds(args)
     if args.orca:
         require_pyrvo()         # fail before the RobPath runs, not after them
     results = [bench_engine(n, args.steps, technique=args.technique, conflicts=not args.no_conflicts)
@@ -212,6 +287,29 @@ def _cmd_bench(args) -> int:
 LIVE_WINDOW_SIZE = "1280×800"
 
 
+def _bench_crowds(args) -> int:
+    """``robpath bench --crowds [NAMES]``: the crowd worlds, RobPath and (with pyrvo installed) ORCA."""
+    import json
+    import sys
+
+    from robpath.engine.crowdbench import crowd_table, crowd_worlds, run_crowds
+
+    names = None if args.crowds == "all" else [x.strip() for x in args.crowds.split(",") if x.strip()]
+    known = [w.name for w in crowd_worlds(full=True)]
+    unknown = [x for x in names or [] if x not in known]
+    if unknown:
+        raise RobpathError(f"--crowds: unknown world '{unknown[0]}'; known: {', '.join(known)}")
+    try:
+        import pyrvo  # noqa: F401
+        orca = True
+    except ImportError:
+        orca = False
+        print("ORCA left out: it needs the pyrvo package (pip install robpath[orca])", file=sys.stderr)
+    rows = run_crowds(names, orca=orca)
+    print(json.dumps(rows, indent=2) if args.json else crowd_table(rows))
+    return EXIT_OK
+
+
 def _bench_load(sizes: list[int]) -> list[dict]:
     """Seconds to load each benchmark world from a scenario file, and then to build its Simulation."""
     import tempfile
@@ -241,15 +339,15 @@ def _bench_live_window(sizes: list[int], args) -> list[dict]:
 
 
 def _technique_names():
-    try:
-        from robpath.engine.techniques import technique_names
-    except ImportError:      # the engine is optional for validation while it is being built
-        return None
+    from robpath.engine.techniques import technique_names
+
     return technique_names()
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="robpath", description="Navigate many mobile robots with potential fields.")
+    parser = _Parser(prog="robpath", description="Navigate many mobile robots with potential fields. "
+                                                 "Plain 'robpath', without a command, opens the editor "
+                                                 "(like 'robpath gui').")
     parser.add_argument("--version", action="version", version=f"robpath {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
 
@@ -269,7 +367,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--steps", type=int, default=None, help="step budget (default: the scenario's sim.max_steps)")
     p.add_argument("--technique", default=None, help="override the scenario's technique")
-    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    p.add_argument("--seed", type=_non_negative_int, default=None, help="override the scenario's seed (>= 0)")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="write the report to FILE instead of stdout")
     p.add_argument("--trajectory", default=None, metavar="FILE", help="write every pose to FILE (.csv or .npz)")
@@ -297,6 +395,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gui", action="store_true",
                    help="also measure the live window's frames per second (engine and painting), offscreen")
     p.add_argument("--frames", type=int, default=30, help="timed frames per size with --gui")
+    p.add_argument("--crowds", nargs="?", const="all", default=None, metavar="WORLDS",
+                   help="instead: the crowd worlds (circle swaps, blocks, doorway, random swaps), RobPath beside "
+                        "ORCA, measured from recorded positions; optionally a comma-separated list of world names")
     p.set_defaults(func=_cmd_bench)
 
     p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")
@@ -308,7 +409,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="probability a datagram is lost, each direction; default 0")
     p.add_argument("--port", type=int, default=None, metavar="P",
                    help="RobPath's UDP port (default: the scenario's hardware.bind)")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of noise and loss; default 0")
+    p.add_argument("--seed", type=_non_negative_int, default=0, metavar="S", help="seed of noise and loss; default 0")
     p.add_argument("--host", default=None, help="RobPath's host (default: the scenario's hardware.bind)")
     p.add_argument("--duration", type=float, default=None, metavar="SECONDS", help="stop after this long")
     p.add_argument("--status", default=None, metavar="FILE", help="keep FILE updated with the robots' truth")
@@ -321,6 +422,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.set_defaults(func=_cmd_real)
+
+    p = sub.add_parser("import", help="write a scenario around a map (ROS map_server .yaml or MovingAI .map)")
+    p.add_argument("map", metavar="MAP", help="a ROS map's .yaml (beside its PGM or PNG) or a MovingAI .map")
+    p.add_argument("--scen", default=None, metavar="FILE", help="a MovingAI .scen file: its agents become robots")
+    p.add_argument("--agents", type=int, default=None, metavar="K", help="with --scen: the first K agents only")
+    p.add_argument("--cell-size", type=float, default=None, metavar="M",
+                   help="metres per cell (default: a ROS map's resolution; 1 for a MovingAI map)")
+    p.add_argument("--robot-radius", type=float, default=None, metavar="R", help="robot radius [m]; default 0.3")
+    p.add_argument("--unknown", choices=("occupied", "free"), default="occupied",
+                   help="what a ROS map's unknown cells count as (default: occupied)")
+    p.add_argument("--out", required=True, metavar="SCENARIO.yaml", help="the scenario file to write")
+    p.set_defaults(func=_cmd_import)
 
     p = sub.add_parser("techniques", help="list the navigation techniques")
     p.set_defaults(func=_cmd_techniques)
@@ -339,7 +452,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         args = parser.parse_args(["gui"])
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()            # a closed pipe shows here, not at exit where it could not be caught
+        return code
+    except BrokenPipeError:
+        # the reader went away (robpath run ... | head -1): the output is not wanted; Python's recipe points
+        # stdout at devnull so that the flush at exit does not complain a second time
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except RobpathError as err:
         print(f"robpath: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT

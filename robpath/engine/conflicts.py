@@ -5,7 +5,7 @@ records ⟨winner, loser, created, swaps⟩ as parallel arrays. Every step, :met
 the predicates once on the continuous state (positions and velocities at the start of the step) and fires the
 transitions in the phase order T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1. Each token fires at most once per
 step; marking-dependent guards (``free``, ``near_pair``) see the marking left by the earlier phases, and
-transitions of one phase see the marking at the start of that phase. See ``design/potential-field.md`` §4.
+transitions of one phase see the marking at the start of that phase. See ``docs/model.md`` §5.
 
 Everything is vectorised over robots and candidate pairs; the only loops are over the phases and over the
 rounds of the T3 matching.
@@ -19,6 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.errors import ScenarioError
 from robpath.model.params import PRIORITY_RULES, ConflictParams
 
@@ -40,10 +41,16 @@ __all__ = [
 #: the current distance. Dividing by a smaller |Δv|² would only amplify rounding noise.
 REL_SPEED_EPS = 1e-18
 
-#: Speed [m/s] a held robot may show and still count as static (design invariant 4).
+#: Speed [m/s] a held robot may show and still count as static (``docs/model.md`` §5.5, invariant 4).
 STATIC_SPEED_TOL = 1e-12
 
-#: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (design invariant 5).
+#: The net's timeouts in seconds (``docs/model.md`` §5: 200, 200 and 60 steps of 0.05 s), counted in steps of the run's Δt.
+REFERENCE_DT = 0.05
+T_NEG_S = 200 * REFERENCE_DT       # a pair record times out after this long (T4)
+T_WAIT_S = 200 * REFERENCE_DT      # a Task 6 wait ends after this long (T8)
+PROGRESS_S = 60 * REFERENCE_DT     # W: a winner without progress this long swaps with its loser (T4')
+
+#: Slack [m] of the overlap check in :meth:`ConflictNet.check_invariants` (``docs/model.md`` §5.5, invariant 5).
 OVERLAP_TOL = 1e-9
 
 
@@ -127,6 +134,8 @@ class ConflictSettings:
     progress_window : W [steps] of no progress of a winner before T4' swaps the pair
     max_swaps : S_max, the most swaps of one record
     min_dwell : steps a robot stays in P5 before T5/T6 may fire (damps detect/resolve livelock)
+    give_way : True: a loser in P4 and a waiter in P6 give way instead of standing still: they may move, but
+      never toward the robots they wait for (the waits-for edges); False: they stand still (the paper)
     """
 
     priority: str = "closer-to-target"
@@ -136,9 +145,10 @@ class ConflictSettings:
     hysteresis_factor: float = 0.5
     t_neg: int = 200
     t_wait: int = 200
-    progress_window: int = 60
+    progress_window: int = PROGRESS_WINDOW
     max_swaps: int = 2
     min_dwell: int = 3
+    give_way: bool = True
 
     def __post_init__(self) -> None:
         if self.priority not in PRIORITY_RULES:
@@ -157,13 +167,19 @@ class ConflictSettings:
         _positive_int(self.min_dwell, "min_dwell", 0)
 
     @classmethod
-    def from_params(cls, params: ConflictParams, robot_rho0: float) -> ConflictSettings:
-        """Settings from the scenario's ``conflicts:`` block and ``field.robot_rho0`` [m].
+    def from_params(cls, params: ConflictParams, robot_rho0: float, dt: float = REFERENCE_DT) -> ConflictSettings:
+        """Settings from the scenario's ``conflicts:`` block, ``field.robot_rho0`` [m] and the step dt [s].
 
+        The timeouts and the progress window are fixed in seconds (T_NEG_S, T_WAIT_S, PROGRESS_S) and counted
+        in steps of dt, so a wait lasts as long whatever the step: at dt = 0.05 s they are 200, 200 and 60 steps.
         ``params.enabled`` is not part of the settings: when it is False the Simulation does not run the net.
         """
+        def steps(seconds: float) -> int:
+            return max(1, int(round(seconds / float(dt))))
+
         return cls(priority=params.priority, horizon=float(params.horizon), margin=params.margin,
-                   rho0=float(robot_rho0))
+                   rho0=float(robot_rho0), give_way=bool(params.give_way), t_neg=steps(T_NEG_S),
+                   t_wait=steps(T_WAIT_S), progress_window=steps(PROGRESS_S))
 
 
 class PairGeometry(NamedTuple):
@@ -318,7 +334,7 @@ class ConflictNet:
       entered : (N,) int, the step the robot entered its current place [steps]
       fired : (N,) int8, the ``Transition`` the token fired in the last update, -1 for none
       timed_out : (N,) bool, True for the loser of a record that timed out in the last update (the
-        Simulation may make it back off, §4.5)
+        Simulation may make it back off, ``docs/model.md`` §5.5)
     The records K (axis 0 is the record):
       rec_winner, rec_loser : (K,) intp; rec_created : (K,) int [step]; rec_swaps : (K,) int;
       rec_since : (K,) int, step of creation or of the last swap [step];
@@ -354,6 +370,7 @@ class ConflictNet:
         self.counters = {name: 0 for name in _COUNTER_NAMES}
         self.started = False
         self.last_step: int | None = None
+        self.last_pos: np.ndarray | None = None
 
     @property
     def n_records(self) -> int:
@@ -370,8 +387,11 @@ class ConflictNet:
         place = self.place
         return (place == _P1) | (place == _P6) | ((place == _P4) & ~self.winner)
 
-    def static_obstacles(self) -> np.ndarray:
-        """(N,) bool: robots the others should treat as static discs; the same set as :meth:`hold`."""
+    def standing(self) -> np.ndarray:
+        """(N,) bool: robots that stand still this step: the held ones, or with ``give_way`` only those in P1
+        (the others held give way along :meth:`waits_for_edges` instead)."""
+        if self.settings.give_way:
+            return self.place == _P1
         return self.hold()
 
     # ------------------------------------------------------------------ update
@@ -402,6 +422,7 @@ class ConflictNet:
                 f"shape ({n},), got {pos.shape}, {vel.shape}, {radius.shape}, {np.shape(rho_g)}, "
                 f"{arrived.shape}, {stuck_steps.shape}")
         self.last_step = step
+        self.last_pos = pos.copy()          # where the robots stood when the marking was decided
         place = self.place
         fired = self.fired
         fired.fill(-1)
@@ -585,9 +606,17 @@ class ConflictNet:
         dst = np.concatenate((self.rec_winner, w_of, l_of))
         return np.stack((src, dst))
 
+    def closing_speeds(self, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
+        """(E,) [m/s] along each waits-for edge src → dst, src's velocity toward dst: v_src · unit(p_dst − p_src),
+        at the positions pos (N, 2) [m] the marking was decided at; vel (N, 2) [m/s]."""
+        src, dst = self.waits_for_edges()
+        d = pos[dst] - pos[src]
+        dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
+        return (vel[src, 0] * d[:, 0] + vel[src, 1] * d[:, 1]) / dist
+
     def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
                          check_overlap: bool = True) -> list[str]:
-        """Descriptions of the violated invariants of §4.6 (empty when all hold).
+        """Descriptions of the violated invariants of ``docs/model.md`` §5.5 (empty when all hold).
 
         pos : (N, 2) float [m] and vel : (N, 2) float [m/s], the state after the robots moved with the
         marking of the last update (vel is the velocity they actually moved with); radius : (N,) float [m].
@@ -636,13 +665,19 @@ class ConflictNet:
             problems.append(f"priority: unswapped records whose winner has the lower priority: "
                             f"{np.flatnonzero(fresh)[~ok][:10]}")
 
-        # Static.
-        held = self.hold()
+        # Static: what stands still does; with give_way, who gives way never closes on whom it waits for.
+        held = self.standing()
         speed = np.hypot(vel[:, 0], vel[:, 1])
         moving_held = held & ~(speed <= STATIC_SPEED_TOL)
         if moving_held.any():
             problems.append(f"static: held robots moved: {np.flatnonzero(moving_held)[:10]} "
                             f"(places {place[moving_held][:10]}, speeds {speed[moving_held][:10]})")
+        if s.give_way:
+            closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel)
+            if np.any(closing > STATIC_SPEED_TOL):
+                src = self.waits_for_edges()[0]
+                problems.append(f"give way: robots moved toward the robot they wait for: "
+                                f"{src[closing > STATIC_SPEED_TOL][:10]} (closing {closing[closing > 0][:10]})")
 
         # Safety between robots.
         if check_overlap and n > 1:

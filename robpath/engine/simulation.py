@@ -2,7 +2,8 @@
 
 One step: move the moving obstacles → sense (obstacles and robots within each robot's sensor range) →
 the Petri net decides who must stand still → forces → the technique's steering vector → heading-angle
-steering with the speed law and the half-clearance cap → integrate → arrivals and metrics.
+steering with the speed law, then the half-gap cap on the motion toward each contact → integrate → arrivals
+and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
 """
 
@@ -15,10 +16,13 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
-from robpath.engine.geometry import (DTYPE, ObstacleIndex, ObstaclePairs, build_geometry, length, max_moved,
+from robpath.engine.budget import check_robot_pairs
+from robpath.engine.constants import PROGRESS_WINDOW
+from robpath.engine.geometry import (DTYPE, ObstaclePairs, build_geometry, length, max_moved,
                                      unit_rows)
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
+from robpath.engine.raster import obstacle_index
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, make_technique
 from robpath.model.obstacles import translated
@@ -28,10 +32,9 @@ from robpath.model.shapes import bounding_box
 
 SPEED_GAIN = 1.0          # k_v [m/s per unit force]: v ≤ k_v|F|, so robots slow where the field flattens
 SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each other each cover at most half the gap
-CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move away
+CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
-STUCK_WINDOW = 60         # W [steps]: the progress window of the stuck detector and the Petri net's swap
-STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt counts as no progress
+STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt is no progress (W = PROGRESS_WINDOW)
 
 
 @dataclass(frozen=True)
@@ -77,6 +80,7 @@ class Simulation:
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, step_reach)
+        check_robot_pairs(self._initial_pos, self.robot_pair_reach() + NEIGHBOUR_SKIN)   # before any pair list
         self.technique = make_technique(self.technique_name)
         self.notes: list[str] = []
         self.set_obstacles(scenario.obstacles)
@@ -112,7 +116,7 @@ class Simulation:
         self.conflicts = None
         if self.scenario.conflicts.enabled:
             from robpath.engine.conflicts import ConflictNet, ConflictSettings
-            settings = ConflictSettings.from_params(self.scenario.conflicts, self.scenario.field.robot_rho0)
+            settings = ConflictSettings.from_params(self.scenario.conflicts, self.scenario.field.robot_rho0, self.dt)
             self.conflicts = ConflictNet(n, settings)
             self.conflicts.start()
         self.technique.bind(self)
@@ -164,7 +168,10 @@ class Simulation:
         self._motion_ids = self.obstacles
         reach = float(np.max(self.radius + np.maximum(self.safety_range, 0), initial=0.0))
         reach = max(reach, f.rho0 + float(np.max(self.radius, initial=0.0)))
-        self.index = ObstacleIndex(self.geometry, reach)
+        # maps measure exactly within what a robot's rim may cover in a step (the speed cap's clearance)
+        self._map_exact = float(np.max(self.radius + 2 * self.max_speed * self.dt, initial=0.0)) + 1e-6
+        self._map_precise = f.rho0 + float(np.max(self.radius, initial=0.0))     # where the repulsion acts
+        self.index = obstacle_index(self.geometry, reach, self._map_exact, self._map_precise)
         self.technique.obstacles_changed(self)
 
     def set_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
@@ -226,11 +233,6 @@ class Simulation:
             self.arrived[robot] = False
             self._arrive()
 
-    def set_target(self, robot: int, target_id: str | None) -> None:
-        self.target_index[robot] = -1 if target_id is None else self.target_ids.index(target_id)
-        self.arrived[robot] = False
-        self._arrive()
-
     def with_field(self, **changes) -> None:
         """Change field parameters live (δ, α, ρ0, n, ...)."""
         self.scenario = self.scenario.with_(field=replace(self.scenario.field, **changes))
@@ -246,10 +248,15 @@ class Simulation:
     def step(self) -> list[Event]:
         """Advance one Δt; returns the events of this step."""
         moved = self.motion.advance(self.dt)
+        if moved:
+            self._obstacle_velocity = np.zeros((self.geometry.n_obstacles, 2))
+        else:
+            self._obstacle_velocity = None
         for k, dx, dy in moved:
             self.geometry.translate(k, dx, dy)
+            self._obstacle_velocity[k] = (dx / self.dt, dy / self.dt)
         if moved:      # the index keeps the edges it found near each robot: find them again
-            self.index = ObstacleIndex(self.geometry, self.index.reach)
+            self.index = obstacle_index(self.geometry, self.index.reach, self._map_exact, self._map_precise)
             self.technique.obstacles_changed(self)
         v, omega = self.plan()
         return self.advance(v, omega, heading_unit=self._planned_heading_unit)
@@ -268,13 +275,16 @@ class Simulation:
             hold = self.conflicts.hold()
         else:
             hold = self.arrived.copy()
+        self._held = hold & ~self.arrived            # waiting in the net (standing or giving way)
+        self._give_way = None
+        if self.conflicts is not None and self.conflicts.settings.give_way:
+            hold = self.conflicts.standing()
+            self._give_way = self.conflicts.waits_for_edges()
         active = ~hold & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
-        self._held = hold & ~self.arrived
         ctx = self._context(sensed, active, self._held)
         steer_by = self.technique.steer_force(self, ctx)
         speed_cap = np.minimum(self.max_speed, SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
         speed_cap = np.minimum(speed_cap, sensed.rho_g / self.dt)
-        speed_cap = np.minimum(speed_cap, self._clearance_cap(sensed.clearance))
         cos_h, sin_h = self.heading_unit
         speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap,
                                                  limit_unit=self._turn_limit_unit)
@@ -286,33 +296,56 @@ class Simulation:
             m = self.manual & self.enabled
             limit = self.max_turn_rate[m]
             omega[m] = np.clip(self.manual_command[m, 1], -limit, limit)
-            want = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
-            cap = self._clearance_cap(sensed.clearance[m])
-            speed[m] = np.clip(want, -cap, cap)
+            speed[m] = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
             turned = self.heading[m] + omega[m] * self.dt
             new_cos[m], new_sin[m] = np.cos(turned), np.sin(turned)
-        speed = self._stop_into_contacts(speed, omega, sensed)
+        speed = self._directional_cap(speed, new_cos, new_sin, sensed)
         self._ctx = ctx
         self._planned_heading_unit = (new_cos, new_sin)
         return speed, omega
 
-    def _stop_into_contacts(self, speed: np.ndarray, omega: np.ndarray, sensed: "_Sensed") -> np.ndarray:
-        """Zero the speed of a robot in contact (gap ≤ CONTACT_FLOOR) whose motion would close that contact."""
+    def _directional_cap(self, speed: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray,
+                         sensed: "_Sensed") -> np.ndarray:
+        """The hard safety cap, per contact and along the motion: for every sensed obstacle and robot, with n the
+        unit normal pointing away from it and c the gap, the closing speed v·(−n) ≤ ½·(c − floor)/Δt (less what
+        a moving obstacle closes itself). Motion along or away from a contact is never held back, so a robot at
+        the floor can still leave it, and one touching a neighbour is still capped toward all the others.
+
+        speed (N,) [m/s] signed (a hand-driven robot may reverse); cos_h, sin_h (N,) the heading it will move
+        along. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
+        and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
+        """
         obs = sensed.obstacles
-        o_touch = sensed.obstacle_clearance <= CONTACT_FLOOR
-        r_touch = sensed.robot_clearance <= CONTACT_FLOOR
-        if not (o_touch.any() or r_touch.any()):
+        sensed_obs = np.flatnonzero(sensed.obstacle_clearance <= self.safety_range.take(obs.robot))
+        o_robot = obs.robot.take(sensed_obs)
+        o_normal = obs.normal.take(sensed_obs, axis=0)
+        o_allow = SAFETY_FRACTION * (sensed.obstacle_clearance.take(sensed_obs) - CONTACT_FLOOR) / self.dt
+        moving = getattr(self, "_obstacle_velocity", None)
+        if moving is not None and len(o_robot):
+            # a moving obstacle closes the gap by its own normal speed: leave that much of it to the obstacle
+            u = moving.take(obs.obstacle.take(sensed_obs), axis=0)
+            o_allow = o_allow - np.maximum(u[:, 0] * o_normal[:, 0] + u[:, 1] * o_normal[:, 1], 0.0)
+        i, j = sensed.pairs
+        r_allow = SAFETY_FRACTION * (sensed.robot_clearance - CONTACT_FLOOR) / self.dt
+        robot = np.concatenate([o_robot, i, j])
+        normal = np.concatenate([o_normal, sensed.robot_unit, -sensed.robot_unit])
+        allow = np.maximum(np.concatenate([o_allow, r_allow, r_allow]), 0.0)
+        edges = getattr(self, "_give_way", None)
+        if edges is not None and edges.shape[1]:
+            # giving way (Petri net): no closing at all on a robot waited for
+            src, dst = edges
+            d = self.pos.take(src, axis=0) - self.pos.take(dst, axis=0)
+            robot = np.concatenate([robot, src])
+            normal = np.concatenate([normal, unit_rows(d, length(d[:, 0], d[:, 1]))])
+            allow = np.concatenate([allow, np.zeros(len(src))])
+        # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
+        closing = -speed.take(robot) * (cos_h.take(robot) * normal[:, 0] + sin_h.take(robot) * normal[:, 1])
+        over = np.flatnonzero(closing > allow)
+        if len(over) == 0:
             return speed
-        i, j = sensed.pairs[:, r_touch]
-        unit = sensed.robot_unit[r_touch]
-        robot = np.concatenate([obs.robot[o_touch], i, j])
-        away = np.concatenate([obs.normal[o_touch], unit, -unit])
-        heading = self.heading[robot] + omega[robot] * self.dt
-        direction = np.sign(speed[robot])[:, None] * np.column_stack([np.cos(heading), np.sin(heading)])
-        closing = np.einsum("ij,ij->i", direction, away) < 0
-        speed = speed.copy()
-        speed[robot[closing]] = 0.0
-        return speed
+        factor = np.ones(self.n_robots)
+        np.minimum.at(factor, robot.take(over), allow.take(over) / closing.take(over))
+        return speed * factor
 
     def advance(self, speed: np.ndarray, omega: np.ndarray,
                 heading_unit: tuple[np.ndarray, np.ndarray] | None = None) -> list[Event]:
@@ -374,12 +407,6 @@ class Simulation:
         return cached[1], cached[2]
 
     @property
-    def last_force(self) -> np.ndarray | None:
-        """(N, 2) the total field force of the last planned step (None before the first)."""
-        ctx = getattr(self, "_ctx", None)
-        return None if ctx is None else ctx.force
-
-    @property
     def last_clearance(self) -> np.ndarray | None:
         """(N,) each robot's smallest sensed clearance [m] in the last planned step (inf: nothing sensed; None
         before the first): what the live clearance chart reads."""
@@ -400,7 +427,7 @@ class Simulation:
     def _update_progress(self) -> None:
         """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts."""
         d = self.pos - self._anchor
-        moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * STUCK_WINDOW * self.dt
+        moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * PROGRESS_WINDOW * self.dt
         moved |= getattr(self, "_held", False)
         rows = np.flatnonzero(moved)        # row indices: boolean masks on (N, 2) arrays are far slower
         self._anchor[rows] = self.pos.take(rows, axis=0)
@@ -428,10 +455,6 @@ class Simulation:
         else:
             self.events.append(event)
 
-    def _clearance_cap(self, clearance: np.ndarray) -> np.ndarray:
-        """v ≤ ½·(c_min − floor)/Δt; a robot in contact is not capped here (it may only move away from it)."""
-        return np.where(clearance > CONTACT_FLOOR, SAFETY_FRACTION * (clearance - CONTACT_FLOOR) / self.dt, np.inf)
-
     @property
     def robot_tree(self) -> cKDTree:
         """A KD-tree of the robots' current positions, built at most once per step (techniques query it)."""
@@ -440,6 +463,12 @@ class Simulation:
             self._tree = cKDTree(self.pos, balanced_tree=False, compact_nodes=False)
             self._tree_step = (self.step_count, id(self.pos))
         return self._tree
+
+    def robot_pair_reach(self) -> float:
+        """The reach [m] of the robot pairs a step needs: that of the field, the conflict predicate or one step."""
+        r_max = float(self.radius.max(initial=0.0))
+        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
+        return 2 * r_max + max(self.scenario.field.robot_rho0, step_reach) + 1e-9
 
     def _robot_pairs(self, reach: float):
         """Robot pairs i < j with centres within ``reach`` [m]: (i, j, p_i − p_j (P, 2), distance (P,)).
@@ -495,14 +524,11 @@ class Simulation:
             to_goal = np.zeros((n, 2), DTYPE)
         rho_g = length(to_goal[:, 0], to_goal[:, 1])
         goal_unit = unit_rows(to_goal, rho_g)
+        to_goal, rho_g, goal_unit = self.technique.goal_frame(self, to_goal, rho_g, goal_unit)
 
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
-        # robot pairs within reach of either the field, the conflict predicate or one step
-        r_max = float(self.radius.max(initial=0.0))
-        step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
-        reach = 2 * r_max + max(f.robot_rho0, step_reach) + 1e-9
-        i, j, d_ij, dist_ij = self._robot_pairs(reach)
+        i, j, d_ij, dist_ij = self._robot_pairs(self.robot_pair_reach())
         pairs = np.array((i, j))
         rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
 
@@ -544,6 +570,10 @@ class Simulation:
             rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
                                          rho_g=rho_g.take(a_seen), goal_unit=goal_unit.take(a_seen, axis=0),
                                          n=n_exp, length_scale=f.length_scale)
+            if f.robot_vortex and self.technique.robot_vortex:
+                # round each other, not round a robot already home: circling a parked robot only orbits it
+                other = np.concatenate([j, i]).take(seen)
+                rep = rep + fields.vortex_force(rep, away, f.robot_vortex * ~self.arrived.take(other))
             force += _scatter_sum(a_seen, rep, n)
         else:
             unit_ij = np.empty((0, 2))

@@ -9,23 +9,39 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
+from robpath.gui import map_layer
 from robpath.gui.autosave import Autosave
 from robpath.gui.canvas import EditorScene, EditorView
 from robpath.gui.charts import ChartsDock
 from robpath.gui.controller import EditorController
-from robpath.gui.dialogs import FileDialogs, MessageBox, UnsavedChanges
+from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
 from robpath.gui.live_menus import LiveActions
 from robpath.gui.live_tools import LiveTools
-from robpath.gui.menus import EditorActions
+from robpath.gui.menus import EditorActions, tool_text
 from robpath.gui.properties import PropertyPanel
 from robpath.gui.run_summary import RunSummaryDock
 from robpath.gui.simulation_controller import SimulationController
+from robpath.gui.toolbar import MainToolBar
 from robpath.model.scenario import Scenario
 
 RECENT_KEY = "recentFiles"
 RECENT_LIMIT = 10
 APP_NAME = "RobPath"
+
+
+def plural(count: int, word: str) -> str:
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
+def recent_label(path: str) -> str:
+    """An Open Recent entry: the file's name and its folder (two files of one name in two folders differ)."""
+    p = Path(path)
+    folder = str(p.parent)
+    home = str(Path.home())
+    if folder == home or folder.startswith(home + "/"):
+        folder = "~" + folder[len(home):]
+    return f"{p.name}  —  {folder}"
 
 
 class MainWindow(QMainWindow):
@@ -54,19 +70,14 @@ class MainWindow(QMainWindow):
         self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
+        self.toolbar = MainToolBar(self)
+        self.addToolBar(self.toolbar)
+        self.view.spaceTapped.connect(self.live_actions.start_or_pause)
+        map_layer.install(self)              # File ▸ Import Map… and the maps drawn under everything
         self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
         self.charts = ChartsDock(self)                   # View ▸ Live Charts
         self.autosave = Autosave(self)                   # a recovery file while there are unsaved changes
-        self._sim_label = QLabel()
-        self._sim_label.setObjectName("simulationLabel")
-        self.statusBar().addPermanentWidget(self._sim_label)
-        self._cursor_label = QLabel()
-        self._cursor_label.setObjectName("cursorLabel")
-        self._cursor_label.setMinimumWidth(150)
-        self._counts_label = QLabel()
-        self._counts_label.setObjectName("countsLabel")
-        self.statusBar().addPermanentWidget(self._counts_label)
-        self.statusBar().addPermanentWidget(self._cursor_label)
+        self._make_status_bar()
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)
         self.scene.statusMessage.connect(self.show_status)
@@ -74,18 +85,62 @@ class MainWindow(QMainWindow):
         self.simulation.statusChanged.connect(self._show_simulation)
         self.live_tools.statusMessage.connect(self.show_status)
         self.view.cursorMoved.connect(self._show_cursor)
+        self.document.refused.connect(self._show_refusal)
         self.document.pathChanged.connect(self._update_title)
         self.document.dirtyChanged.connect(self._update_title)
         self.document.changed.connect(self._update_title)
         self.resize(1280, 800)
         self._update_title()
 
+    def _make_status_bar(self):
+        """The readouts, left to right: warnings, the tool, the run, the counts, the cursor."""
+        self._mode_label = self._status_label("modeLabel")
+        self._sim_label = self._status_label("simulationLabel")
+        self._counts_label = self._status_label("countsLabel")
+        self._cursor_label = self._status_label("cursorLabel")
+        self._cursor_label.setMinimumWidth(150)
+        self.statusBar().messageChanged.connect(self._make_room_for_message)
+        self._warning_label = QLabel()           # the scenario's warnings (robpath validate's), when it has any
+        self._warning_label.setObjectName("warningLabel")
+        self._warning_label.setStyleSheet("QLabel { color: #9a5b00; padding: 0 6px; }")
+        self.statusBar().insertPermanentWidget(0, self._warning_label)
+        self._warnings: list[str] = []
+        self.document.changed.connect(self._show_warnings)
+        self.scene.modeChanged.connect(self._show_tool)
+        self.live_tools.toolChanged.connect(self._show_tool)
+        self._show_warnings()
+        self._show_simulation()
+        self._show_tool()
+
+    def _status_label(self, name: str) -> QLabel:
+        """A permanent status-bar readout, set off from its neighbours by a rule."""
+        label = QLabel()
+        label.setObjectName(name)
+        label.setStyleSheet("QLabel { padding: 0 6px; border-style: solid; border-color: #a0a5ad; "
+                            "border-width: 0 0 0 1px; }")
+        self.statusBar().addPermanentWidget(label)
+        return label
+
     # --- file commands ----------------------------------------------------------------------------------------
     def new_scenario(self):
-        if self.maybe_save():
-            self.simulation.discard()
-            self.document.reset(Scenario())
-            self.view.fit_world()
+        if not self.maybe_save():
+            return
+        world = NewWorldDialog.ask(self, self.document.scenario.world)
+        if world is None:
+            return
+        self.simulation.discard()
+        self.document.reset(Scenario(world=world))
+        self.view.fit_world()
+
+    def revert(self):
+        """Throw the unsaved changes away and read the file again (asks first)."""
+        path = self.document.path
+        if path is None:
+            self.show_status("Nothing to revert to: the scenario has never been saved")
+            return
+        if self.document.dirty and not Confirm.ask(self, f"Discard the changes and read {path.name} again?"):
+            return
+        self.open_scenario(path)
 
     def open_dialog(self):
         if not self.maybe_save():
@@ -97,12 +152,15 @@ class MainWindow(QMainWindow):
 
     def open_scenario(self, path: str | Path) -> bool:
         """Load ``path`` into the window; a bad file is reported and the current document stays as it was."""
+        from robpath.io import load_scenario
+
         try:
-            self.simulation.discard()
-            self.document.load(path)
+            scenario = load_scenario(path)
         except (RobpathError, OSError) as err:
             MessageBox.show_error(self, str(err) if isinstance(err, RobpathError) else f"{path}: {err.strerror}")
-            return False
+            return False             # nothing but a successful open touches the document or the run
+        self.simulation.discard()
+        self.document.reset(scenario, path)
         self._remember(path)
         self.scene.clear_selection()
         self.view.auto_fit = True
@@ -169,7 +227,7 @@ class MainWindow(QMainWindow):
         menu.clear()
         files = self.recent_files()
         for i, path in enumerate(files):
-            action = menu.addAction(f"&{i + 1} {Path(path).name}")
+            action = menu.addAction(f"&{i + 1} " + recent_label(path).replace("&", "&&"))
             action.setObjectName(f"recentFileAction{i + 1}")
             action.setData(path)
             action.setToolTip(path)
@@ -192,6 +250,15 @@ class MainWindow(QMainWindow):
     def set_snap(self, enabled: bool):
         self.scene.snap_enabled = bool(enabled)
 
+    def _make_room_for_message(self, text: str):
+        """While a message shows, the counts and the cursor readouts step aside so that it can be read whole."""
+        for label in (self._counts_label, self._cursor_label):
+            label.setVisible(not text)
+
+    def _show_refusal(self, text: str):
+        """An edit the file format refuses was not made: say why, in the loader's words."""
+        MessageBox.show_error(self, f"Not done: {text}")
+
     def show_status(self, text: str):
         self.statusBar().showMessage(text, 5000)
 
@@ -208,10 +275,31 @@ class MainWindow(QMainWindow):
         self.setWindowModified(self.document.dirty)
         s = self.document.scenario
         robots = len(self.scene.robots_item.pos_xy)
-        self._counts_label.setText(f"{len(s.obstacles)} obstacles · {robots} robots · {len(s.targets)} targets")
+        self._counts_label.setText(f"{plural(len(s.obstacles), 'obstacle')} · {plural(robots, 'robot')} · "
+                                   f"{plural(len(s.targets), 'target')}")
 
     def _show_simulation(self):
         self._sim_label.setText(self.simulation.status_text())
+
+    def _show_warnings(self):
+        from robpath.io.advice import scenario_warnings
+
+        warnings = scenario_warnings(self.document.scenario, self.controller.expanded_robots()[0])
+        self._warning_label.setVisible(bool(warnings))
+        self._warning_label.setText(f"⚠ {len(warnings)} warning{'s' if len(warnings) != 1 else ''}")
+        self._warning_label.setToolTip("\n".join(warnings))
+        if warnings and warnings != self._warnings:
+            self.show_status(warnings[0])         # a new warning is said once; the label keeps it in view
+        self._warnings = warnings
+
+    def _show_tool(self, *_):
+        """The tool in use, always in view: its toolbar button is checked, its name and hint are here."""
+        self._mode_label.setText(tool_text(self.scene.mode, self.live_tools.tool))
+
+    def show_properties(self):
+        """View ▸ Properties: bring the panel back (also after it was closed or floated away)."""
+        self.properties.show()
+        self.properties.raise_()
 
     def _show_cursor(self, x: float, y: float):
         self._cursor_label.setText(f"x {x:8.2f} m   y {y:8.2f} m")

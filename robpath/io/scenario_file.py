@@ -8,6 +8,7 @@ floats at full precision, so that reading the text back gives an equal Scenario.
 from __future__ import annotations
 
 import functools
+import math
 from typing import Any
 
 import yaml
@@ -145,7 +146,11 @@ class ObstacleList(EntryList):
         if "id" not in values:
             values["id"] = f"o{index + 1}"
             src.defaulted_ids.add(path)
-        return OBSTACLE_TYPES[type_name](**values)
+        obstacle = OBSTACLE_TYPES[type_name](**values)
+        if type_name == "map":
+            from robpath.io.maps import read_map_obstacle
+            obstacle = read_map_obstacle(obstacle, path, src)
+        return obstacle
 
     def write_entry(self, entry):
         return {"type": entry.type, **write_keys(entry, _obstacle_keys(entry.type))}
@@ -220,7 +225,31 @@ TOP_LEVEL_KEYS = TOP_LEVEL_KEYS + (Key("hardware", HardwareKind()),)   # default
 
 
 def scenario_from_data(data: Any, src: Source) -> Scenario:
-    """The Scenario that the plain data of a whole file describes (types and keys checked, not yet semantics)."""
+    """The Scenario that the plain data of a whole file describes (types and keys checked, not yet semantics).
+
+    Parameters
+    ----------
+    data : Any
+        The file's YAML as plain data (dicts, lists, scalars).
+    src : Source
+        The file name and line marks, for messages.
+
+    Returns
+    -------
+    Scenario
+        Its types and keys checked; ``robpath.io.checks.check_scenario`` checks what it means.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file, line and key of the first problem.
+
+    Examples
+    --------
+    >>> from robpath.io.yamlnodes import LineMap, Source
+    >>> scenario_from_data({"version": 1, "world": {"width": 10, "height": 5}}, Source("a.yaml", LineMap())).world
+    World(width=10.0, height=5.0, walls=True)
+    """
     if not isinstance(data, dict):
         raise src.error("", f"expected a scenario as a mapping (version, world, obstacles, ...), got "
                             f"{describe(data)}")
@@ -231,8 +260,62 @@ def scenario_from_data(data: Any, src: Source) -> Scenario:
     return Scenario(**read_keys(data, "", src, TOP_LEVEL_KEYS, "a scenario"))
 
 
+WRITTEN_DECIMALS = 6          # what a person would type: metres to a micrometre
+WRITTEN_DIGITS = 6            # numbers below a thousandth keep this many significant digits instead
+
+
+def rounded(value: Any) -> Any:
+    """Plain data with every float rounded as a person would type it (``48.19712345678901`` → ``48.197123``).
+
+    The editor keeps its scenario rounded so (``as_written``); ``dump_scenario`` itself writes every float as it is,
+    so that any scenario survives a save and a load unchanged.
+
+    Parameters
+    ----------
+    value : Any
+        Plain data: dicts, lists, tuples (written back as lists), floats and anything else, which is kept.
+
+    Returns
+    -------
+    Any
+        The same structure with floats of magnitude ≥ 1e-3 rounded to a micrometre and smaller ones to their
+        leading significant digits; zero, infinities and NaN unchanged.
+
+    Examples
+    --------
+    >>> rounded({"center": [48.19712345678901, 3.0], "n": 2})
+    {'center': [48.197123, 3.0], 'n': 2}
+    """
+    if isinstance(value, float):
+        if not math.isfinite(value) or value == 0.0:
+            return value
+        return round(value, WRITTEN_DECIMALS) if abs(value) >= 1e-3 else float(f"{value:.{WRITTEN_DIGITS}g}")
+    if isinstance(value, dict):
+        return {k: rounded(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [rounded(v) for v in value]
+    return value
+
+
 def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
-    """The scenario as plain data (dicts, lists, str, float, int, bool, None) in the file's key order."""
+    """The scenario as plain data (dicts, lists, str, float, int, bool, None) in the file's key order.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    dict
+        Every key of the format, defaults included (``hardware`` only when set).
+
+    Examples
+    --------
+    >>> from robpath.model import Scenario, World
+    >>> data = scenario_to_dict(Scenario(world=World(10.0, 5.0)))
+    >>> list(data)[:4], data["world"]
+    (['version', 'name', 'world', 'technique'], {'width': 10.0, 'height': 5.0, 'walls': True})
+    """
     return write_keys(scenario, TOP_LEVEL_KEYS)
 
 
@@ -292,7 +375,30 @@ HEADER_KEYS = ("version", "name", "description")     # written together; a blank
 
 
 def dump_scenario(scenario: Scenario) -> str:
-    """The scenario as YAML text of the format (``parse_scenario`` of it gives an equal Scenario)."""
+    """The scenario as YAML text of the format (``parse_scenario`` of it gives an equal Scenario).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    str
+        YAML, one blank line between sections.
+
+    Examples
+    --------
+    >>> from robpath.io import parse_scenario
+    >>> from robpath.model import Scenario, World
+    >>> scenario = Scenario(world=World(10.0, 5.0), name="yard")
+    >>> print(dump_scenario(scenario).split("\\n\\n")[1])
+    world:
+      width: 10.0
+      height: 5.0
+      walls: true
+    >>> parse_scenario(dump_scenario(scenario)) == scenario
+    True
+    """
     data = scenario_to_dict(scenario)
     header = {key: value for key, value in data.items() if key in HEADER_KEYS}
     chunks = [header] + [{key: value} for key, value in data.items() if key not in HEADER_KEYS]

@@ -14,7 +14,7 @@ from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.polygon import orient
 
 from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, Obstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
+    CircleObstacle, LObstacle, MapObstacle, Obstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
 )
 
 CIRCLE_QUAD_SEGMENTS = 16   # only for overlap tests; the engine treats circles exactly
@@ -27,7 +27,26 @@ def _rotated(geom, angle_deg: float, center) -> Polygon:
 
 
 def obstacle_region(obstacle: Obstacle):
-    """The closed region the obstacle occupies: a Polygon (or Point for a point obstacle)."""
+    """The closed region the obstacle occupies: a Polygon (or Point for a point obstacle).
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+
+    Returns
+    -------
+    shapely.Polygon or shapely.Point
+        A circle is its circumscribed polygon, so that "clear of the polygon" implies clear of the circle. A map
+        is a raster, not a region: it gives an empty polygon, and its cells are checked by ``robpath.io.maps``.
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import RectObstacle
+    >>> obstacle_region(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0))).area
+    2.0
+    """
+    if isinstance(obstacle, MapObstacle):
+        return Polygon()
     if isinstance(obstacle, RectObstacle):
         (cx, cy), (w, h) = obstacle.center, obstacle.size
         return _rotated(box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2), obstacle.angle, (cx, cy))
@@ -63,10 +82,27 @@ def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
     """The boundary rings of a non-circle obstacle, each a closed ``(k, 2)`` float array (first == last).
 
     A point obstacle is one ring of a single repeated point: one zero-length edge, whose distance is to the point.
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+        Not a CircleObstacle (the engine treats circles exactly, as one capsule).
+
+    Returns
+    -------
+    list of ndarray, each shape (k, 2)
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import RectObstacle
+    >>> obstacle_rings(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0)))[0].tolist()
+    [[6.0, 4.5], [6.0, 5.5], [4.0, 5.5], [4.0, 4.5], [6.0, 4.5]]
     """
     if isinstance(obstacle, PointObstacle):
         p = np.asarray(obstacle.position, dtype=float)
         return [np.stack([p, p])]
+    if isinstance(obstacle, MapObstacle):
+        return []
     region = obstacle_region(obstacle)
     polygons = list(region.geoms) if hasattr(region, "geoms") else [region]
     rings = []
@@ -77,17 +113,55 @@ def obstacle_rings(obstacle: Obstacle) -> list[np.ndarray]:
 
 
 def bounding_box(obstacle: Obstacle) -> tuple[float, float, float, float]:
-    """(xmin, ymin, xmax, ymax) of the obstacle [m]."""
+    """(xmin, ymin, xmax, ymax) of the obstacle [m].
+
+    Parameters
+    ----------
+    obstacle : Obstacle
+
+    Returns
+    -------
+    (float, float, float, float)
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import CircleObstacle
+    >>> bounding_box(CircleObstacle(id="c", center=(1.0, 2.0), radius=0.5))
+    (0.5, 1.5, 1.5, 2.5)
+    """
     if isinstance(obstacle, CircleObstacle):
         (cx, cy), r = obstacle.center, obstacle.radius
         return (cx - r, cy - r, cx + r, cy + r)
+    if isinstance(obstacle, MapObstacle):
+        (x0, y0), grid = obstacle.origin, obstacle.grid
+        w, h = grid.size if grid is not None else (0.0, 0.0)
+        return (x0, y0, x0 + w, y0 + h)
     return obstacle_region(obstacle).bounds
 
 
 def clear_discs(regions, xy: np.ndarray, radius: np.ndarray | float) -> np.ndarray:
     """Which discs keep clear of every region.
 
-    xy : (N, 2) float [m]; radius : (N,) or scalar [m]; returns (N,) bool, True where the disc touches nothing.
+    Parameters
+    ----------
+    regions : sequence of shapely geometries
+        As from ``obstacle_region``.
+    xy : array_like, shape (N, 2)
+        Disc centres [m].
+    radius : float or array_like, shape (N,)
+        Disc radii [m].
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+        True where the disc touches nothing.
+
+    Examples
+    --------
+    >>> from robpath.model.obstacles import RectObstacle
+    >>> box = obstacle_region(RectObstacle(id="r", center=(5.0, 5.0), size=(2.0, 1.0)))
+    >>> clear_discs([box], np.array([[5.0, 5.0], [8.0, 5.0]]), 0.5).tolist()
+    [False, True]
     """
     xy = np.asarray(xy, dtype=float).reshape(-1, 2)
     ok = np.ones(len(xy), dtype=bool)

@@ -1,11 +1,11 @@
-"""A slow, loop-based reference for the potential-field engine, written from ``design/potential-field.md`` §1.
+"""A slow, loop-based reference for the potential-field engine, written from ``docs/model.md`` §1–§3.
 
 Everything here works on one point at a time with plain Python floats and ``math``; obstacle regions are shapely
 geometries built from the model's parameters (the documented shapes, not the engine's edge arrays). Circles and
 points use exact formulas. Nothing from ``robpath.engine`` is used to compute a reference value; the one engine
 hook at the end (``ForceProbe``) only records what the engine itself computed, so tests can compare the two.
 
-Conventions (§1.1–§1.8):
+Conventions (``docs/model.md`` §1–§2.4):
 - clearance ρ of a disc robot of radius r is d(q, O) − r; negative inside an obstacle;
 - n_OR is the unit vector from the obstacle's nearest boundary point toward free space at q;
 - k = 1/ρ_eff − 1/ρ0 for ρ ≤ ρ0 (ρ_eff = max(ρ, 0.01 ρ0)), else 0;
@@ -27,7 +27,7 @@ from robpath.model import (
     Scenario, SimParams, Target, UObstacle, WallObstacle, World,
 )
 
-EPS_FRACTION = 0.01          # ε = 0.01 ρ0 (§1.5)
+EPS_FRACTION = 0.01          # ε = 0.01 ρ0 (``docs/model.md`` §2.4)
 WALL_MITRE_LIMIT = 4.0       # the scenario format's mitre limit for wall joins; test walls keep their joins blunt
 
 
@@ -116,7 +116,7 @@ def _unit(dx: float, dy: float) -> tuple[float, float]:
 
 
 def nearest(q: tuple[float, float], ob: RefObstacle) -> Nearest:
-    """The obstacle's nearest boundary point to q (§1.6)."""
+    """The obstacle's nearest boundary point to q (§2.4)."""
     x, y = float(q[0]), float(q[1])
     if ob.kind == "point":
         px, py = ob.center
@@ -141,7 +141,7 @@ def nearest(q: tuple[float, float], ob: RefObstacle) -> Nearest:
 # --------------------------------------------------------------------------- potentials and forces
 @dataclass(frozen=True)
 class Field:
-    """The field parameters of §1 (names as in the scenario's ``field:``); ``technique`` "classic"/"modified"."""
+    """The field parameters of ``docs/model.md`` §1 (names as in the scenario's ``field:``); ``technique`` "classic"/"modified"."""
 
     delta: float = 1.0
     m: float = 2.0
@@ -152,11 +152,12 @@ class Field:
     robot_alpha: float = 1.0
     robot_rho0: float = 1.0
     technique: str = "modified"
+    robot_vortex: float = 0.0
 
     @classmethod
     def of(cls, params, technique: str) -> "Field":
         return cls(params.delta, params.m, params.alpha, params.rho0, params.n, params.length_scale,
-                   params.robot_alpha, params.robot_rho0, technique)
+                   params.robot_alpha, params.robot_rho0, technique, params.robot_vortex)
 
 
 def k_value(rho: float, rho0: float) -> float:
@@ -167,7 +168,7 @@ def k_value(rho: float, rho0: float) -> float:
 
 
 def u_att(q, goal, delta: float, m: float = 2.0) -> float:
-    """U_att = ½ δ ρ_g^m (§1.2)."""
+    """U_att = ½ δ ρ_g^m (§2.1)."""
     return 0.5 * delta * math.hypot(goal[0] - q[0], goal[1] - q[1]) ** m
 
 
@@ -187,7 +188,7 @@ def target_factor(rho_g: float, n: float, length_scale: float) -> float:
 
 def u_rep(rho: float, alpha: float, rho0: float, rho_g: float | None = None, n: float | None = None,
           length_scale: float = 1.0) -> float:
-    """Classic ½ α k² (§1.3), or modified ½ α k² (ρ_g/L)^n (§1.4) when n is given."""
+    """Classic ½ α k² (§2.2), or modified ½ α k² (ρ_g/L)^n (§2.3) when n is given."""
     k = k_value(rho, rho0)
     u = 0.5 * alpha * k * k
     if n is not None:
@@ -197,7 +198,7 @@ def u_rep(rho: float, alpha: float, rho0: float, rho_g: float | None = None, n: 
 
 def f_rep(rho: float, normal, alpha: float, rho0: float, goal_unit=None, rho_g: float | None = None,
           n: float | None = None, length_scale: float = 1.0) -> tuple[float, float]:
-    """Classic α k/ρ² n_OR, or modified F1 n_OR + F2 n_RG (§1.4); ρ is clipped at ε for the force."""
+    """Classic α k/ρ² n_OR, or modified F1 n_OR + F2 n_RG (§2.3); ρ is clipped at ε for the force."""
     f1, f2 = f_rep_split(rho, alpha, rho0, rho_g, n, length_scale)
     fx, fy = f1 * normal[0], f1 * normal[1]
     if n is not None:
@@ -255,7 +256,7 @@ def total_force(q, goal, obstacles: list[RefObstacle], fld: Field, radius: float
 
 
 def robot_clearance(qi, ri: float, qj, rj: float) -> float:
-    """Rim-to-rim gap |q_i − q_j| − r_i − r_j (§1.5)."""
+    """Rim-to-rim gap |q_i − q_j| − r_i − r_j (§1)."""
     return math.hypot(qi[0] - qj[0], qi[1] - qj[1]) - ri - rj
 
 
@@ -331,27 +332,34 @@ def sensed_force(world: RefWorld, i: int) -> tuple[float, float]:
         if robot_clearance(me.pos, me.radius, other.pos, other.radius) <= min(fld.robot_rho0, me.sensor_range):
             gx, gy = robot_force(me.pos, me.radius, me.goal, other.pos, other.radius, fld)
             fx, fy = fx + gx, fy + gy
+            if other.goal is None or not arrived(other):    # the rotational part: not round a robot home
+                nx, ny = _unit(me.pos[0] - other.pos[0], me.pos[1] - other.pos[1])
+                push = max(gx * nx + gy * ny, 0.0) * fld.robot_vortex
+                fx, fy = fx - push * ny, fy + push * nx
     return (fx, fy)
 
 
-def min_clearance(world: RefWorld, i: int) -> float:
-    """c_min: the smallest clearance from robot i to any obstacle or other robot."""
+def contacts(world: RefWorld, i: int) -> list[tuple[tuple[float, float], float]]:
+    """(unit normal away from it, gap) of every obstacle and every other robot, as robot i sees them."""
     me = world.robots[i]
-    c = math.inf
+    out = []
     for ob in world.obstacles:
-        c = min(c, nearest(me.pos, ob).distance - me.radius)
+        near = nearest(me.pos, ob)
+        out.append((near.normal, near.distance - me.radius))
     for j, other in enumerate(world.robots):
         if j != i:
-            c = min(c, robot_clearance(me.pos, me.radius, other.pos, other.radius))
-    return c
+            d = (me.pos[0] - other.pos[0], me.pos[1] - other.pos[1])
+            out.append((_unit(*d), robot_clearance(me.pos, me.radius, other.pos, other.radius)))
+    return out
 
 
 CONTACT_FLOOR = 1e-6   # [m]
 
 
-def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float, rho_g: float, c_min: float,
-              dt: float, speed_gain: float = 1.0) -> tuple[tuple[float, float], float, float]:
-    """§1.8 for one robot: (new position, new heading, speed)."""
+def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float, rho_g: float,
+              near: list[tuple[tuple[float, float], float]], dt: float, speed_gain: float = 1.0
+              ) -> tuple[tuple[float, float], float, float]:
+    """``docs/model.md`` §3 for one robot: (new position, new heading, speed). ``near``: (normal away, gap) of every contact."""
     fx, fy = force
     f_fr = fx * math.cos(heading) + fy * math.sin(heading)
     f_lr = -fx * math.sin(heading) + fy * math.cos(heading)
@@ -360,11 +368,14 @@ def steer_one(pos, heading: float, force, max_speed: float, max_turn_rate: float
     turn = min(max(want, -limit), limit)
     new_heading = wrap(heading + turn)
     residual = want - turn
-    if c_min <= CONTACT_FLOOR:
-        raise ValueError("collision state: the reference does not step a robot in contact (§1.5)")
-    # §1.5's half-clearance cap, measured above the engine's documented contact floor of 1 µm
-    cap = 0.5 * (c_min - CONTACT_FLOOR) / dt
-    v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt, cap) * max(0.0, math.cos(residual))
+    v = min(max_speed, speed_gain * math.hypot(fx, fy), rho_g / dt) * max(0.0, math.cos(residual))
+    # the half-gap cap along the motion: closing speed toward each contact ≤ ½(gap − floor)/Δt
+    h = (math.cos(new_heading), math.sin(new_heading))
+    for (nx, ny), gap in near:
+        toward = -(h[0] * nx + h[1] * ny)
+        allow = max(0.5 * (gap - CONTACT_FLOOR) / dt, 0.0)
+        if v * toward > allow:
+            v = allow / toward
     new_pos = (pos[0] + v * dt * math.cos(new_heading), pos[1] + v * dt * math.sin(new_heading))
     return new_pos, new_heading, v
 
@@ -379,7 +390,7 @@ def step(world: RefWorld) -> list[tuple[tuple[float, float], float, float]]:
         force = sensed_force(world, i)
         rho_g = math.hypot(me.goal[0] - me.pos[0], me.goal[1] - me.pos[1])
         out.append(steer_one(me.pos, me.heading, force, me.max_speed, me.max_turn_rate, rho_g,
-                             min_clearance(world, i), world.dt))
+                             contacts(world, i), world.dt))
     return out
 
 

@@ -48,6 +48,9 @@ class DialogLog:
         self.record_path: str | None = None
         self.recovery_answer = "later"      # what the recovery offer answers: "restore", "discard" or "later"
         self.recoveries: list = []          # the recoveries it was offered
+        self.new_world = "proposed"          # File ▸ New answers the proposed world, or this World, or None
+        self.confirm_answer = True
+        self.confirmed: list[str] = []       # what Confirm.ask asked
 
 
 @pytest.fixture
@@ -79,6 +82,15 @@ def dialog_log(monkeypatch):
     def ask_record_path(cls, parent, *args):
         return log.record_path
 
+    def ask_new_world(cls, parent, world):
+        return world if log.new_world == "proposed" else log.new_world
+
+    def ask_confirm(cls, parent, text):
+        log.confirmed.append(text)
+        return log.confirm_answer
+
+    monkeypatch.setattr(dialogs.NewWorldDialog, "ask", classmethod(ask_new_world))
+    monkeypatch.setattr(dialogs.Confirm, "ask", classmethod(ask_confirm))
     monkeypatch.setattr(dialogs.MessageBox, "show_error", classmethod(show_error))
     monkeypatch.setattr(dialogs.UnsavedChanges, "ask", classmethod(ask_unsaved))
     monkeypatch.setattr(dialogs.PlaceRobotsDialog, "ask", classmethod(ask_placement))

@@ -61,7 +61,9 @@ class Technique:
     name: ClassVar[str] = ""
     summary: ClassVar[str] = ""
     repulsion: ClassVar[str] = "modified"     # "classic" or "modified"
-    needs_global_map: ClassVar[bool] = False
+    #: whether the robot–robot repulsion gets the scenario's rotational term (``field.robot_vortex``); a technique
+    #: whose own steering already decides the side robots pass on turns it off
+    robot_vortex: ClassVar[bool] = True
 
     def __init__(self) -> None:
         self.mode = np.zeros(0, np.int8)
@@ -72,6 +74,11 @@ class Technique:
 
     def steer_force(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
         return ctx.force
+
+    def goal_frame(self, sim: "Simulation", to_goal: np.ndarray, rho_g: np.ndarray, goal_unit: np.ndarray):
+        """(to_goal (N, 2), ρ_g (N,), n_RG (N, 2)) the attraction and the modified repulsion use: the straight line
+        to the target by default; a technique may put a distance through free space in its place (wavefront)."""
+        return to_goal, rho_g, goal_unit
 
     def obstacles_changed(self, sim: "Simulation") -> None:
         """Obstacles were moved, added or removed (a drag in the editor, a moving obstacle's new position)."""

@@ -1,9 +1,9 @@
-"""``modified-escape``: the modified repulsion with a dead-end escape layer (``design/potential-field.md`` §3).
+"""``modified-escape``: the modified repulsion with a dead-end escape layer (``docs/model.md`` §4).
 
 Every robot is in one of three modes, kept as arrays over robots:
 
 * **descending** — it steers by the potential-field force, like ``modified``.
-* **wall following** — entered when the robot is stuck (no net progress for W = 60 active steps, no gain in
+* **wall following** — entered when the robot is stuck (no net progress for W = PROGRESS_WINDOW active steps, no gain in
   target distance for a long while, or a heading that stays against the force while the robot stands still).
   It steers along the tangent of the nearest obstacle (its outward normal turned by ±90°) with a proportional
   term that holds the rim clearance at ½·ρ0, so it neither touches the wall nor loses it. The direction is the
@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import TINY, length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
@@ -33,7 +34,6 @@ from robpath.engine.techniques.base import (
 if TYPE_CHECKING:
     from robpath.engine.simulation import Simulation
 
-STUCK_WINDOW = 60            # W [steps] without net progress (only active steps count) before escaping
 NO_GAIN_WINDOW = 160         # [steps] without beating the best target distance by GAIN_MARGIN: stuck, even while
                              # the robot chatters along a crease far enough to keep resetting the progress anchor
 GAIN_MARGIN = 0.1            # [m]
@@ -134,13 +134,15 @@ class ModifiedEscape(Technique):
         self.idle = np.where(progressed, 0, self.idle + act)
         gained = ctx.rho_g < self.best_distance - GAIN_MARGIN
         self.best_distance = np.where(gained, ctx.rho_g, self.best_distance)
-        self.no_gain = np.where(gained, 0, self.no_gain + act)
+        # a robot the net makes wait or give way is waiting in traffic, not stuck: its counts restart
+        waiting = ctx.held
+        self.no_gain = np.where(gained | waiting, 0, self.no_gain + act)
         cos_h, sin_h = sim.heading_unit
         against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
-        self.misaligned = np.where(against & (ctx.stuck_steps > 0), self.misaligned + act, 0)
+        self.misaligned = np.where(against & (ctx.stuck_steps > 0) & ~waiting, self.misaligned + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
-        return descending & ((self.idle >= STUCK_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
+        return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
                              | (self.misaligned >= MISALIGNED_WINDOW))
 
     def _escape(self, sim: "Simulation", ctx: StepContext, stuck: np.ndarray) -> None:
@@ -174,7 +176,8 @@ class ModifiedEscape(Technique):
         on_obstacle = obstacle >= 0
         self.followed_bounds[idx[on_obstacle]] = self._bounds[obstacle[on_obstacle]]
         speed = np.maximum(sim.max_speed[idx] * sim.dt, TINY)
-        perimeter = np.where(on_obstacle, self._perimeter[np.maximum(obstacle, 0)], 0.0)
+        perimeter = np.zeros(len(idx))          # a standing robot as the wall has no perimeter (and there may
+        perimeter[on_obstacle] = self._perimeter[obstacle[on_obstacle]]     # be no obstacle at all)
         steps = CYCLE_PERIMETERS * perimeter / speed
         self.cycle_limit[idx] = np.maximum(CYCLE_MIN_STEPS, np.ceil(steps)).astype(np.int64)
         self.left_hit[idx] = False
@@ -210,7 +213,7 @@ class ModifiedEscape(Technique):
         too_long = sim.step_count - self.follow_start > self.cycle_limit
         back = self.left_hit & (away < RETURN_NEAR)
         # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
-        blocked = self.idle >= STUCK_WINDOW
+        blocked = self.idle >= PROGRESS_WINDOW
         failed = follow & (too_long | back | blocked)
         if failed.any():
             self.failed_cycles[failed] += 1

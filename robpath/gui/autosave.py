@@ -164,8 +164,8 @@ class Autosave(QObject):
 
 
 def read_recovery(path: Path):
-    """The autosaved scenario as the editor held it: read like a scenario file, but without the checks that a
-    finished file must pass (work in progress may have a robot inside an obstacle, a target too small...)."""
+    """A saved scenario read like a scenario file but without the checks a finished file must pass (the fuzz
+    test tells a file that reads back different from one the loader refuses)."""
     from robpath.io.scenario_file import scenario_from_data
     from robpath.io.yamlnodes import Source, compose
 
@@ -193,8 +193,8 @@ def offer_recovery(window) -> bool:
     if answer != RecoveryDialog.RESTORE:
         return False
     try:
-        restored = read_recovery(recovery.scenario)
-    except (RobpathError, OSError, UnicodeDecodeError) as err:
+        restored = load_scenario(recovery.scenario)     # the editor holds only what the loader accepts
+    except RobpathError as err:
         MessageBox.show_error(window, f"The recovery file cannot be read and is kept: {err}")
         return False
     document = window.document

@@ -13,12 +13,10 @@ from pathlib import Path
 import pytest
 from PySide6.QtWidgets import QApplication
 
-from robpath.errors import RobpathError
 from robpath.gui import autosave
 from robpath.gui.main_window import MainWindow
 from robpath.io import load_scenario, save_scenario
-from robpath.model.entities import RobotSpec, Target
-from robpath.model.obstacles import CircleObstacle
+from robpath.model.entities import Target
 from robpath.model.scenario import Scenario
 
 WAIT_MS = 30_000
@@ -167,15 +165,3 @@ def test_an_unreadable_recovery_is_reported_and_kept(window, dialog_log, private
     assert left.exists() and len(dialog_log.errors) == 1 and "world.width" in dialog_log.errors[0]
     assert window.document.scenario == Scenario()
 
-
-def test_work_in_progress_that_no_file_may_hold_is_restored_too(window, dialog_log, private_recovery_folder):
-    """A robot inside an obstacle: the loader refuses such a file, the editor holds it; the recovery keeps it."""
-    unfinished = Scenario(name="unfinished", obstacles=(CircleObstacle(id="rock", center=(5.0, 5.0), radius=1.0),),
-                          robots=(RobotSpec(id="r1", position=(5.0, 5.0)),))
-    left = left_behind(private_recovery_folder, "unfinished")
-    save_scenario(unfinished, left)
-    with pytest.raises(RobpathError):
-        load_scenario(left)
-    dialog_log.recovery_answer = "restore"
-    assert autosave.offer_recovery(window)
-    assert window.document.scenario == unfinished and dialog_log.errors == []

@@ -46,6 +46,7 @@ def run_seed(seed: int, args, tmp: Path) -> dict:
     trace = open(tmp / f"trace-{seed}.txt", "w", encoding="utf-8")
     fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}", ignore=None if args.all else known_elsewhere(window),
                     trace=trace)
+    fuzzer.known_limits = not args.no_known_limits
     t0 = time.perf_counter()
     found = fuzzer.run(args.actions, args.check_every)
     window.simulation.pause()
@@ -67,6 +68,8 @@ def main(argv=None) -> int:
     parser.add_argument("--verbose", action="store_true", help="print every finding's traceback")
     parser.add_argument("--all", action="store_true",
                         help="also report the findings of defects fixed elsewhere (robpath.gui.fuzz.known_elsewhere)")
+    parser.add_argument("--no-known-limits", action="store_true",
+                        help="type any number and any key (robpath.gui.fuzz KNOWN_* limits off), to see if still needed")
     parser.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)   # one seed, JSON to stdout
     parser.add_argument("--tmp", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -88,7 +91,7 @@ def main(argv=None) -> int:
         # segmentation fault) or a runaway allocation ends that seed only, and is reported as a finding
         command = [sys.executable, "-X", "faulthandler", __file__, "--child", str(seed), "--tmp", str(tmp),
                    "--actions", str(args.actions), "--check-every", str(args.check_every)] + \
-            (["--all"] if args.all else [])
+            (["--all"] if args.all else []) + (["--no-known-limits"] if args.no_known_limits else [])
         child = subprocess.run(command, capture_output=True, text=True, env=env)
         lines = [line for line in child.stdout.splitlines() if line.startswith("RESULT ")]
         if lines:

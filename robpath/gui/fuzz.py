@@ -14,6 +14,7 @@ where PySide reports exceptions in slots and event handlers), Qt warnings, actio
 
 from __future__ import annotations
 
+import math
 import os
 import random
 import shutil
@@ -148,6 +149,7 @@ class Fuzzer:
     def __init__(self, window, seed: int, workdir: Path, ignore=None, trace=None):
         self.window = window
         self.trace = trace                    # a text file: every action as it is done (to find a crash)
+        self.known_limits = True              # False: no KNOWN_* limit, no stale-dialog guard (to see if still needed)
         self.rng = random.Random(seed)
         self.seed = seed
         self.workdir = Path(workdir)
@@ -399,13 +401,15 @@ class Fuzzer:
         return repr(text)
 
     def _number_text(self, box) -> str:
-        if box.objectName() in ROBOT_RADIUS_FIELDS and isinstance(box, QDoubleSpinBox) and box.maximum() <= 1e3:
+        if self.known_limits and box.objectName() in ROBOT_RADIUS_FIELDS and isinstance(box, QDoubleSpinBox) \
+                and box.maximum() <= 1e3:
             # Issue 17, defect 11 (fixed on another branch; remove this exception once merged): a robot radius of
             # 1000 m makes the robot sprite 40,000 px wide: QPainter warns, and the window takes 10 GB and a
             # minute. Until then robot radii stay below KNOWN_RADIUS_LIMIT.
             return self.rng.choice(("0", "0.001", "0.25", "2.5", "-1", "abc", "", f"{KNOWN_RADIUS_LIMIT:g}"))
         if isinstance(box, (QDoubleSpinBox, QSpinBox)) and self.rng.random() < 0.5:
-            low, high = max(box.minimum(), -KNOWN_EXTENT_LIMIT), min(box.maximum(), KNOWN_EXTENT_LIMIT)
+            extent = KNOWN_EXTENT_LIMIT if self.known_limits else math.inf
+            low, high = max(box.minimum(), -extent), min(box.maximum(), extent)
             value = self.rng.choice((low, high, low + (high - low) * self.rng.random() ** 6,
                                      self.rng.uniform(max(low, -50), min(high, 50))))
             return f"{value:.3f}" if isinstance(box, QDoubleSpinBox) else str(int(value))
@@ -453,7 +457,7 @@ class Fuzzer:
         keyPressEvent crashes PySide 6.12 (a segmentation fault, not an exception). While that is so, no key is
         sent to the dialog (its buttons raise a plain exception, which the fuzzer reports and sets aside)."""
         dialog = self.window.live_actions.manual_dialog
-        if dialog is None or dialog.robot < 0:
+        if not self.known_limits or dialog is None or dialog.robot < 0:
             return False
         sim = self.window.simulation.sim
         robots = sim.n_robots if sim is not None else len(self.window.controller.expanded_robots()[0])

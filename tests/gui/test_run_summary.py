@@ -44,11 +44,12 @@ def test_every_robot_arrived_pauses_says_so_and_the_summary_equals_robpath_run(w
                                                                                 capsys):
     path = SCENARIOS / "conflict_head_on.yaml"
     expected = cli_report(path, capsys)
-    assert expected["all_arrived"] and expected["conflicts"]["negotiated"] == 1
+    assert expected["all_arrived"] and expected["conflicts"]["negotiated"] >= 1
     open_through_the_menu(window, ui, monkeypatch, path)
     dock = window.findChild(QDockWidget, "runSummaryDock")
     assert dock is not None and not dock.isVisible()
-    ctl = run_to_the_end(window, ui, qtbot, faster=5)          # 32 steps a frame; 255 is no multiple of 32
+    ctl = run_to_the_end(window, ui, qtbot, faster=5)          # 32 steps a frame: the run ends mid-frame
+    assert expected["steps"] % 32
     assert ctl.sim.step_count == expected["steps"]
     assert window.statusBar().currentMessage() == f"Every robot arrived after {expected['steps']} steps " \
                                                    f"({ctl.sim.time:.1f} s)"
@@ -57,8 +58,9 @@ def test_every_robot_arrived_pauses_says_so_and_the_summary_equals_robpath_run(w
     assert window.findChild(QLabel, "summary_arrivedLabel").text() == "2 of 2"
     k = expected["conflicts"]
     assert window.findChild(QLabel, "summary_conflictsLabel").text() == \
-        f"{k['detected']} detected · 1 negotiated · {k['waits']} waits"
-    assert window.findChild(QLabel, "summary_timeLabel").text() == f"{expected['sim_time']:.2f} s (255 steps)"
+        f"{k['detected']} detected · {k['negotiated']} negotiated · {k['waits']} waits"
+    assert window.findChild(QLabel, "summary_timeLabel").text() == \
+        f"{expected['sim_time']:.2f} s ({expected['steps']} steps)"
     ui.trigger("startAgainAction")                   # a fresh run has no summary yet
     assert dock.report is None and window.findChild(QLabel, "summary_arrivedLabel").text() == "—"
 

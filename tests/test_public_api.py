@@ -71,4 +71,4 @@ def test_the_api_md_script_runs_and_plots(tmp_path):
 
 
 def test_all_names_the_lazy_table():
-    assert set(robpath.__all__) == set(robpath._LAZY) | {"techniques", "__version__"}
+    assert set(robpath.__all__) == set(robpath._LAZY) | {"techniques", "sweep", "__version__"}

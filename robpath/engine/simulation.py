@@ -198,7 +198,9 @@ class Simulation:
         has = new_index >= 0
         rho = np.full(self.n_robots, np.inf)
         rho[has] = np.hypot(*(self.target_pos[new_index[has]] - self.pos[has]).T)
-        still_in = has & (rho <= self.target_radius[np.maximum(new_index, 0)])
+        # no target left: nothing to be inside (the gather below would index an empty array)
+        reach = self.target_radius[np.maximum(new_index, 0)] if len(self.target_radius) else np.zeros(self.n_robots)
+        still_in = has & (rho <= reach)
         unpark = self.arrived & (changed | ~still_in)
         self.arrived[unpark] = False
         self.arrival_step[unpark] = -1

@@ -28,3 +28,21 @@ def test_a_random_group_area_typed_upside_down_is_refused_with_the_loaders_messa
     assert window.document.scenario.robots == (group,)           # refused, nothing changed
     assert window.statusBar().currentMessage() == \
         "robots[0].area: expected x0 < x1 and y0 < y1 in [x0, y0, x1, y1], got [2.0, 4.0, 6.0, 3.0]"
+
+
+def test_deleting_the_last_target_mid_run_leaves_the_robots_without_one(window, ui, qtbot):
+    """Fuzz seed 1, action 923: Delete on the only target of a live run raised IndexError in set_targets."""
+    from robpath.model.entities import RobotSpec, Target
+
+    window.document.reset(Scenario(world=World(20.0, 10.0), robots=(RobotSpec(id="r1", position=(2.0, 5.0)),),
+                                   targets=(Target(id="t1", position=(18.0, 5.0), radius=1.0),)))
+    window.view.fit_world()
+    ui.trigger("stepAction")
+    sim = window.simulation.sim
+    assert sim is not None and sim.target_index[0] == 0
+    ui.click((18.0, 5.0))                                   # select the target ...
+    assert window.scene.selected_keys()
+    ui.trigger("deleteAction")                              # ... and delete it while the engine has it
+    assert window.document.scenario.targets == ()
+    assert list(window.simulation.sim.target_index) == [-1] and not window.simulation.sim.arrived.any()
+    ui.trigger("stepAction")                                # and the run goes on

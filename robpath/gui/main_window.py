@@ -10,7 +10,9 @@ from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
 from robpath.gui import map_layer
+from robpath.gui.autosave import Autosave
 from robpath.gui.canvas import EditorScene, EditorView
+from robpath.gui.charts import ChartsDock
 from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
@@ -18,6 +20,7 @@ from robpath.gui.live_menus import LiveActions
 from robpath.gui.live_tools import LiveTools
 from robpath.gui.menus import EditorActions, tool_text
 from robpath.gui.properties import PropertyPanel
+from robpath.gui.run_summary import RunSummaryDock
 from robpath.gui.simulation_controller import SimulationController
 from robpath.gui.toolbar import MainToolBar
 from robpath.model.scenario import Scenario
@@ -71,6 +74,9 @@ class MainWindow(QMainWindow):
         self.toolbar = MainToolBar(self)
         self.addToolBar(self.toolbar)
         self.view.spaceTapped.connect(self.live_actions.start_or_pause)
+        self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
+        self.charts = ChartsDock(self)                   # View ▸ Live Charts
+        self.autosave = Autosave(self)                   # a recovery file while there are unsaved changes
         self._make_status_bar()
         self.controller.statusMessage.connect(self.show_status)
         self.properties.statusMessage.connect(self.show_status)
@@ -199,6 +205,7 @@ class MainWindow(QMainWindow):
             self.live_actions.real_mode.leave(message=False)     # stop commands, then the link is closed
             self.simulation.pause()
             self.live_actions.stop_recording()
+            self.autosave.stop()                             # a clean close leaves no recovery behind
             event.accept()
         else:
             event.ignore()

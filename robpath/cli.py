@@ -40,14 +40,13 @@ def _cmd_gui(args) -> int:
     if _no_display():
         print(NO_DISPLAY_MESSAGE, file=sys.stderr)
         return EXIT_BAD_INPUT
-    from robpath.gui.app import run_gui     # Qt is imported only for this command
+    from robpath.gui.app import run_gui  # Qt is imported only for this command
 
     return run_gui(args)
 
 
 def _cmd_validate(args) -> int:
     from robpath.io import load_scenario
-
     from robpath.io.advice import file_warnings
 
     known = _technique_names()

@@ -12,7 +12,15 @@ from matplotlib.image import imread
 from robpath.errors import RobpathError
 from robpath.io import load_scenario
 from robpath.model import (
-    CircleObstacle, FieldParams, PointObstacle, RectObstacle, RobotSpec, Scenario, Target, UObstacle, World,
+    CircleObstacle,
+    FieldParams,
+    PointObstacle,
+    RectObstacle,
+    RobotSpec,
+    Scenario,
+    Target,
+    UObstacle,
+    World,
 )
 from robpath.plots import field_plot, plot_field
 

@@ -7,7 +7,15 @@ import math
 import numpy as np
 
 from robpath.model import (
-    CircleObstacle, ConflictParams, PolygonObstacle, RectObstacle, RobotGroup, RobotSpec, Scenario, SimParams, Target,
+    CircleObstacle,
+    ConflictParams,
+    PolygonObstacle,
+    RectObstacle,
+    RobotGroup,
+    RobotSpec,
+    Scenario,
+    SimParams,
+    Target,
     World,
 )
 from robpath.model.shapes import clear_discs, obstacle_region

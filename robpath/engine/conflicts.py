@@ -628,6 +628,36 @@ class ConflictNet:
         dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
         return (vel[src, 0] * d[:, 0] + vel[src, 1] * d[:, 1]) / dist
 
+    def _pairing_problems(self) -> tuple[list[str], bool]:
+        """Invariant 2 (pairing): |P4| = 2|K|, each P4 robot in exactly one record, partner(partner(i)) = i.
+        Returns the problems, and True when a record names a robot out of range (nothing more can be checked)."""
+        problems: list[str] = []
+        n = self.n_robots
+        place = self.place
+        in_pair = place == _P4
+        k = self.n_records
+        rw, rl = self.rec_winner, self.rec_loser
+        if np.count_nonzero(in_pair) != 2 * k:
+            problems.append(f"pairing: |P4| = {np.count_nonzero(in_pair)} but |K| = {k}")
+        members = np.concatenate((rw, rl))
+        if members.size and (members.min() < 0 or members.max() >= n):
+            problems.append("pairing: record member out of range")
+            return problems, True
+        times = np.bincount(members, minlength=n)
+        if np.any(times[in_pair] != 1) or np.any(times[~in_pair] != 0):
+            problems.append(f"pairing: robots in P4 but not in exactly one record: "
+                            f"{np.flatnonzero(times != in_pair)[:10]}")
+        if k and (np.any(self.partner[rw] != rl) or np.any(self.partner[rl] != rw)
+                  or not np.all(self.winner[rw]) or np.any(self.winner[rl])):
+            problems.append("pairing: partner/winner arrays disagree with K")
+        idx = np.flatnonzero(in_pair)
+        p = self.partner[idx]
+        if np.any(p < 0) or np.any(self.partner[np.where(p >= 0, p, 0)] != idx):
+            problems.append("pairing: partner(partner(i)) != i for a robot in P4")
+        if np.any(self.partner[~in_pair] != -1) or np.any(self.winner[~in_pair]):
+            problems.append("pairing: robot outside P4 with a partner or the winner flag")
+        return problems, False
+
     def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
                          check_overlap: bool = True) -> list[str]:
         """Descriptions of the violated invariants of ``docs/model.md`` §5.5 (empty when all hold).
@@ -647,29 +677,12 @@ class ConflictNet:
             problems.append(f"P-invariant: tokens outside P1..P6 at robots {outside}")
             return problems
 
-        # Pairing.
-        in_pair = place == _P4
+        pairing, fatal = self._pairing_problems()
+        problems += pairing
+        if fatal:
+            return problems
         k = self.n_records
         rw, rl = self.rec_winner, self.rec_loser
-        if np.count_nonzero(in_pair) != 2 * k:
-            problems.append(f"pairing: |P4| = {np.count_nonzero(in_pair)} but |K| = {k}")
-        members = np.concatenate((rw, rl))
-        if members.size and (members.min() < 0 or members.max() >= n):
-            problems.append("pairing: record member out of range")
-            return problems
-        times = np.bincount(members, minlength=n)
-        if np.any(times[in_pair] != 1) or np.any(times[~in_pair] != 0):
-            problems.append(f"pairing: robots in P4 but not in exactly one record: "
-                            f"{np.flatnonzero(times != in_pair)[:10]}")
-        if k and (np.any(self.partner[rw] != rl) or np.any(self.partner[rl] != rw)
-                  or not np.all(self.winner[rw]) or np.any(self.winner[rl])):
-            problems.append("pairing: partner/winner arrays disagree with K")
-        idx = np.flatnonzero(in_pair)
-        p = self.partner[idx]
-        if np.any(p < 0) or np.any(self.partner[np.where(p >= 0, p, 0)] != idx):
-            problems.append("pairing: partner(partner(i)) != i for a robot in P4")
-        if np.any(self.partner[~in_pair] != -1) or np.any(self.winner[~in_pair]):
-            problems.append("pairing: robot outside P4 with a partner or the winner flag")
 
         # Priority: the frozen keys decide, ties to the lower index.
         fresh = self.rec_swaps == 0

@@ -18,8 +18,7 @@ from scipy.spatial import cKDTree
 from robpath.engine import fields
 from robpath.engine.budget import check_robot_pairs
 from robpath.engine.constants import PROGRESS_WINDOW
-from robpath.engine.geometry import (DTYPE, ObstaclePairs, build_geometry, length, max_moved,
-                                     unit_rows)
+from robpath.engine.geometry import DTYPE, ObstaclePairs, build_geometry, length, max_moved, unit_rows
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
 from robpath.engine.raster import obstacle_index

@@ -23,6 +23,7 @@ from PySide6.QtWidgets import QApplication, QStyleOptionGraphicsItem
 from robpath.engine.benchworld import bench_scenario
 from robpath.gui.main_window import MainWindow
 
+
 def bench_live_window(n_robots: int, frames: int = 30, technique: str = "modified-escape", trails: bool = True
                       ) -> dict:
     """Median engine and paint milliseconds per frame, frames per second and the rest, for ``n_robots``."""

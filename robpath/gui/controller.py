@@ -157,7 +157,7 @@ class EditorController(QObject):
         if not clear_discs(regions, np.array([[x, y]]), radius)[0]:
             return False
         if any(o.type == "map" for o in s.obstacles):
-            from robpath.io.maps import clear_of_maps        # a map's cells are a raster, not regions
+            from robpath.io.maps import clear_of_maps  # a map's cells are a raster, not regions
             if not clear_of_maps(s, np.array([[x, y]]), radius)[0]:
                 return False
         robots = self.expanded_robots()[0]

@@ -17,7 +17,6 @@ from PySide6.QtWidgets import QLabel, QStyle, QToolBar
 from robpath.gui.canvas import DRAWN_KINDS
 from robpath.gui.shortcuts import draw_action_name
 
-
 # action object name -> the style's standard icon
 STYLE_ICONS = {
     "newAction": QStyle.StandardPixmap.SP_FileIcon,

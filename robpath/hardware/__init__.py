@@ -5,7 +5,7 @@
 for real robots on the UDP protocol. Importing this package opens no socket and imports no optional dependency.
 """
 
-from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats, Pose, RobotLink
+from robpath.model.hardware import HardwareConfig
 
 __all__ = ["HardwareConfig", "LinkStats", "Pose", "RobotLink"]

@@ -30,10 +30,10 @@ from scipy.spatial import cKDTree
 from robpath.engine.geometry import ObstacleIndex, build_geometry
 from robpath.errors import HardwareError
 from robpath.hardware import wire
-from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats
 from robpath.hardware.udp import drain, open_udp_socket, resolve
 from robpath.model.entities import RobotSpec
+from robpath.model.hardware import HardwareConfig
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
 

@@ -22,8 +22,8 @@ import numpy as np
 
 from robpath.engine.simulation import Event, Simulation
 from robpath.errors import HardwareError
-from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats, RobotLink
+from robpath.model.hardware import HardwareConfig
 from robpath.model.scenario import Scenario
 
 WAIT_FOR_ROBOTS = 10.0     # [s] run_real waits this long at most for every robot's first pose

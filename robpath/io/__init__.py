@@ -190,7 +190,7 @@ def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:
     True
     """
     if any(o.type == "map" for o in scenario.obstacles):
-        from robpath.io.maps import relocate_maps     # a map's file is relative to the scenario's folder
+        from robpath.io.maps import relocate_maps  # a map's file is relative to the scenario's folder
         scenario = relocate_maps(scenario, path)
     text = dump_scenario(scenario)
     try:

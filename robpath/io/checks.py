@@ -42,7 +42,7 @@ def check_scenario(scenario: Scenario, src: Source | None = None,
     _check_targets(scenario, src, tree)
     _check_robots(scenario, src, tree)
     if any(o.type == "map" for o in scenario.obstacles):
-        from robpath.io.maps import check_maps      # the raster side: SciPy only for scenarios with maps
+        from robpath.io.maps import check_maps  # the raster side: SciPy only for scenarios with maps
         check_maps(scenario, src)
 
 

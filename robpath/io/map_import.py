@@ -70,8 +70,8 @@ def import_map(map_path: str, out_path: str, scen: str | None = None, agents: in
 
 def write_import(scenario: Scenario, out_path: str) -> None:
     """Check the imported scenario as ``robpath run`` will read it, then write it atomically."""
-    from robpath.io import dump_scenario, parse_scenario, save_scenario
     from robpath.engine.techniques import technique_names
+    from robpath.io import dump_scenario, parse_scenario, save_scenario
 
     parse_scenario(dump_scenario(scenario), os.fspath(out_path), known_techniques=technique_names())
     save_scenario(scenario, out_path)

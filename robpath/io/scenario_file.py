@@ -13,19 +13,53 @@ from typing import Any
 
 import yaml
 
-from robpath.io.schema import (
-    CONFLICT_KEYS, FIELD_KEYS, GROUP_KEYS, GROUP_ONLY_HINTS, NON_NEGATIVE, OBSTACLE_HEAD_KEYS, OBSTACLE_KEYS,
-    NOT_QUICK, PATH_MOTION_KEYS, ROBOT_DEFAULT_KEYS, ROBOT_KEYS, ROBOT_ONLY_HINTS, SIM_KEYS, TARGET_KEYS, TEXT,
-    VELOCITY_MOTION_KEYS, WORLD_KEYS, Choice, Key, Kind, Text, Version, is_number, quick_entries, read_keys,
-    refuse_unknown, write_keys,
-)
 from robpath.errors import ScenarioError
-from robpath.io.yamlnodes import Source, child_path, describe, item_path
-from robpath.model.hardware import HardwareConfig
-from robpath.model import (
-    GROUP_KINDS, OBSTACLE_TYPES, ConflictParams, FieldParams, PathMotion, RobotDefaults, RobotGroup, RobotSpec,
-    Scenario, SimParams, Target, VelocityMotion, World,
+from robpath.io.schema import (
+    CONFLICT_KEYS,
+    FIELD_KEYS,
+    GROUP_KEYS,
+    GROUP_ONLY_HINTS,
+    NON_NEGATIVE,
+    NOT_QUICK,
+    OBSTACLE_HEAD_KEYS,
+    OBSTACLE_KEYS,
+    PATH_MOTION_KEYS,
+    ROBOT_DEFAULT_KEYS,
+    ROBOT_KEYS,
+    ROBOT_ONLY_HINTS,
+    SIM_KEYS,
+    TARGET_KEYS,
+    TEXT,
+    VELOCITY_MOTION_KEYS,
+    WORLD_KEYS,
+    Choice,
+    Key,
+    Kind,
+    Text,
+    Version,
+    is_number,
+    quick_entries,
+    read_keys,
+    refuse_unknown,
+    write_keys,
 )
+from robpath.io.yamlnodes import Source, child_path, describe, item_path
+from robpath.model import (
+    GROUP_KINDS,
+    OBSTACLE_TYPES,
+    ConflictParams,
+    FieldParams,
+    PathMotion,
+    RobotDefaults,
+    RobotGroup,
+    RobotSpec,
+    Scenario,
+    SimParams,
+    Target,
+    VelocityMotion,
+    World,
+)
+from robpath.model.hardware import HardwareConfig
 
 
 class Section(Kind):

@@ -2,8 +2,19 @@
 
 from robpath.model.entities import GROUP_KINDS, RobotGroup, RobotSpec, Target
 from robpath.model.obstacles import (
-    OBSTACLE_TYPES, CircleObstacle, LObstacle, MapObstacle, Motion, Obstacle, PathMotion, PointObstacle,
-    PolygonObstacle, RectObstacle, UObstacle, VelocityMotion, WallObstacle,
+    OBSTACLE_TYPES,
+    CircleObstacle,
+    LObstacle,
+    MapObstacle,
+    Motion,
+    Obstacle,
+    PathMotion,
+    PointObstacle,
+    PolygonObstacle,
+    RectObstacle,
+    UObstacle,
+    VelocityMotion,
+    WallObstacle,
 )
 from robpath.model.params import PRIORITY_RULES, ConflictParams, FieldParams, RobotDefaults, SimParams, World
 from robpath.model.scenario import DEFAULT_TECHNIQUE, FORMAT_VERSION, Scenario

@@ -234,7 +234,7 @@ class _Existing:
 
     @property
     def tree(self):
-        from scipy.spatial import cKDTree     # only groups need it; plain files validate without SciPy
+        from scipy.spatial import cKDTree  # only groups need it; plain files validate without SciPy
 
         if self._tree is None:
             self._tree = cKDTree(self.xy)
@@ -265,7 +265,7 @@ def _usable(xy, radius, regions, scenario, existing) -> np.ndarray:
     ok[ok] = clear_discs(regions, xy[ok], radius)
     ok[ok] = _clear_of_robots(xy[ok], radius, existing)
     if any(o.type == "map" for o in scenario.obstacles):
-        from robpath.io.maps import clear_of_maps     # maps are rasters, not regions
+        from robpath.io.maps import clear_of_maps  # maps are rasters, not regions
         ok[ok] = clear_of_maps(scenario, xy[ok], radius)
     return ok
 

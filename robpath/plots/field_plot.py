@@ -21,7 +21,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Polygon as PolygonPatch, Rectangle
+from matplotlib.patches import Circle, Rectangle
+from matplotlib.patches import Polygon as PolygonPatch
 
 from robpath.engine import fieldmap, fields
 from robpath.errors import RobpathError

@@ -15,7 +15,13 @@ The classes live in ``robpath.engine.techniques``; this module is their public n
 """
 
 from robpath.engine.techniques import (
-    ENTRY_POINT_GROUP, StepContext, Technique, TechniqueError, make_technique, register, technique_names,
+    ENTRY_POINT_GROUP,
+    StepContext,
+    Technique,
+    TechniqueError,
+    make_technique,
+    register,
+    technique_names,
     technique_summaries,
 )
 from robpath.engine.techniques.base import MODE_DESCENDING, MODE_NAMES, MODE_RANDOM_WALK, MODE_WALL_FOLLOWING

@@ -23,8 +23,20 @@ from shapely.geometry import LineString, Point, Polygon, box
 from shapely.ops import nearest_points, unary_union
 
 from robpath.model import (
-    CircleObstacle, ConflictParams, FieldParams, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, RobotSpec,
-    Scenario, SimParams, Target, UObstacle, WallObstacle, World,
+    CircleObstacle,
+    ConflictParams,
+    FieldParams,
+    LObstacle,
+    PointObstacle,
+    PolygonObstacle,
+    RectObstacle,
+    RobotSpec,
+    Scenario,
+    SimParams,
+    Target,
+    UObstacle,
+    WallObstacle,
+    World,
 )
 
 EPS_FRACTION = 0.01          # ε = 0.01 ρ0 (``docs/model.md`` §2.4)

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robpath.engine.conflicts import Place
 from robpath.engine.benchworld import crowd_scenario
+from robpath.engine.conflicts import Place
 from robpath.engine.simulation import Simulation
 from robpath.io import load_scenario
 from robpath.model import Scenario

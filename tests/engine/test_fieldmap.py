@@ -18,8 +18,16 @@ from scipy.optimize import minimize_scalar
 from robpath.engine import fieldmap
 from robpath.errors import RobpathError
 from robpath.model import (
-    CircleObstacle, FieldParams, PointObstacle, RectObstacle, RobotDefaults, RobotSpec, Scenario, Target,
-    UObstacle, World,
+    CircleObstacle,
+    FieldParams,
+    PointObstacle,
+    RectObstacle,
+    RobotDefaults,
+    RobotSpec,
+    Scenario,
+    Target,
+    UObstacle,
+    World,
 )
 
 GOAL = np.array([5.0, 5.0])

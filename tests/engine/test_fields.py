@@ -6,13 +6,24 @@ import math
 
 import numpy as np
 import pytest
-
 import reference as ref
+
 from robpath.engine import fields
 from robpath.engine.simulation import Simulation
 from robpath.model import (
-    CircleObstacle, ConflictParams, FieldParams, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, RobotSpec,
-    Scenario, Target, UObstacle, WallObstacle, World,
+    CircleObstacle,
+    ConflictParams,
+    FieldParams,
+    LObstacle,
+    PointObstacle,
+    PolygonObstacle,
+    RectObstacle,
+    RobotSpec,
+    Scenario,
+    Target,
+    UObstacle,
+    WallObstacle,
+    World,
 )
 
 HAND = 1e-12

@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
+import reference as ref
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from shapely import affinity
 from shapely.geometry import Point
 
-import reference as ref
 from robpath.engine.geometry import TINY, ObstacleIndex, build_geometry, scale_rows, unit_rows
 from robpath.model import CircleObstacle, PointObstacle, PolygonObstacle, RectObstacle, World
 

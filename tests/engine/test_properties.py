@@ -7,14 +7,22 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+import reference as ref
 import shapely
 from hypothesis import HealthCheck, given, settings, target
 from hypothesis import strategies as st
 
-import reference as ref
 from robpath.engine.simulation import Simulation
 from robpath.model import (
-    CircleObstacle, ConflictParams, FieldParams, PointObstacle, RectObstacle, RobotSpec, Scenario, SimParams, Target,
+    CircleObstacle,
+    ConflictParams,
+    FieldParams,
+    PointObstacle,
+    RectObstacle,
+    RobotSpec,
+    Scenario,
+    SimParams,
+    Target,
     World,
 )
 from robpath.model.obstacles import translated

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
 import reference as ref
+
 from robpath.engine.simulation import Simulation
 from robpath.model import Scenario
 

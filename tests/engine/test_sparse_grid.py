@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 import reference as ref
+
 from robpath.engine import geometry
 from robpath.engine.geometry import BoxGrid, ObstacleIndex, build_geometry
 from robpath.engine.simulation import Simulation

@@ -99,8 +99,9 @@ def test_a_robot_parked_in_the_passage_sends_the_other_round_the_loop(tmp_path):
 
 def test_keeps_the_field_for_moving_obstacles():
     moving = RectObstacle(id="m", center=(5.0, 5.0), size=(1.0, 1.0))
-    from robpath.model import VelocityMotion
     from dataclasses import replace
+
+    from robpath.model import VelocityMotion
     scenario = Scenario(world=World(width=10, height=10), obstacles=(replace(moving, motion=VelocityMotion((0.5, 0))),),
                         technique="wavefront", robots=(RobotSpec(id="r", position=(1.0, 1.0)),),
                         targets=(Target(id="t", position=(9.0, 9.0)),), field=FieldParams())

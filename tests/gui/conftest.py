@@ -8,9 +8,7 @@ from PySide6.QtGui import QAction, QMouseEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
-from robpath.gui import MainWindow
-from robpath.gui import autosave, dialogs
-
+from robpath.gui import MainWindow, autosave, dialogs
 
 # The offscreen platform cannot resize native windows and says so; nothing else Qt says is expected.
 IGNORED_QT_MESSAGES = ("This plugin does not support propagateSizeHints()",

@@ -5,7 +5,13 @@ from PySide6.QtCore import Qt
 
 from robpath.gui.canvas import Mode
 from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
+    CircleObstacle,
+    LObstacle,
+    PointObstacle,
+    PolygonObstacle,
+    RectObstacle,
+    UObstacle,
+    WallObstacle,
 )
 
 

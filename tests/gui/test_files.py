@@ -9,7 +9,13 @@ from robpath.gui.dialogs import AreaPlacement
 from robpath.io import load_scenario, save_scenario
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import (
-    CircleObstacle, LObstacle, PointObstacle, PolygonObstacle, RectObstacle, UObstacle, WallObstacle,
+    CircleObstacle,
+    LObstacle,
+    PointObstacle,
+    PolygonObstacle,
+    RectObstacle,
+    UObstacle,
+    WallObstacle,
 )
 from robpath.model.scenario import Scenario
 

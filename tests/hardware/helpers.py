@@ -75,9 +75,9 @@ def write_json(path, data) -> None:
 
 def _robpath_side(port_file: str, result_file: str, hardware: str | None) -> None:
     from robpath.engine.report import metrics_dict
-    from robpath.model.hardware import HardwareConfig
     from robpath.hardware.realmode import run_real
     from robpath.hardware.udp import UdpLink
+    from robpath.model.hardware import HardwareConfig
 
     scenario = five_robots(0)
     if hardware:

@@ -11,7 +11,6 @@ import subprocess
 import sys
 
 import pytest
-
 from helpers import HERE, WATCHDOG, read_json, wait_until
 
 HELPER = str(HERE / "helpers.py")

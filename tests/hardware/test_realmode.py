@@ -9,13 +9,13 @@ import sys
 
 import numpy as np
 import pytest
-
 from helpers import REPO, five_robots
+
 from robpath.engine.simulation import Simulation
 from robpath.errors import HardwareError, ScenarioError
-from robpath.model.hardware import HardwareConfig
 from robpath.hardware.link import LinkStats, Pose, RobotLink
 from robpath.hardware.realmode import LinkState, RealRun, run_real
+from robpath.model.hardware import HardwareConfig
 
 
 class ScriptedLink:

@@ -8,8 +8,8 @@ import math
 import threading
 
 import pytest
-
 from helpers import wait_until
+
 from robpath.hardware.rosbridge import pose_of_odometry, twist, yaw_of
 
 roslibpy = pytest.importorskip("roslibpy", reason="the rosbridge link needs roslibpy (pip install robpath[ros])")

@@ -13,8 +13,8 @@ import threading
 
 import numpy as np
 import pytest
-
 from helpers import KEY, REPO, five_robots, wait_until
+
 from robpath.engine.simulation import Simulation
 from robpath.errors import HardwareError, ScenarioError
 from robpath.hardware import wire

@@ -9,9 +9,10 @@ import socket
 import threading
 
 import pytest
-from hypothesis import given, settings, strategies as st
-
 from helpers import five_robots, wait_until
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 from robpath.errors import HardwareError
 from robpath.hardware import wire
 from robpath.hardware.emulator import Emulator

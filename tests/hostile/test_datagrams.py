@@ -8,8 +8,8 @@ import socket
 import time
 
 import numpy as np
-
 from datagrams import KEY, attacks
+
 from robpath.engine.simulation import Simulation
 from robpath.hardware import wire
 from robpath.hardware.realmode import RealRun

@@ -8,7 +8,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from cases import world
 from ceiling import run_limited
 

@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from cases import all_cases, check
 from ceiling import REPO, child_env, run_limited
 

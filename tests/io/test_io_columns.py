@@ -8,6 +8,7 @@ import math
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_io_fastpath import QUICK_KINDS, QUICK_VALUES, _same  # noqa: E402  (pytest puts tests/io on the path)
 
 from robpath.engine.benchworld import bench_scenario
 from robpath.errors import ScenarioError
@@ -16,8 +17,6 @@ from robpath.io.scenario_file import RobotList, TargetList
 from robpath.io.schema import NOT_QUICK, ROBOT_KEYS, TARGET_KEYS, quick_entries
 from robpath.io.yamlnodes import LineMap, Source, compose_fast
 from robpath.model import RobotSpec, Target
-
-from test_io_fastpath import QUICK_KINDS, QUICK_VALUES, _same  # noqa: E402  (pytest puts tests/io on the path)
 
 
 def _check_quick_all(kind, values: list) -> None:

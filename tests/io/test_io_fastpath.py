@@ -19,8 +19,19 @@ from robpath.engine.benchworld import bench_scenario
 from robpath.errors import ScenarioError
 from robpath.io import _parse, dump_scenario, parse_scenario
 from robpath.io.schema import (
-    BOOLEAN, ID, NON_NEGATIVE, NON_NEGATIVE_INT, NOT_QUICK, NUMBER, PAIR, POSITIVE, POSITIVE_INT, SIZE, TEXT,
-    Choice, Nullable,
+    BOOLEAN,
+    ID,
+    NON_NEGATIVE,
+    NON_NEGATIVE_INT,
+    NOT_QUICK,
+    NUMBER,
+    PAIR,
+    POSITIVE,
+    POSITIVE_INT,
+    SIZE,
+    TEXT,
+    Choice,
+    Nullable,
 )
 from robpath.io.yamlnodes import MAX_FAST_DEPTH, LineMap, NeedsFullRead, Source, compose, compose_fast
 

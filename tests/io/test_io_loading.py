@@ -10,8 +10,21 @@ from robpath.errors import ScenarioError
 from robpath.io import load_scenario, parse_scenario
 from robpath.io.yamlnodes import compose, parent_path
 from robpath.model import (
-    DEFAULT_TECHNIQUE, CircleObstacle, ConflictParams, FieldParams, PathMotion, PointObstacle, RectObstacle,
-    RobotDefaults, RobotGroup, RobotSpec, Scenario, SimParams, Target, VelocityMotion, World,
+    DEFAULT_TECHNIQUE,
+    CircleObstacle,
+    ConflictParams,
+    FieldParams,
+    PathMotion,
+    PointObstacle,
+    RectObstacle,
+    RobotDefaults,
+    RobotGroup,
+    RobotSpec,
+    Scenario,
+    SimParams,
+    Target,
+    VelocityMotion,
+    World,
 )
 
 MINIMAL = "version: 1\nworld: {width: 20, height: 10}\n"

@@ -12,9 +12,27 @@ from hypothesis import strategies as st
 
 from robpath.io import dump_scenario, load_scenario, parse_scenario, save_scenario, scenario_to_dict
 from robpath.model import (
-    GROUP_KINDS, OBSTACLE_TYPES, PRIORITY_RULES, CircleObstacle, ConflictParams, FieldParams, LObstacle, PathMotion,
-    PointObstacle, PolygonObstacle, RectObstacle, RobotDefaults, RobotGroup, RobotSpec, Scenario, SimParams, Target,
-    UObstacle, VelocityMotion, WallObstacle, World,
+    GROUP_KINDS,
+    OBSTACLE_TYPES,
+    PRIORITY_RULES,
+    CircleObstacle,
+    ConflictParams,
+    FieldParams,
+    LObstacle,
+    PathMotion,
+    PointObstacle,
+    PolygonObstacle,
+    RectObstacle,
+    RobotDefaults,
+    RobotGroup,
+    RobotSpec,
+    Scenario,
+    SimParams,
+    Target,
+    UObstacle,
+    VelocityMotion,
+    WallObstacle,
+    World,
 )
 
 # Layout of the random worlds (metres): explicit robots on a coarse grid at the bottom, groups above them, a strip

@@ -7,7 +7,13 @@ import pytest
 
 from robpath.errors import ScenarioError
 from robpath.io.occupancy import (
-    load_map, read_movingai_map, read_movingai_scen, read_pgm, read_ros_map, write_movingai_map, write_pgm,
+    load_map,
+    read_movingai_map,
+    read_movingai_scen,
+    read_pgm,
+    read_ros_map,
+    write_movingai_map,
+    write_pgm,
 )
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "movingai"

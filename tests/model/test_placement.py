@@ -5,7 +5,8 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings, strategies as st
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from robpath.errors import ScenarioError
 from robpath.model import RectObstacle, RobotGroup, RobotSpec, Scenario, Target, World

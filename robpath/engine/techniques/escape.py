@@ -29,7 +29,11 @@ from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import TINY, length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
-    MODE_DESCENDING, MODE_RANDOM_WALK, MODE_WALL_FOLLOWING, StepContext, Technique,
+    MODE_DESCENDING,
+    MODE_RANDOM_WALK,
+    MODE_WALL_FOLLOWING,
+    StepContext,
+    Technique,
 )
 
 if TYPE_CHECKING:

@@ -12,7 +12,16 @@ from __future__ import annotations
 from importlib import import_module
 
 from robpath.model.obstacles.base import (
-    Capsules, Field, Motion, ObstacleBase, Outline, PathMotion, Problem, Tool, Vec2, VelocityMotion,
+    Capsules,
+    Field,
+    Motion,
+    ObstacleBase,
+    Outline,
+    PathMotion,
+    Problem,
+    Tool,
+    Vec2,
+    VelocityMotion,
 )
 
 # The registry: one module a kind, each naming its class ``KIND``, in the order of the Obstacle menu and toolbar.

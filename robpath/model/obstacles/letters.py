@@ -6,9 +6,7 @@ from dataclasses import dataclass
 
 from shapely.geometry import Polygon
 
-from robpath.model.obstacles.base import (
-    ANGLE, CENTRE, SIZE, Field, ObstacleBase, Problem, Vec2, box_of_drag, rotated,
-)
+from robpath.model.obstacles.base import ANGLE, CENTRE, SIZE, Field, ObstacleBase, Problem, Vec2, box_of_drag, rotated
 
 DEFAULT_BAR_THICKNESS = 0.5      # [m] of a drawn letter, at most a third of its smaller side
 THICKNESS = Field("thickness", "positive", ("Thickness",), ("Thickness of the bars",))

@@ -23,7 +23,8 @@ from robpath.engine.geometry import DTYPE, build_geometry, length
 from robpath.engine.raster import obstacle_index
 
 MAX_NODES = 1_000_000          # nodes of one grid at most (the cell grows to fit)
-MAX_VALUES = 40_000_000        # nodes × targets at most: the fields' memory (float32) stays near 160 MB
+MAX_VALUES = 8_000_000         # nodes × targets at most: the fields stay near 32 MB (float32) and one rebuild a few
+                               # seconds, since a drag or a technique switch in the window waits for it
 CELLS_PER_RADIUS = 3.0         # cell h = radius / this, where the budgets allow
 MIN_CELL = 0.02                # [m]
 CLEARANCE_WEIGHT = 2.0         # an edge touching the free space's rim costs this much more than in the open

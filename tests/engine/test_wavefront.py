@@ -143,3 +143,15 @@ def test_a_robot_stuck_at_a_standing_robot_goes_round_by_the_other_gap():
     assert sim.arrived[0] and highest > 8.0      # through the far gap
     assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
     assert sim.step_count < 1500
+
+
+def test_many_targets_coarsen_the_grid_to_the_budget():
+    """The window waits for a rebuild (a drag, a technique switch): nodes × targets stays within MAX_VALUES, so
+    a world of many targets gets a coarser grid instead of a rebuild of tens of seconds."""
+    from robpath.engine.wavefront_field import MAX_VALUES, NavigationFields
+
+    world = World(width=100.0, height=100.0)
+    targets = np.column_stack([np.linspace(5, 95, 40), np.full(40, 50.0)])
+    fields = NavigationFields(world, (), targets, radius=0.25, rho0=1.0)
+    assert fields.fields.size <= MAX_VALUES * 1.01
+    assert fields.h > 0.25 / 3.0                     # coarser than the radius alone would ask for

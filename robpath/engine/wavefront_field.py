@@ -22,7 +22,7 @@ import numpy as np
 from robpath.engine.geometry import DTYPE, build_geometry, length
 from robpath.engine.raster import obstacle_index
 
-MAX_NODES = 1_000_000          # nodes of one grid at most (the cell grows to fit)
+MAX_NODES = 250_000            # nodes of one grid at most (the cell grows to fit): a rebuild stays a few seconds
 MAX_VALUES = 8_000_000         # nodes × targets at most: the fields stay near 32 MB (float32) and one rebuild a few
                                # seconds, since a drag or a technique switch in the window waits for it
 CELLS_PER_RADIUS = 3.0         # cell h = radius / this, where the budgets allow

@@ -139,9 +139,40 @@ class RasterObstacle:
         f[at, 1] = fy[better, chosen]
         return d, f
 
-    def _block(self, local, row, col, half: int, occupied: bool):
-        """Exact distance [cells] to the nearest occupied (or, for a point inside, free) cell of the
-        (2·half + 1)² block around each point's cell, and its point; inf where the block has none."""
+    def cells_within(self, pos: np.ndarray, reach: np.ndarray):
+        """Every occupied cell within ``reach`` of each point, each as its own square: the contacts of the speed
+        cap, which must see every part of the map a robot could reach in a step (the nearest cell alone misses
+        the wall ahead of a robot sliding along another wall into a corner).
+
+        pos : (N, 2) [m]; reach : (N,) [m]. Returns (index (P,), distance (P,), normal (P, 2)), as ``query``
+        but one row per (point, cell); a point inside an occupied cell is left to ``query`` (its depth).
+        """
+        empty = (np.empty(0, np.intp), np.empty(0), np.empty((0, 2)))
+        if not self.any or len(pos) == 0:
+            return empty
+        c = self.cell
+        local = (np.asarray(pos, DTYPE) - self.origin) / c
+        col = np.clip(np.floor(local[:, 0]).astype(np.intp), 0, self.cols - 1)
+        row = np.clip(np.floor(local[:, 1]).astype(np.intp), 0, self.rows - 1)
+        near_r, near_c = np.divmod(self.nearest[row, col], self.cols)
+        off = length(local[:, 0] - (col + 0.5), local[:, 1] - (row + 0.5))
+        lower = (length(near_c - col, near_r - row) - off - SQRT_HALF) * c
+        reach = np.asarray(reach, float)
+        keep = np.flatnonzero(lower <= reach)
+        if len(keep) == 0:
+            return empty
+        # the block around the point's cell that holds every square within reach (a cell's own half plus reach)
+        half = min(int(math.ceil(float(np.max(reach.take(keep))) / c)) + 1, MAX_EXACT_BLOCK // 2)
+        which, d, foot = self._block_cells(local.take(keep, axis=0), row.take(keep), col.take(keep), half, True)
+        d_m = d * c
+        near = np.flatnonzero((d_m <= reach.take(keep).take(which)) & (d > 0))
+        which, d_m, foot = which.take(near), d_m.take(near), foot.take(near, axis=0)
+        away = local.take(keep, axis=0).take(which, axis=0) - foot
+        return keep.take(which), d_m, unit_rows(away, length(away[:, 0], away[:, 1]))
+
+    def _block_cells(self, local, row, col, half: int, occupied: bool):
+        """Every occupied (or free) cell of the (2·half + 1)² block around each point's cell: (which point (Q,),
+        exact distance [cells] from it to the cell's square (Q,), the nearest point of the square (Q, 2))."""
         offsets = np.arange(-half, half + 1)
         r = row[:, None, None] + offsets[None, :, None]
         k = col[:, None, None] + offsets[None, None, :]
@@ -149,12 +180,18 @@ class RasterObstacle:
         state = self.occupied[np.clip(r, 0, self.rows - 1), np.clip(k, 0, self.cols - 1)]
         want = valid & (state if occupied else ~state)
         which, rr, kk = np.nonzero(want)
+        cell_r, cell_k = r[which, rr, 0], k[which, 0, kk]
+        d, f = _to_square(local.take(which, axis=0), cell_r, cell_k)
+        return which, d, f
+
+    def _block(self, local, row, col, half: int, occupied: bool):
+        """Exact distance [cells] to the nearest occupied (or, for a point inside, free) cell of the
+        (2·half + 1)² block around each point's cell, and its point; inf where the block has none."""
+        which, d, f = self._block_cells(local, row, col, half, occupied)
         best = np.full(len(row), np.inf)
         foot = np.zeros((len(row), 2))
         if len(which) == 0:
             return best, foot
-        cell_r, cell_k = r[which, rr, 0], k[which, 0, kk]
-        d, f = _to_square(local.take(which, axis=0), cell_r, cell_k)
         np.minimum.at(best, which, d)
         hit = np.flatnonzero(d == best.take(which))
         foot[which[hit]] = f[hit]
@@ -224,6 +261,15 @@ class MapAwareIndex:
         order = np.lexsort((obstacle, robot))
         return ObstaclePairs(robot.take(order), obstacle.take(order), dist.take(order), nearest.take(order, axis=0),
                              normal.take(order, axis=0), inside)
+
+    def cap_contacts(self, pos: np.ndarray, reach: np.ndarray):
+        """The maps' extra contacts for the speed cap: every occupied cell within ``reach`` (N,) [m] of each robot
+        as (robot (P,), obstacle (P,), distance (P,), normal (P, 2)). The repulsion keeps one term per map."""
+        parts = [(np.empty(0, np.intp), np.empty(0, np.intp), np.empty(0), np.empty((0, 2)))]
+        for k, raster in self.geometry.rasters:
+            robot, dist, normal = raster.cells_within(pos, reach)
+            parts.append((robot, np.full(len(robot), k, np.intp), dist, normal))
+        return tuple(np.concatenate(column) for column in zip(*parts))
 
 
 def obstacle_index(geometry, reach: float, exact: float = 0.0, precise: float = np.inf):

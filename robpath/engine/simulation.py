@@ -78,8 +78,8 @@ class Simulation:
         index_of = {tid: k for k, tid in enumerate(self.target_ids)}
         self.target_index = np.array([index_of.get(r.target, -1) for r in robots], np.intp)
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
-        step_reach = 2 * self.max_speed * self.dt + 1e-6
-        self.safety_range = np.maximum(self.sensor_range, step_reach)
+        self.step_reach = 2 * self.max_speed * self.dt + 1e-6
+        self.safety_range = np.maximum(self.sensor_range, self.step_reach)
         check_robot_pairs(self._initial_pos, self.robot_pair_reach() + NEIGHBOUR_SKIN)   # before any pair list
         self.technique = make_technique(self.technique_name)
         self.notes: list[str] = []
@@ -325,12 +325,22 @@ class Simulation:
         obs = sensed.obstacles
         sensed_obs = np.flatnonzero(sensed.obstacle_clearance <= self.safety_range.take(obs.robot))
         o_robot = obs.robot.take(sensed_obs)
+        o_obstacle = obs.obstacle.take(sensed_obs)
         o_normal = obs.normal.take(sensed_obs, axis=0)
-        o_allow = SAFETY_FRACTION * (sensed.obstacle_clearance.take(sensed_obs) - CONTACT_FLOOR) / self.dt
+        o_clear = sensed.obstacle_clearance.take(sensed_obs)
+        cap_contacts = getattr(self.index, "cap_contacts", None)
+        if cap_contacts is not None:
+            # a map gives one pair (its nearest cell); the cap needs every cell a step could reach
+            m_robot, m_obstacle, m_dist, m_normal = cap_contacts(self.pos, self.radius + self.step_reach)
+            o_robot = np.concatenate([o_robot, m_robot])
+            o_obstacle = np.concatenate([o_obstacle, m_obstacle])
+            o_normal = np.concatenate([o_normal, m_normal])
+            o_clear = np.concatenate([o_clear, m_dist - self.radius.take(m_robot)])
+        o_allow = SAFETY_FRACTION * (o_clear - CONTACT_FLOOR) / self.dt
         moving = getattr(self, "_obstacle_velocity", None)
         if moving is not None and len(o_robot):
             # a moving obstacle closes the gap by its own normal speed: leave that much of it to the obstacle
-            u = moving.take(obs.obstacle.take(sensed_obs), axis=0)
+            u = moving.take(o_obstacle, axis=0)
             o_allow = o_allow - np.maximum(u[:, 0] * o_normal[:, 0] + u[:, 1] * o_normal[:, 1], 0.0)
         i, j = sensed.pairs
         r_allow = SAFETY_FRACTION * (sensed.robot_clearance - CONTACT_FLOOR) / self.dt

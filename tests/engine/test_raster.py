@@ -142,3 +142,25 @@ def test_speed_cap_sees_the_exact_clearance_to_a_map():
     gap = 5.0 - 0.3 - sim.pos[0, 0]
     assert 0 < gap < 1e-3
     assert sim.metrics.robot_obstacle == 0
+
+
+def test_speed_cap_sees_the_cell_ahead_of_a_robot_sliding_along_a_map_wall():
+    """A robot sliding along a map's floor into a corner stops short of the wall ahead.
+
+    The nearest occupied cell is the floor just below (closing speed zero), so a cap that saw only the nearest
+    cell let the robot run into the wall ahead; every occupied cell within a step's reach must be a contact.
+    """
+    occupied = np.zeros((4, 8), bool)
+    occupied[0, :] = True                         # floor face at y = 1
+    occupied[:, 5] = True                         # wall face at x = 5: a corner at (5, 1)
+    scenario = Scenario(world=World(width=8, height=4), obstacles=(map_obstacle(occupied, 1.0),),
+                        robots=(RobotSpec(id="r", position=(2.03, 1.3 + 1e-4), radius=0.3, max_speed=2.0),),
+                        targets=(Target(id="t", position=(1.0, 3.0)),))
+    sim = Simulation(scenario)
+    sim.drive(0, 2.0, 0.0)
+    for _ in range(100):
+        sim.step()
+    gap = 5.0 - 0.3 - sim.pos[0, 0]
+    assert sim.metrics.robot_obstacle == 0
+    assert 0 < gap < 1e-3
+    assert sim.metrics.min_obstacle_clearance > 0

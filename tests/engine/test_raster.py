@@ -164,3 +164,26 @@ def test_speed_cap_sees_the_cell_ahead_of_a_robot_sliding_along_a_map_wall():
     assert sim.metrics.robot_obstacle == 0
     assert 0 < gap < 1e-3
     assert sim.metrics.min_obstacle_clearance > 0
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), density=st.floats(0.02, 0.4), cell=st.sampled_from([0.05, 0.5, 1.0]),
+       reach_cells=st.floats(0.1, 8.0))
+def test_cells_within_lists_every_occupied_square_in_reach(seed, density, cell, reach_cells):
+    """The cap's contacts against a slow reference: every occupied square within reach, one row each."""
+    rng = np.random.default_rng(seed)
+    occupied = rng.random((12, 15)) < density
+    origin = (-0.3, 0.7)
+    raster = RasterObstacle(occupied, cell, origin)
+    pts = origin + rng.uniform(-1, 16, (60, 2)) * cell
+    reach = np.full(len(pts), reach_cells * cell)
+    index, dist, normal = raster.cells_within(pts, reach)
+    rows, cols = np.nonzero(occupied)
+    for p in range(len(pts)):
+        x0, y0 = origin[0] + cols * cell, origin[1] + rows * cell
+        dx = np.maximum(np.maximum(x0 - pts[p, 0], 0), pts[p, 0] - (x0 + cell))
+        dy = np.maximum(np.maximum(y0 - pts[p, 1], 0), pts[p, 1] - (y0 + cell))
+        d = np.sqrt(dx * dx + dy * dy)
+        want = np.sort(d[(d > 0) & (d <= reach[p])])
+        assert np.allclose(np.sort(dist[index == p]), want)
+    assert np.allclose(np.hypot(normal[:, 0], normal[:, 1]), 1.0)

@@ -142,3 +142,48 @@ def test_speed_cap_sees_the_exact_clearance_to_a_map():
     gap = 5.0 - 0.3 - sim.pos[0, 0]
     assert 0 < gap < 1e-3
     assert sim.metrics.robot_obstacle == 0
+
+
+def test_speed_cap_sees_the_cell_ahead_of_a_robot_sliding_along_a_map_wall():
+    """A robot sliding along a map's floor into a corner stops short of the wall ahead.
+
+    The nearest occupied cell is the floor just below (closing speed zero), so a cap that saw only the nearest
+    cell let the robot run into the wall ahead; every occupied cell within a step's reach must be a contact.
+    """
+    occupied = np.zeros((4, 8), bool)
+    occupied[0, :] = True                         # floor face at y = 1
+    occupied[:, 5] = True                         # wall face at x = 5: a corner at (5, 1)
+    scenario = Scenario(world=World(width=8, height=4), obstacles=(map_obstacle(occupied, 1.0),),
+                        robots=(RobotSpec(id="r", position=(2.03, 1.3 + 1e-4), radius=0.3, max_speed=2.0),),
+                        targets=(Target(id="t", position=(1.0, 3.0)),))
+    sim = Simulation(scenario)
+    sim.drive(0, 2.0, 0.0)
+    for _ in range(100):
+        sim.step()
+    gap = 5.0 - 0.3 - sim.pos[0, 0]
+    assert sim.metrics.robot_obstacle == 0
+    assert 0 < gap < 1e-3
+    assert sim.metrics.min_obstacle_clearance > 0
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), density=st.floats(0.02, 0.4), cell=st.sampled_from([0.05, 0.5, 1.0]),
+       reach_cells=st.floats(0.1, 8.0))
+def test_cells_within_lists_every_occupied_square_in_reach(seed, density, cell, reach_cells):
+    """The cap's contacts against a slow reference: every occupied square within reach, one row each."""
+    rng = np.random.default_rng(seed)
+    occupied = rng.random((12, 15)) < density
+    origin = (-0.3, 0.7)
+    raster = RasterObstacle(occupied, cell, origin)
+    pts = origin + rng.uniform(-1, 16, (60, 2)) * cell
+    reach = np.full(len(pts), reach_cells * cell)
+    index, dist, normal = raster.cells_within(pts, reach)
+    rows, cols = np.nonzero(occupied)
+    for p in range(len(pts)):
+        x0, y0 = origin[0] + cols * cell, origin[1] + rows * cell
+        dx = np.maximum(np.maximum(x0 - pts[p, 0], 0), pts[p, 0] - (x0 + cell))
+        dy = np.maximum(np.maximum(y0 - pts[p, 1], 0), pts[p, 1] - (y0 + cell))
+        d = np.sqrt(dx * dx + dy * dy)
+        want = np.sort(d[(d > 0) & (d <= reach[p])])
+        assert np.allclose(np.sort(dist[index == p]), want)
+    assert np.allclose(np.hypot(normal[:, 0], normal[:, 1]), 1.0)

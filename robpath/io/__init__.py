@@ -143,10 +143,12 @@ def load_scenario(path: str | os.PathLike, known_techniques: Iterable[str] | Non
 
     Examples
     --------
-    >>> from importlib.resources import files
-    >>> scenario = load_scenario(files("robpath.scenarios") / "default.yaml")
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "yard.yaml"
+    >>> _ = path.write_text("{version: 1, name: A yard, world: {width: 10, height: 5}}", encoding="utf-8")
+    >>> scenario = load_scenario(path)
     >>> scenario.name, len(scenario.robots), scenario.technique
-    ('A small yard', 10, 'modified-escape')
+    ('A yard', 0, 'modified-escape')
     """
     filename = os.fspath(path)
     try:

@@ -16,6 +16,7 @@ from collections.abc import Iterable
 from robpath.errors import RobpathError, ScenarioError
 from robpath.io.atomic import atomic_write_text
 from robpath.io.checks import check_scenario
+from robpath.io.reading import read_text
 from robpath.io.scenario_file import dump_scenario, rounded, scenario_from_data, scenario_to_dict
 from robpath.io.yamlnodes import LineMap, NeedsFullRead, Source, compose, compose_fast, gc_paused
 from robpath.model import Scenario
@@ -151,18 +152,7 @@ def load_scenario(path: str | os.PathLike, known_techniques: Iterable[str] | Non
     ('A yard', 0, 'modified-escape')
     """
     filename = os.fspath(path)
-    try:
-        with open(filename, "rb") as handle:
-            raw = handle.read()
-    except OSError as err:
-        raise ScenarioError(f"cannot read the file: {err.strerror or err}", file=filename) from None
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as err:
-        line = raw.count(b"\n", 0, err.start) + 1
-        raise ScenarioError(f"expected UTF-8 text, got the byte 0x{raw[err.start]:02x} (save the file as UTF-8)",
-                            file=filename, line=line) from None
-    return parse_scenario(text, filename, known_techniques)
+    return parse_scenario(read_text(filename), filename, known_techniques)
 
 
 def save_scenario(scenario: Scenario, path: str | os.PathLike) -> None:

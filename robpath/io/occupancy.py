@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from robpath.errors import ScenarioError
+from robpath.io.reading import read_bytes, read_text
 
 UNKNOWN_CHOICES = ("occupied", "free")
 ROS_MODES = ("trinary", "scale", "raw")
@@ -141,10 +142,7 @@ def read_ros_map(yaml_path: str | os.PathLike, unknown: str = "occupied",
 
 def _ros_meta(filename: str) -> dict:
     try:
-        with open(filename, "rb") as handle:
-            text = handle.read().decode("utf-8-sig")
-    except OSError as err:
-        raise ScenarioError(f"cannot read the map: {err.strerror or err}", file=filename) from None
+        text = read_bytes(filename, "the map").decode("utf-8-sig")
     except UnicodeDecodeError:
         raise ScenarioError("expected a ROS map's YAML text, got binary data", file=filename) from None
     try:
@@ -238,11 +236,7 @@ def read_pgm(path: str | os.PathLike) -> np.ndarray:
     image (maxval > 255) is big-endian as the format says. The pixel count must match the header.
     """
     filename = os.fspath(path)
-    try:
-        with open(filename, "rb") as handle:
-            data = handle.read()
-    except OSError as err:
-        raise ScenarioError(f"cannot read the image: {err.strerror or err}", file=filename) from None
+    data = read_bytes(filename, "the image")
     if data[:2] not in (b"P5", b"P2"):
         raise ScenarioError(f"expected a PGM image (P5 or P2), got {data[:2].decode('latin-1')!r}", file=filename,
                             line=1)
@@ -426,13 +420,4 @@ def write_movingai_scen(path: str | os.PathLike, map_name: str, size: tuple[int,
 
 
 def _text_lines(filename: str) -> list[str]:
-    try:
-        with open(filename, "rb") as handle:
-            raw = handle.read()
-    except OSError as err:
-        raise ScenarioError(f"cannot read the file: {err.strerror or err}", file=filename) from None
-    try:
-        return raw.decode("utf-8-sig").splitlines(keepends=True)
-    except UnicodeDecodeError as err:
-        raise ScenarioError(f"expected text, got the byte 0x{raw[err.start]:02x}", file=filename,
-                            line=raw.count(b"\n", 0, err.start) + 1) from None
+    return read_text(filename).splitlines(keepends=True)

@@ -29,6 +29,7 @@ from typing import Any
 
 from robpath.errors import ScenarioError
 from robpath.io.checks import check_scenario
+from robpath.io.reading import read_text
 from robpath.io.scenario_file import TOP_LEVEL_KEYS, Section, scenario_from_data
 from robpath.io.schema import NON_NEGATIVE_INT, POSITIVE_INT, Integer, Key, Kind, did_you_mean, read_keys
 from robpath.io.yamlnodes import Source, child_path, compose, describe, item_path
@@ -98,7 +99,7 @@ class Sweep:
         out = []
         for name in self.scenarios:
             filename = os.path.join(self.folder, name)
-            text = _read_text(filename)
+            text = read_text(filename)
             techniques = self.techniques or (scenario_with(text, filename, ()).technique,)
             for technique in techniques:
                 for values in itertools.product(*(v for _, v in self.vary)):
@@ -202,7 +203,7 @@ def load_sweep(path: str | os.PathLike, known_techniques=None) -> tuple[Sweep, l
     an unknown technique, or an override that the scenario format refuses.
     """
     filename = os.fspath(path)
-    text = _read_text(filename)
+    text = read_text(filename)
     data, lines = compose(text, filename)
     src = Source(filename, lines)
     if not isinstance(data, dict):
@@ -215,7 +216,7 @@ def load_sweep(path: str | os.PathLike, known_techniques=None) -> tuple[Sweep, l
     for i, name in enumerate(sweep.scenarios):
         scenario_file = os.path.join(folder, name)
         try:
-            _read_text(scenario_file)
+            read_text(scenario_file)
         except ScenarioError as err:
             raise src.error(item_path("scenarios", i), err.message) from None
     if known_techniques is not None and sweep.techniques:
@@ -232,7 +233,7 @@ def _checked_runs(sweep: Sweep, src: Source, known_techniques) -> list[Run]:
     checked: set[tuple] = set()
     for i, name in enumerate(sweep.scenarios):
         filename = os.path.join(sweep.folder, name)
-        text = _read_text(filename)
+        text = read_text(filename)
         try:
             scenario_with(text, filename, (), known_techniques)
         except ScenarioError as err:
@@ -274,15 +275,3 @@ def scenario_with(text: str, filename: str, overrides, known_techniques=None) ->
     scenario = scenario_from_data(data, src)
     check_scenario(scenario, src, known_techniques)
     return scenario
-
-
-def _read_text(filename: str) -> str:
-    try:
-        with open(filename, "rb") as handle:
-            raw = handle.read()
-    except OSError as err:
-        raise ScenarioError(f"cannot read the file: {err.strerror or err}", file=filename) from None
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise ScenarioError("expected UTF-8 text", file=filename) from None

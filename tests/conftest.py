@@ -67,3 +67,11 @@ def plugin_on_path(tmp_path, monkeypatch, technique_registry):
     importlib.invalidate_caches()
     yield site
     sys.modules.pop("robpath_plugin_demo", None)
+
+
+def pytest_ignore_collect(collection_path):
+    """A conftest.py is not a module of doctests: with ``--doctest-modules`` pytest would import each one again
+    under the one name ``conftest``, and two of them (tests/hardware, tests/hostile) collide when run together."""
+    if collection_path.name == "conftest.py":
+        return True
+    return None

@@ -259,42 +259,41 @@ def _cmd_bench(args) -> int:
     loads = _bench_load(sizes) if args.load else []
     live = _bench_live_window(sizes, args) if args.gui else []
     if args.json:
-        out = {"engine": results}
-        if args.orca:
-            out["orca"] = orca
-        if args.load:
-            out["load"] = loads
-        if args.gui:
-            out["live_window"] = live
-        print(json.dumps(out, indent=2))
+        out = {"engine": results, "orca": orca, "load": loads, "live_window": live}
+        print(json.dumps({k: v for k, v in out.items() if k == "engine" or v}, indent=2))
     else:
-        print(f"{'robots':>8}  {'ms/step':>9}  {'x real time':>11}  {'build s':>8}  {'bytes/robot':>11}")
-        for r in results:
-            print(f"{r['robots']:>8}  {r['ms_per_step_median']:>9.3f}  {r['real_time_factor']:>11.1f}  "
-                  f"{r['build_s']:>8.3f}  {r['state_bytes_per_robot']:>11.0f}")
-        if args.orca:
-            p = orca[0]["params"]
-            print(f"\nORCA (pyrvo {orca[0]['pyrvo']}): neighbour distance {p['neighbor_dist']} m, "
-                  f"max neighbours {p['max_neighbors']}, time horizon {p['time_horizon']} s, "
-                  f"obstacle horizon {p['time_horizon_obst']} s; ratio = RobPath ms / ORCA ms")
-            print(f"{'robots':>8}  {'robpath ms':>10}  {'doStep ms':>9}  {'python ms':>9}  "
-                  f"{'ratio/doStep':>12}  {'ratio/doStep+py':>15}")
-            for r, o in zip(results, orca):
-                print(f"{r['robots']:>8}  {r['ms_per_step_median']:>10.3f}  {o['ms_per_step_median']:>9.3f}  "
-                      f"{o['python_ms_per_step_median']:>9.3f}  {o['ratio_vs_do_step']:>12.2f}  "
-                      f"{o['ratio_vs_do_step_and_python']:>15.2f}")
-        if args.load:
-            print("\nLoading the same worlds from a file (explicit robots and targets, written by the saver)")
-            print(f"{'robots':>8}  {'file MB':>8}  {'load s':>7}  {'build s':>7}")
-            for w in loads:
-                print(f"{w['robots']:>8}  {w['file_mb']:>8.1f}  {w['load_s']:>7.2f}  {w['build_s']:>7.2f}")
-        if args.gui:
-            print(f"\nLive window (offscreen {LIVE_WINDOW_SIZE}, trails on, one step and one repaint a frame)")
-            print(f"{'robots':>8}  {'fps':>7}  {'engine ms':>9}  {'paint ms':>8}  {'paint-only fps':>14}")
-            for w in live:
-                print(f"{w['robots']:>8}  {w['fps']:>7.1f}  {w['engine_ms']:>9.2f}  {w['paint_ms']:>8.2f}  "
-                      f"{w['paint_only_fps']:>14.1f}")
+        _print_bench_tables(results, orca, loads, live)
     return EXIT_OK
+
+
+def _print_bench_tables(results: list[dict], orca: list[dict], loads: list[dict], live: list[dict]) -> None:
+    """``robpath bench``'s tables: the engine, and ORCA, loading and the live window where they were measured."""
+    print(f"{'robots':>8}  {'ms/step':>9}  {'x real time':>11}  {'build s':>8}  {'bytes/robot':>11}")
+    for r in results:
+        print(f"{r['robots']:>8}  {r['ms_per_step_median']:>9.3f}  {r['real_time_factor']:>11.1f}  "
+              f"{r['build_s']:>8.3f}  {r['state_bytes_per_robot']:>11.0f}")
+    if orca:
+        p = orca[0]["params"]
+        print(f"\nORCA (pyrvo {orca[0]['pyrvo']}): neighbour distance {p['neighbor_dist']} m, "
+              f"max neighbours {p['max_neighbors']}, time horizon {p['time_horizon']} s, "
+              f"obstacle horizon {p['time_horizon_obst']} s; ratio = RobPath ms / ORCA ms")
+        print(f"{'robots':>8}  {'robpath ms':>10}  {'doStep ms':>9}  {'python ms':>9}  "
+              f"{'ratio/doStep':>12}  {'ratio/doStep+py':>15}")
+        for r, o in zip(results, orca):
+            print(f"{r['robots']:>8}  {r['ms_per_step_median']:>10.3f}  {o['ms_per_step_median']:>9.3f}  "
+                  f"{o['python_ms_per_step_median']:>9.3f}  {o['ratio_vs_do_step']:>12.2f}  "
+                  f"{o['ratio_vs_do_step_and_python']:>15.2f}")
+    if loads:
+        print("\nLoading the same worlds from a file (explicit robots and targets, written by the saver)")
+        print(f"{'robots':>8}  {'file MB':>8}  {'load s':>7}  {'build s':>7}")
+        for w in loads:
+            print(f"{w['robots']:>8}  {w['file_mb']:>8.1f}  {w['load_s']:>7.2f}  {w['build_s']:>7.2f}")
+    if live:
+        print(f"\nLive window (offscreen {LIVE_WINDOW_SIZE}, trails on, one step and one repaint a frame)")
+        print(f"{'robots':>8}  {'fps':>7}  {'engine ms':>9}  {'paint ms':>8}  {'paint-only fps':>14}")
+        for w in live:
+            print(f"{w['robots']:>8}  {w['fps']:>7.1f}  {w['engine_ms']:>9.2f}  {w['paint_ms']:>8.2f}  "
+                  f"{w['paint_only_fps']:>14.1f}")
 
 
 LIVE_WINDOW_SIZE = "1280×800"
@@ -357,25 +356,25 @@ def _technique_names():
     return technique_names()
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="robpath", description="Navigate many mobile robots with potential fields. "
-                                                 "Plain 'robpath', without a command, opens the editor "
-                                                 "(like 'robpath gui').")
-    parser.add_argument("--version", action="version", version=f"robpath {__version__}")
-    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-
+def _add_gui_command(sub) -> None:
     p = sub.add_parser("gui", help="open the editor and live simulator")
-    p.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO")
+    p.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO",
+                   help="scenario file (default: the bundled default scenario)")
     p.add_argument("--run", action="store_true", help="start the simulation at once")
-    p.add_argument("--steps", type=int, default=None, metavar="N", help="run N ticks, save and exit")
-    p.add_argument("--screenshot", default=None, metavar="FILE.png", help="with --steps: save the window here")
+    p.add_argument("--steps", type=int, default=None, metavar="N",
+                   help="with --screenshot or --record: run N ticks, save, exit")
+    p.add_argument("--screenshot", default=None, metavar="FILE.png", help="with --steps: save the window as a PNG")
     p.add_argument("--record", default=None, metavar="FILE", help="with --steps: record the run (.gif or .mp4)")
     p.set_defaults(func=_cmd_gui)
 
+
+def _add_validate_command(sub) -> None:
     p = sub.add_parser("validate", help="check scenario files; prints ok or the errors")
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO")
     p.set_defaults(func=_cmd_validate)
 
+
+def _add_run_command(sub) -> None:
     p = sub.add_parser("run", help="run a scenario headless and report the metrics")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--steps", type=int, default=None, help="step budget (default: the scenario's sim.max_steps)")
@@ -388,6 +387,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_run)
 
+
+def _add_sweep_command(sub) -> None:
     p = sub.add_parser("sweep", help="run a sweep file's runs (scenarios x techniques x values x seeds) and "
                                      "write their table, summary and plots")
     p.add_argument("sweep", metavar="SWEEP", help="the sweep file (YAML)")
@@ -401,6 +402,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sweep)
 
+
+def _add_field_command(sub) -> None:
     p = sub.add_parser("field", help="plot the total potential one robot sees (classic and modified side by side)")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--out", required=True, metavar="FILE", help="the figure file (.png, .svg or .pdf)")
@@ -408,6 +411,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--robot", default=None, metavar="ID", help="whose view (default: the first robot)")
     p.set_defaults(func=_cmd_field)
 
+
+def _add_bench_command(sub) -> None:
     p = sub.add_parser("bench", help="engine throughput on generated worlds")
     p.add_argument("--robots", default="1000,10000,100000", help="comma-separated robot counts")
     p.add_argument("--steps", type=int, default=20, help="timed steps per size")
@@ -426,6 +431,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "ORCA, measured from recorded positions; optionally a comma-separated list of world names")
     p.set_defaults(func=_cmd_bench)
 
+
+def _add_emulate_command(sub) -> None:
     p = sub.add_parser("emulate", help="emulated robots that speak the UDP protocol (try real mode without hardware)")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--noise", type=float, default=0.0, metavar="S",
@@ -441,6 +448,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--status", default=None, metavar="FILE", help="keep FILE updated with the robots' truth")
     p.set_defaults(func=_cmd_emulate)
 
+
+def _add_real_command(sub) -> None:
     p = sub.add_parser("real", help="drive real robots (or the emulator) over the scenario's hardware link")
     p.add_argument("scenario", metavar="SCENARIO")
     p.add_argument("--steps", type=int, default=None, help="tick budget (default: the scenario's sim.max_steps)")
@@ -449,6 +458,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--require-arrival", action="store_true", help="exit 1 unless every robot arrived")
     p.set_defaults(func=_cmd_real)
 
+
+def _add_import_command(sub) -> None:
     p = sub.add_parser("import", help="write a scenario around a map (ROS map_server .yaml or MovingAI .map)")
     p.add_argument("map", metavar="MAP", help="a ROS map's .yaml (beside its PGM or PNG) or a MovingAI .map")
     p.add_argument("--scen", default=None, metavar="FILE", help="a MovingAI .scen file: its agents become robots")
@@ -461,8 +472,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="SCENARIO.yaml", help="the scenario file to write")
     p.set_defaults(func=_cmd_import)
 
+
+def _add_techniques_command(sub) -> None:
     p = sub.add_parser("techniques", help="list the navigation techniques")
     p.set_defaults(func=_cmd_techniques)
+
+
+# the commands in the order ``robpath --help`` lists them
+_COMMANDS = (_add_gui_command, _add_validate_command, _add_run_command, _add_sweep_command, _add_field_command,
+             _add_bench_command, _add_emulate_command, _add_real_command, _add_import_command,
+             _add_techniques_command)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="robpath", description="Navigate many mobile robots with potential fields. "
+                                                 "Plain 'robpath', without a command, opens the editor "
+                                                 "(like 'robpath gui').")
+    parser.add_argument("--version", action="version", version=f"robpath {__version__}")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
+    for add_command in _COMMANDS:
+        add_command(sub)
     return parser
 
 

@@ -15,7 +15,6 @@ It raises RobpathError for a bad scenario or file; the command line turns that i
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -38,21 +37,8 @@ def default_scenario_path() -> Path:
     return Path(__file__).resolve().parents[2] / "scenarios" / DEFAULT_SCENARIO
 
 
-def add_gui_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """The options of ``robpath gui`` (for cli.py: ``add_gui_arguments(sub.add_parser("gui"))``)."""
-    parser.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO",
-                        help="scenario file (default: the bundled default scenario)")
-    parser.add_argument("--run", action="store_true", help="start the simulation at once")
-    parser.add_argument("--steps", type=int, default=None, metavar="N",
-                        help="with --screenshot or --record: run N ticks, save, exit")
-    parser.add_argument("--screenshot", default=None, metavar="FILE.png", help="save the window as a PNG")
-    parser.add_argument("--record", default=None, metavar="FILE", help="record the run as .gif or .mp4")
-    return parser
-
-
 def run_gui(args) -> int:
     """Show the main window for ``args`` (see the module docstring); returns the exit code."""
-    from PySide6.QtCore import QEventLoop, QTimer
     from PySide6.QtWidgets import QApplication
 
     from robpath.gui.main_window import MainWindow
@@ -79,7 +65,6 @@ def run_gui(args) -> int:
         window.resize(min(1280, free.width()), min(800, free.height() - WINDOW_FRAME_ALLOWANCE))
     window.show()
     window.view.fit_world()
-    simulation = window.simulation
     if record and not window.live_actions.start_recording(record):
         window.close()
         raise RobpathError(f"--record: cannot record to {record}")
@@ -88,16 +73,25 @@ def run_gui(args) -> int:
 
         offer_recovery(window)                # after a crash or a kill: the unsaved work of last time
         if getattr(args, "run", False):
-            simulation.start()
+            window.simulation.start()
         return int(app.exec())
 
+    _run_batch(window, steps, screenshot, record)
+    return 0
+
+
+def _run_batch(window, steps: int, screenshot: str | None, record: str | None) -> None:
+    """Run ``steps`` ticks in the shown ``window`` (at most MAX_TICK_WAIT_MS), save the screenshot and the
+    recording, and close it."""
+    from PySide6.QtCore import QEventLoop, QTimer
+    from PySide6.QtWidgets import QApplication
+
+    simulation = window.simulation
     loop = QEventLoop()
-    ticks_done = [0]
     start_ticks = simulation.tick_count
 
     def on_stepped(_step):
-        ticks_done[0] = simulation.tick_count - start_ticks
-        if ticks_done[0] >= steps:
+        if simulation.tick_count - start_ticks >= steps:
             simulation.pause()
             loop.quit()
 
@@ -111,7 +105,7 @@ def run_gui(args) -> int:
     simulation.pause()
     simulation.stepped.disconnect(on_stepped)
     simulation.finished.disconnect(loop.quit)
-    app.processEvents()
+    QApplication.instance().processEvents()
     window.live_actions.stop_recording()
     if record:
         print(f"robpath: wrote the recording {record}", file=sys.stderr)
@@ -123,19 +117,3 @@ def run_gui(args) -> int:
     window.document.undo_stack.setClean()
     window.close()
     window.deleteLater()
-    return 0
-
-
-def main(argv=None) -> int:
-    """``python -m robpath.gui.app [SCENARIO] [--run] [--steps N --screenshot FILE.png] [--record FILE]``."""
-    parser = add_gui_arguments(argparse.ArgumentParser(prog="robpath gui", description="The RobPath window."))
-    args = parser.parse_args(argv)
-    try:
-        return run_gui(args)
-    except RobpathError as err:
-        print(f"robpath: {err}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -61,31 +61,37 @@ def expand_robots(scenario: Scenario) -> tuple[RobotSpec, ...]:
             continue
         group_number += 1
         prefix = entry.id_prefix if entry.id_prefix is not None else f"g{group_number}-"
-        template = _with_defaults(RobotSpec(id="", position=(0.0, 0.0), heading=entry.heading, target=entry.target,
-                                            radius=entry.radius, max_speed=entry.max_speed,
-                                            max_turn_rate=entry.max_turn_rate, sensor_range=entry.sensor_range),
-                                  scenario)
-        _check_room(entry, template.radius, scenario, taken, index)
-        existing = _Existing(*taken.near(entry.area, template.radius))
-        if entry.kind == "grid":
-            xy = _grid_positions(entry, template.radius, regions, scenario, existing)
-        else:
-            rng = np.random.default_rng([scenario.sim.seed, index])
-            xy = _random_positions(entry, template.radius, regions, scenario, existing, rng)
-        if len(xy) < entry.count:
-            raise ScenarioError(
-                f"expected room for {entry.count} robots of radius {template.radius:g} in area "
-                f"{list(entry.area)}, found room for {len(xy)}; enlarge the area or lower the count",
-                path=f"robots[{index}]")
-        xy = xy[: entry.count]
-        # the nearest target of each robot without one, found here for the whole group at once
-        targets = [template.target] * len(xy) if template.target is not None or not scenario.targets \
-            else _nearest_targets(xy, scenario)
-        for k, ((x, y), target) in enumerate(zip(xy.tolist(), targets), start=1):
-            placed.append(RobotSpec(f"{prefix}{k}", (x, y), template.heading, target, template.radius,
-                                    template.max_speed, template.max_turn_rate, template.sensor_range))
-        taken.add(xy[: entry.count], template.radius)
+        placed.extend(_place_group(entry, index, prefix, scenario, regions, taken))
     return tuple(_assign_targets(placed, scenario))
+
+
+def _place_group(entry: RobotGroup, index: int, prefix: str, scenario: Scenario, regions: list,
+                 taken: _Taken) -> list[RobotSpec]:
+    """The robots of the group ``robots[index]``, clear of every robot in ``taken`` (which then holds them too)."""
+    template = _with_defaults(RobotSpec(id="", position=(0.0, 0.0), heading=entry.heading, target=entry.target,
+                                        radius=entry.radius, max_speed=entry.max_speed,
+                                        max_turn_rate=entry.max_turn_rate, sensor_range=entry.sensor_range),
+                              scenario)
+    _check_room(entry, template.radius, scenario, taken, index)
+    existing = _Existing(*taken.near(entry.area, template.radius))
+    if entry.kind == "grid":
+        xy = _grid_positions(entry, template.radius, regions, scenario, existing)
+    else:
+        rng = np.random.default_rng([scenario.sim.seed, index])
+        xy = _random_positions(entry, template.radius, regions, scenario, existing, rng)
+    if len(xy) < entry.count:
+        raise ScenarioError(
+            f"expected room for {entry.count} robots of radius {template.radius:g} in area "
+            f"{list(entry.area)}, found room for {len(xy)}; enlarge the area or lower the count",
+            path=f"robots[{index}]")
+    xy = xy[: entry.count]
+    # the nearest target of each robot without one, found here for the whole group at once
+    targets = [template.target] * len(xy) if template.target is not None or not scenario.targets \
+        else _nearest_targets(xy, scenario)
+    taken.add(xy, template.radius)
+    return [RobotSpec(f"{prefix}{k}", (x, y), template.heading, target, template.radius, template.max_speed,
+                      template.max_turn_rate, template.sensor_range)
+            for k, ((x, y), target) in enumerate(zip(xy.tolist(), targets), start=1)]
 
 
 class _Taken:

@@ -38,10 +38,9 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
 
     from robpath.engine.techniques import technique_names
     from robpath.errors import RobpathError
-    from robpath.io.atomic import atomic_write_text
     from robpath.sweep.runner import execute
     from robpath.sweep.spec import load_sweep
-    from robpath.sweep.store import Store, row, write_table
+    from robpath.sweep.store import Store, write_table
 
     batch = DEFAULT_BATCH if batch is None else batch
     if batch < 1:
@@ -70,24 +69,33 @@ def run_sweep(sweep: str | os.PathLike, out: str | os.PathLike | None = None, *,
         complete = True
     finally:
         bar.close()
-        rows = []
-        saved = store.done() if store is not None else set()     # an interrupt may fall between save and here
-        for run in runs:
-            if run.key in reports:
-                rows.append(row(run, reports[run.key]))
-            elif run.key in saved:
-                rows.append(row(run, store.load(run.key)))
+        rows = _finished_rows(runs, reports, store)
         if store is not None:
             write_table(store.root, rows)       # also when interrupted: the finished rows
     if store is not None and complete and rows:
-        from robpath.sweep.plots import write_plots  # matplotlib and scipy.stats: seconds to import
-        from robpath.sweep.summary import summary_markdown
-        atomic_write_text(store.root / "summary.md",
-                          summary_markdown(rows, spec.varied, f"Sweep {Path(spec.path).name}"))
-        write_plots(store.root, rows, spec.varied)
+        _write_summary(store.root, rows, spec)
     if report is not None:
         report.append({"runs": len(runs), "computed": len(todo), "reused": len(runs) - len(todo)})
     return rows
+
+
+def _finished_rows(runs: list, reports: dict[str, dict], store) -> list[dict[str, Any]]:
+    """The table's rows of the runs finished now (``reports``) or before (in ``store``), in the sweep's order."""
+    from robpath.sweep.store import row
+
+    saved = store.done() if store is not None else set()     # an interrupt may fall between save and here
+    return [row(run, reports[run.key]) if run.key in reports else row(run, store.load(run.key))
+            for run in runs if run.key in reports or run.key in saved]
+
+
+def _write_summary(root: Path, rows: list[dict[str, Any]], spec) -> None:
+    """``summary.md`` and ``plots/`` of a complete sweep."""
+    from robpath.io.atomic import atomic_write_text
+    from robpath.sweep.plots import write_plots  # matplotlib and scipy.stats: seconds to import
+    from robpath.sweep.summary import summary_markdown
+
+    atomic_write_text(root / "summary.md", summary_markdown(rows, spec.varied, f"Sweep {Path(spec.path).name}"))
+    write_plots(root, rows, spec.varied)
 
 
 class _CallableModule(types.ModuleType):

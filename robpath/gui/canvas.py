@@ -1,12 +1,14 @@
-"""The editing canvas: a scene in world metres (y up) with editor modes, and the view that zooms, pans and grids it.
+"""The editing canvas: a scene in world metres (y up) that hands its mouse and key events to the active tool, and
+the view that zooms, pans and grids it.
 
 As in Qt's diagramscene example the scene emits signals (an obstacle was drawn, a robot was requested, a drag
-ended) and never touches widgets or the document; the editor controller turns the signals into commands.
+ended) and never touches widgets or the document; the editor controller turns the signals into commands. The
+tools (``robpath.gui.tools``) emit those signals; the scene has one of every registered tool and dispatches each
+event to the active one, whichever it is.
 """
 
 from __future__ import annotations
 
-import enum
 import math
 
 import numpy as np
@@ -15,35 +17,14 @@ from PySide6.QtGui import QColor, QPainter, QPainterPath, QTransform
 from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView
 
 from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
-from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen, obstacle_path
+from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen
 from robpath.gui.robots_item import DEFAULT_PALETTE, RobotsItem
 from robpath.gui.targets_item import TargetsItem
-from robpath.model.obstacles import KINDS
+from robpath.gui.tools import SELECT, CanvasTool, ToolContext, registry
 from robpath.model.params import World
 
-# The editor's modes: selecting, one drawing mode per obstacle kind that has a drawing tool (Mode.RECT for "rect"),
-# and placing robots and targets. Each kind's value is its type name.
-DRAWN_KINDS = {name: kind for name, kind in KINDS.items() if kind.TOOL is not None}
-Mode = enum.Enum("Mode", [("SELECT", "select"), *((name.upper(), name) for name in DRAWN_KINDS),
-                          ("ROBOT", "robot"), ("ROBOT_AREA", "robot-area"), ("TARGET", "target")])
-
-
-def kind_of(mode: Mode):
-    """The obstacle kind that ``mode`` draws, or None for the other modes."""
-    return DRAWN_KINDS.get(mode.value)
-
-
-def _modes_of_gesture(gesture: str) -> set:
-    return {mode for mode in Mode if kind_of(mode) is not None and kind_of(mode).TOOL.gesture == gesture}
-
-
-# one drawing tool per gesture: drag out (a kind's from_drag), click (from_click), click points (from_points)
-DRAG_MODES = _modes_of_gesture("drag") | {Mode.ROBOT_AREA}
-CLICK_MODES = _modes_of_gesture("click")
-POLYLINE_MODES = _modes_of_gesture("polyline")
-MIN_DRAG_PIXELS = 3.0        # a press and release closer than this is a click, not a shape
-PICK_PIXELS = 4.0            # a robot is hit when the click is this close to its rim
 TARGET_LABEL_LIMIT = 100     # more targets than this are drawn without their ids (the tooltip still names them)
+EMPTY_PICK_PIXELS = 8.0     # a right click this close to a robot's rim is not on empty canvas
 MIN_GRID_PIXELS = 14.0       # grid lines closer than this on screen are too dense to read
 WORLD_FILL = QColor("#fbfbf8")
 OUTSIDE_FILL = QColor("#d9dce1")
@@ -64,12 +45,15 @@ def grid_step_for(pixels_per_metre: float) -> float:
 
 
 class EditorScene(QGraphicsScene):
-    """Obstacles and targets as items, all robots as one RobotsItem, and the editor modes. The targets are drawn
+    """Obstacles and targets as items, all robots as one RobotsItem, and the canvas tools. The targets are drawn
     by one TargetsItem; their TargetItems only paint while selected.
+
+    ``tools`` holds one of every registered tool by name, ``tool`` the active one (Select to begin with).
 
     Signals (coordinates in metres): ``obstacleDrawn(obstacle)``, ``robotRequested(x, y)``,
     ``areaRequested(x0, y0, x1, y1)``, ``targetRequested(x, y)``, ``moveFinished(keys, dx, dy)`` once per drag,
-    ``selectionKeysChanged()``, ``modeChanged(mode)``, ``statusMessage(text)``.
+    ``robotPicked(index)`` (Pick robot), ``emptyRightClicked()`` (the right button on empty canvas),
+    ``selectionKeysChanged()``, ``toolChanged(tool)``, ``statusMessage(text)``.
     """
 
     obstacleDrawn = Signal(object)
@@ -77,14 +61,15 @@ class EditorScene(QGraphicsScene):
     areaRequested = Signal(float, float, float, float)
     targetRequested = Signal(float, float)
     moveFinished = Signal(object, float, float)
+    robotPicked = Signal(int)
+    emptyRightClicked = Signal()
     selectionKeysChanged = Signal()
-    modeChanged = Signal(object)
+    toolChanged = Signal(object)
     statusMessage = Signal(str)
 
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
-        self.mode = Mode.SELECT
         self.world = World()
         self.pixel_size = 0.1          # [m / px] of the view, for pick tolerances and point markers
         self.grid_step = 1.0           # [m], the visible minor grid, which snapping uses
@@ -100,14 +85,6 @@ class EditorScene(QGraphicsScene):
         self._target_items: list[TargetItem] = []
         self._robot_selection: set[int] = set()          # selected entries of scenario.robots
         self._quiet = False                              # rebuilding: selection signals are bundled
-        self._points: list[QPointF] = []                 # vertices of the polygon or wall being drawn
-        self._drag_start: QPointF | None = None          # anchor of the shape being dragged out
-        self._move_origin: QPointF | None = None         # where a move-drag started
-        self._robot_drag = False
-        self._moving = False
-        self._press_screen: QPointF | None = None        # where (screen pixels) the press of a move happened
-        self._dragging = False                           # the cursor has left the press by the drag distance
-        self._grab_reference = (0.0, 0.0)
         self._preview = QGraphicsPathItem()
         self._preview.setPen(cosmetic_pen("#1f77b4", 1.5, Qt.PenStyle.DashLine))
         self._preview.setBrush(QColor(31, 119, 180, 40))
@@ -115,6 +92,9 @@ class EditorScene(QGraphicsScene):
         self._preview.setVisible(False)
         self.addItem(self._preview)
         self.selectionChanged.connect(self._on_qt_selection_changed)
+        self.tools: dict[str, CanvasTool] = {}
+        self.tool: CanvasTool | None = None
+        self.install_tools()
 
     # --- content ----------------------------------------------------------------------------------------------
     def set_world(self, world: World):
@@ -222,21 +202,58 @@ class EditorScene(QGraphicsScene):
         if not self._quiet:
             self.selectionKeysChanged.emit()
 
-    # --- modes ------------------------------------------------------------------------------------------------
-    def set_mode(self, mode: Mode):
-        self.cancel_drawing()
-        if mode != self.mode:
-            self.mode = mode
-            self.modeChanged.emit(mode)
+    def click_robot(self, entry: int, additive: bool) -> bool:
+        """A click on a robot of entry ``entry``: with Ctrl or Shift (``additive``) it toggles the entry, else the
+        entry becomes the selection unless it is in it already. True when the entry is selected after it."""
+        if additive:
+            self._robot_selection ^= {entry}
+        elif entry not in self._robot_selection:
+            self._quiet = True
+            for item in self.selectedItems():
+                item.setSelected(False)
+            self._quiet = False
+            self._robot_selection = {entry}
+        self._update_robot_highlight()
+        self.selectionKeysChanged.emit()
+        return entry in self._robot_selection
 
-    def cancel_drawing(self):
-        self._points = []
-        self._drag_start = None
-        self._preview.setVisible(False)
+    def clear_robot_selection(self):
+        if self._robot_selection:
+            self._robot_selection = set()
+            self._update_robot_highlight()
+            self.selectionKeysChanged.emit()
+
+    def entry_item_at(self, p: QPointF):
+        """The topmost obstacle or target item at ``p``, or None."""
+        for item in self.items(p):
+            if isinstance(item, (ObstacleItem, TargetItem)):
+                return item
+        return None
+
+    # --- tools ------------------------------------------------------------------------------------------------
+    def install_tools(self, editor=None, simulation=None):
+        """One of every registered tool, acting on this scene (the live tools also through the window's ``editor``
+        and ``simulation`` controllers, which a scene without a window does without); Select is chosen."""
+        if self.tool is not None:
+            self.tool.cancel()
+        context = ToolContext(self, editor, simulation)
+        self.tools = {cls.name: cls(context) for cls in registry()}
+        self.tool = self.tools[SELECT]
+        self.toolChanged.emit(self.tool)
+
+    def set_tool(self, name: str):
+        """Make the tool ``name`` the active one; choosing the active tool again drops its gesture in progress."""
+        tool = self.tools[name]
+        self.tool.cancel()
+        if tool is not self.tool:
+            self.tool = tool
+            self.toolChanged.emit(tool)
+            tool.activate()
 
     @property
     def drawing(self) -> bool:
-        return bool(self._points) or self._drag_start is not None
+        """A gesture of the active tool is in progress."""
+        return self.tool.busy
 
     def snap(self, p: QPointF) -> QPointF:
         if not self.snap_enabled or self.grid_step <= 0:
@@ -245,243 +262,68 @@ class EditorScene(QGraphicsScene):
         return QPointF(round(p.x() / s) * s, round(p.y() / s) * s)
 
     def constrain_drag(self, offset: QPointF) -> QPointF:
-        """While items are dragged, snap so that the grabbed entry's reference point lands on the grid."""
-        if not self._moving or not self.snap_enabled:
-            return offset
-        rx, ry = self._grab_reference
-        snapped = self.snap(QPointF(rx + offset.x(), ry + offset.y()))
-        return QPointF(snapped.x() - rx, snapped.y() - ry)
+        """Where an item being dragged by Qt may go; the active tool decides (Select snaps to the grid)."""
+        return self.tool.constrain_drag(offset)
 
-    # --- mouse ------------------------------------------------------------------------------------------------
+    def distance_px(self, a: QPointF, b: QPointF) -> float:
+        """The distance from ``a`` to ``b`` [m] in screen pixels."""
+        return math.hypot(a.x() - b.x(), a.y() - b.y()) / max(self.pixel_size, 1e-12)
+
+    def show_preview(self, path: QPainterPath, visible: bool = True):
+        """The dashed outline of what the tool would make."""
+        self._preview.setPath(path)
+        self._preview.setVisible(visible)
+
+    def hide_preview(self):
+        self._preview.setVisible(False)
+
+    # --- events: all to the active tool -------------------------------------------------------------------------
     def mousePressEvent(self, event):
-        if event.button() != Qt.MouseButton.LeftButton:
+        if event.button() == Qt.MouseButton.RightButton and self._empty_at(event.scenePos()):
+            self.emptyRightClicked.emit()
+            event.accept()
+        elif event.button() == Qt.MouseButton.LeftButton and self.tool.press(event):
+            event.accept()
+        else:
             super().mousePressEvent(event)
-            return
-        p = event.scenePos()
-        if self.mode == Mode.SELECT:
-            self._press_select(event, p)
-            return
-        event.accept()
-        q = self.snap(p)
-        if self.mode in DRAG_MODES:
-            self._drag_start = q
-            self._update_drag_preview(q)
-        elif self.mode in CLICK_MODES:
-            shape = kind_of(self.mode).from_click((q.x(), q.y()))
-            if shape is not None:
-                self.obstacleDrawn.emit(shape)
-        elif self.mode == Mode.ROBOT:
-            self.robotRequested.emit(q.x(), q.y())
-        elif self.mode == Mode.TARGET:
-            self.targetRequested.emit(q.x(), q.y())
-        elif self.mode in POLYLINE_MODES:
-            if not self._points or self._distance_px(self._points[-1], q) > MIN_DRAG_PIXELS:
-                self._points.append(q)
-            self._update_polyline_preview(q)
 
     def mouseMoveEvent(self, event):
-        p = event.scenePos()
-        if self.mode == Mode.SELECT:
-            if self._moving and not self._dragging:
-                # A click is not a drag: nothing moves until the cursor, on the screen, has left the press by the
-                # platform's drag distance. The view replays the last mouse event when its transform changes,
-                # so without this a click whose selection relaid the window out moved what it selected.
-                if not self._beyond_drag_distance(event.screenPos()):
-                    event.accept()
-                    return
-                self._dragging = True
-            if self._robot_drag:
-                self._drag_selection_to(self.constrain_drag(p - self._move_origin))
-                event.accept()
-                return
+        if self.tool.move(event):
+            event.accept()
+        else:
             super().mouseMoveEvent(event)
-            grabber = self.mouseGrabberItem()
-            if self._moving and grabber is not None:
-                offset = grabber.pos()
-                self.robots_item.set_drag_offset(self._selected_robot_indices(), offset.x(), offset.y())
-            return
-        event.accept()
-        q = self.snap(p)
-        if self._drag_start is not None:
-            self._update_drag_preview(q)
-        elif self._points:
-            self._update_polyline_preview(q)
 
     def mouseReleaseEvent(self, event):
-        if self.mode == Mode.SELECT:
-            if not self._robot_drag:
-                super().mouseReleaseEvent(event)
+        if self.tool.release(event):
             event.accept()
-            self._finish_move()
-            return
-        event.accept()
-        if event.button() == Qt.MouseButton.LeftButton and self._drag_start is not None:
-            start, end = self._drag_start, self.snap(event.scenePos())
-            self.cancel_drawing()
-            if self._distance_px(start, end) >= MIN_DRAG_PIXELS:
-                self._emit_dragged(start, end)
+        else:
+            super().mouseReleaseEvent(event)
 
     def mouseDoubleClickEvent(self, event):
-        if self.mode in POLYLINE_MODES:
+        if self.tool.double_click(event):
             event.accept()
-            self.finish_polyline()
-            return
-        if self.mode == Mode.SELECT:
-            super().mouseDoubleClickEvent(event)
         else:
-            self.mousePressEvent(event)
+            super().mouseDoubleClickEvent(event)
 
     def keyPressEvent(self, event):
-        key = event.key()
-        if key == Qt.Key.Key_Escape:
-            if self.drawing:
-                self.cancel_drawing()
+        if self.tool.key(event):
+            event.accept()
+        elif event.key() == Qt.Key.Key_Escape:
+            # Esc drops the gesture in progress, else goes back to Select
+            if self.tool.busy:
+                self.tool.cancel()
                 self.statusMessage.emit("Drawing cancelled")
-            elif self.mode != Mode.SELECT:
-                self.set_mode(Mode.SELECT)
-            event.accept()
-        elif key in (Qt.Key.Key_Return, Qt.Key.Key_Enter) and self.mode in POLYLINE_MODES:
-            self.finish_polyline()
-            event.accept()
-        elif key == Qt.Key.Key_Backspace and self._points:
-            self._points.pop()
-            self._update_polyline_preview(self._points[-1] if self._points else None)
+            elif self.tool.name != SELECT:
+                self.set_tool(SELECT)
             event.accept()
         else:
             super().keyPressEvent(event)
 
-    def finish_polyline(self):
-        """End the polyline being drawn (a polygon needs 3 vertices, a wall 2) and emit its obstacle."""
-        points = tuple((p.x(), p.y()) for p in self._points)
-        self.cancel_drawing()
-        if self.mode not in POLYLINE_MODES:
-            return
-        kind = kind_of(self.mode)
-        shape = kind.from_points(points) if len(points) >= kind.TOOL.min_points else None
-        if shape is not None:
-            self.obstacleDrawn.emit(shape)
-        else:
-            self.statusMessage.emit(f"A {kind.TOOL.name.lower()} needs at least {kind.TOOL.min_points} points")
-
-    # --- helpers ----------------------------------------------------------------------------------------------
-    def _press_select(self, event, p: QPointF):
-        self._press_screen = QPointF(event.screenPos())
-        self._dragging = False
-        additive = bool(event.modifiers() & (Qt.KeyboardModifier.ControlModifier
-                                             | Qt.KeyboardModifier.ShiftModifier))
-        hit = self.robots_item.pick(p.x(), p.y(), PICK_PIXELS * self.pixel_size)
-        if hit >= 0:
-            entry = int(self.robot_entry[hit])
-            if additive:
-                self._robot_selection ^= {entry}
-            elif entry not in self._robot_selection:
-                self._quiet = True
-                for item in self.selectedItems():
-                    item.setSelected(False)
-                self._quiet = False
-                self._robot_selection = {entry}
-            self._update_robot_highlight()
-            self.selectionKeysChanged.emit()
-            self._robot_drag = entry in self._robot_selection
-            self._moving = self._robot_drag
-            self._move_origin = p
-            self._grab_reference = tuple(self.robots_item.pos_xy[hit])
-            event.accept()
-            return
-        item = self._entry_item_at(p)
-        if not additive and (item is None or not item.isSelected()) and self._robot_selection:
-            self._robot_selection = set()
-            self._update_robot_highlight()
-            self.selectionKeysChanged.emit()
-        if item is not None:
-            self._moving = True
-            self._move_origin = p
-            self._grab_reference = item.reference
-        super().mousePressEvent(event)
-
-    def _beyond_drag_distance(self, screen_pos) -> bool:
-        if self._press_screen is None:
-            return True
-        d = QPointF(screen_pos) - self._press_screen
-        return d.manhattanLength() >= QApplication.startDragDistance()
-
-    def _entry_item_at(self, p: QPointF):
-        for item in self.items(p):          # topmost first
-            if isinstance(item, (ObstacleItem, TargetItem)):
-                return item
-        return None
-
-    def _selected_robot_indices(self) -> np.ndarray:
-        return self.robots_item.selected
-
-    def _drag_selection_to(self, offset: QPointF):
-        for item in self.selectedItems():
-            if isinstance(item, (ObstacleItem, TargetItem)):
-                item.setPos(offset)
-        self.robots_item.set_drag_offset(self._selected_robot_indices(), offset.x(), offset.y())
-
-    def _finish_move(self):
-        """One drag, one signal: read the offset, put everything back, and let a command do the move."""
-        if not self._moving:
-            return
-        offset = QPointF(0.0, 0.0)
-        if self._robot_drag:
-            offset = QPointF(*self.robots_item.drag_offset)
-        else:
-            moved = [i for i in self.selectedItems() if isinstance(i, (ObstacleItem, TargetItem))]
-            if moved:
-                offset = moved[0].pos()
-        self._moving = False
-        self._robot_drag = False
-        self._dragging = False
-        keys = self.selected_keys()
-        for item in self._obstacle_items + self._target_items:
-            item.setPos(0.0, 0.0)
-        self.robots_item.clear_drag_offset()
-        if (offset.x() != 0.0 or offset.y() != 0.0) and keys:
-            self.moveFinished.emit(keys, offset.x(), offset.y())
-
-    def _distance_px(self, a: QPointF, b: QPointF) -> float:
-        return math.hypot(a.x() - b.x(), a.y() - b.y()) / max(self.pixel_size, 1e-12)
-
-    def _shape_from_drag(self, start: QPointF, end: QPointF):
-        kind = kind_of(self.mode)
-        return None if kind is None else kind.from_drag((start.x(), start.y()), (end.x(), end.y()))
-
-    def _emit_dragged(self, start: QPointF, end: QPointF):
-        if self.mode == Mode.ROBOT_AREA:
-            x0, x1 = sorted((start.x(), end.x()))
-            y0, y1 = sorted((start.y(), end.y()))
-            if x1 > x0 and y1 > y0:
-                self.areaRequested.emit(x0, y0, x1, y1)
-            return
-        shape = self._shape_from_drag(start, end)
-        if shape is not None:
-            self.obstacleDrawn.emit(shape)
-
-    def _update_drag_preview(self, end: QPointF):
-        start = self._drag_start
-        path = QPainterPath()
-        if self.mode == Mode.ROBOT_AREA:
-            path.addRect(QRectF(start, end).normalized())
-        else:
-            shape = self._shape_from_drag(start, end)
-            if shape is not None:
-                path = obstacle_path(shape, self.pixel_size)
-        self._preview.setPath(path)
-        self._preview.setVisible(True)
-
-    def _update_polyline_preview(self, cursor: QPointF | None):
-        points = list(self._points) + ([cursor] if cursor is not None else [])
-        path = QPainterPath()
-        if points:
-            path.moveTo(points[0])
-            for p in points[1:]:
-                path.lineTo(p)
-            if kind_of(self.mode).TOOL.closed and len(points) >= 3:
-                path.closeSubpath()
-        self._preview.setPath(path)
-        self._preview.setVisible(bool(points))
+    def _empty_at(self, p: QPointF) -> bool:
+        """No obstacle, target or robot at ``p`` (a robot within its rim's pick tolerance)."""
+        if self.entry_item_at(p) is not None:
+            return False
+        return self.robots_item.pick(p.x(), p.y(), EMPTY_PICK_PIXELS * self.pixel_size) < 0
 
 
 class EditorView(QGraphicsView):
@@ -519,7 +361,7 @@ class EditorView(QGraphicsView):
         self._band = None
         self.rubberBandChanged.connect(self._on_rubber_band_changed)
         self.setTransform(QTransform.fromScale(10.0, -10.0))
-        scene.modeChanged.connect(self._on_mode_changed)
+        scene.toolChanged.connect(self._on_tool_changed)
 
     @property
     def editor_scene(self) -> EditorScene:
@@ -600,7 +442,7 @@ class EditorView(QGraphicsView):
         if event.key() == Qt.Key.Key_Space:
             if not event.isAutoRepeat():
                 self._space_held = False
-                self._on_mode_changed(self.editor_scene.mode)
+                self._on_tool_changed(self.editor_scene.tool)
                 if not self._space_panned:
                     self.spaceTapped.emit()
             event.accept()
@@ -635,18 +477,15 @@ class EditorView(QGraphicsView):
     def mouseReleaseEvent(self, event):
         if self._pan_from is not None:
             self._pan_from = None
-            self._on_mode_changed(self.editor_scene.mode)
+            self._on_tool_changed(self.editor_scene.tool)
             event.accept()
             return
         super().mouseReleaseEvent(event)
 
-    def _on_mode_changed(self, mode):
-        select = mode == Mode.SELECT
-        self.setDragMode(QGraphicsView.DragMode.RubberBandDrag if select else QGraphicsView.DragMode.NoDrag)
-        if self._space_held:
-            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
-        else:
-            self.viewport().setCursor(Qt.CursorShape.ArrowCursor if select else Qt.CursorShape.CrossCursor)
+    def _on_tool_changed(self, tool):
+        """The tool's cursor, and the selection band for a tool that has one (Select)."""
+        self.setDragMode(QGraphicsView.DragMode.RubberBandDrag if tool.rubber_band else QGraphicsView.DragMode.NoDrag)
+        self.viewport().setCursor(Qt.CursorShape.OpenHandCursor if self._space_held else tool.cursor)
 
     def _on_rubber_band_changed(self, rect, from_scene, to_scene):
         # Qt selects the items under the band; the robots, which Qt does not pick, are added when it ends.

@@ -10,8 +10,9 @@ from PySide6.QtWidgets import QMenu
 
 from robpath.errors import RobpathError
 from robpath.gui.dialogs import FileDialogs, MessageBox, ParametersDialog
-from robpath.gui.live_tools import Tool
-from robpath.gui.menus import make_action
+from robpath.gui.live_tools import PickRobotTool
+from robpath.gui.menus import TOOLS_HERE, make_action
+from robpath.gui.tools import SELECT
 
 
 def technique_action_name(name: str) -> str:
@@ -19,12 +20,13 @@ def technique_action_name(name: str) -> str:
 
 
 class LiveActions:
-    """Creates the live actions and menus on ``window`` (a MainWindow with ``simulation`` and ``live_tools``)."""
+    """Creates the live actions and menus on ``window`` (a MainWindow with ``simulation``, ``scene`` and the
+    editor's ``actions``, which hold the canvas tools' actions)."""
 
     def __init__(self, window):
         self.window = window
         self.simulation = window.simulation
-        self.tools = window.live_tools
+        self.scene = window.scene
         self.by_name: dict[str, QAction] = {}
         self.manual_dialog = None
         self.recorder = None
@@ -36,11 +38,9 @@ class LiveActions:
 
         self.real_mode = RealMode(window, self)
         self.simulation.stateChanged.connect(self._show_running)
-        self.tools.toolChanged.connect(self._show_tool)
-        self.tools.robotPicked.connect(self._on_robot_picked)
-        self.tools.refreshRequested.connect(self.simulation.refresh_screen)
+        self.scene.robotPicked.connect(self._on_robot_picked)
+        self.scene.emptyRightClicked.connect(self.simulation.refresh_screen)
         window.document.changed.connect(self._show_technique)
-        window.actions.mode_group.triggered.connect(self._leave_tool)     # V or a drawing tool ends a live tool
         self._show_running(False)
         self._show_technique()
 
@@ -198,24 +198,7 @@ class LiveActions:
         menu.addAction(self._action("robotBehaviourAction", "Robot &Behaviour...", self.show_manual_dialog,
                                     tip="Drive one robot by hand while the others navigate"))
         menu.addSeparator()
-        menu.addAction(self._action("dragObsAction", "&Drag Obs", self._drag_tool, checkable=True,
-                                    tip="Drag any obstacle, also while running"))
-        menu.addAction(self._action("obsDeleteAction", "Obs D&elete", self._delete_tool, checkable=True,
-                                    tip="Click an obstacle to delete it, also while running"))
-
-    def _drag_tool(self, on: bool):
-        self.tools.set_tool(Tool.DRAG_OBSTACLE if on else Tool.NONE)
-        if on:
-            self.window.show_status("Drag Obs: drag any obstacle; the robots react at once")
-
-    def _delete_tool(self, on: bool):
-        self.tools.set_tool(Tool.DELETE_OBSTACLE if on else Tool.NONE)
-        if on:
-            self.window.show_status("Obs Delete: click an obstacle to delete it")
-
-    def _show_tool(self, tool):
-        self._set_checked("dragObsAction", tool == Tool.DRAG_OBSTACLE)
-        self._set_checked("obsDeleteAction", tool == Tool.DELETE_OBSTACLE)
+        self.window.actions.fill_menu(menu, [TOOLS_HERE])          # Drag Obs, Obs Delete
 
     def show_manual_dialog(self):
         from robpath.gui.manual import RobotBehaviourDialog
@@ -229,16 +212,12 @@ class LiveActions:
         return self.manual_dialog
 
     def _pick_robot(self):
-        self.tools.set_tool(Tool.PICK_ROBOT)
-        self.window.show_status("Click the robot to drive")
+        self.scene.set_tool(PickRobotTool.name)
 
     def _end_picking(self):
         """The dialog closed: a pending "Pick on canvas" has nobody to pick for."""
-        if self.tools.tool == Tool.PICK_ROBOT:
-            self.tools.set_tool(Tool.NONE)
-
-    def _leave_tool(self, *_):
-        self.tools.set_tool(Tool.NONE)
+        if self.scene.tool.name == PickRobotTool.name:
+            self.scene.set_tool(SELECT)
 
     def _on_robot_picked(self, index: int):
         if self.manual_dialog is not None:

@@ -17,7 +17,6 @@ from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
 from robpath.gui.live_menus import LiveActions
-from robpath.gui.live_tools import LiveTools
 from robpath.gui.menus import EditorActions, tool_text
 from robpath.gui.properties import PropertyPanel
 from robpath.gui.run_summary import RunSummaryDock
@@ -48,8 +47,8 @@ class MainWindow(QMainWindow):
     """``MainWindow(scenario=None, path=None, settings=None)``; ``settings`` (a QSettings) keeps Open Recent.
 
     Parts: ``document``, ``scene`` (with ``robots_item``), ``view``, ``controller`` (edits), ``simulation``
-    (the live SimulationController), ``live_tools`` (Drag Obs, Obs Delete, robot picking), ``actions`` and
-    ``live_actions`` (by object name) and ``menuBar()``.
+    (the live SimulationController), ``actions`` and ``live_actions`` (by object name) and ``menuBar()``. The
+    canvas tools, editing and live, are ``scene.tools``; ``scene.tool`` is the active one.
     """
 
     def __init__(self, scenario: Scenario | None = None, path: str | Path | None = None,
@@ -67,7 +66,7 @@ class MainWindow(QMainWindow):
         self.properties = PropertyPanel(self.document, self.scene, self)
         self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.properties)
         self.simulation = SimulationController(self.document, self.scene, self.view, self.controller, self)
-        self.live_tools = LiveTools(self.view, self.controller, self.simulation, self)
+        self.scene.install_tools(self.controller, self.simulation)     # the live ones act through these
         self.actions = EditorActions(self)
         self.live_actions = LiveActions(self)
         map_layer.install(self)              # File ▸ Import Map… and the maps drawn under everything
@@ -83,7 +82,6 @@ class MainWindow(QMainWindow):
         self.scene.statusMessage.connect(self.show_status)
         self.simulation.statusMessage.connect(self.show_status)
         self.simulation.statusChanged.connect(self._show_simulation)
-        self.live_tools.statusMessage.connect(self.show_status)
         self.view.cursorMoved.connect(self._show_cursor)
         self.document.refused.connect(self._show_refusal)
         self.document.pathChanged.connect(self._update_title)
@@ -106,8 +104,7 @@ class MainWindow(QMainWindow):
         self.statusBar().insertPermanentWidget(0, self._warning_label)
         self._warnings: list[str] = []
         self.document.changed.connect(self._show_warnings)
-        self.scene.modeChanged.connect(self._show_tool)
-        self.live_tools.toolChanged.connect(self._show_tool)
+        self.scene.toolChanged.connect(self._show_tool)
         self._show_warnings()
         self._show_simulation()
         self._show_tool()
@@ -294,7 +291,7 @@ class MainWindow(QMainWindow):
 
     def _show_tool(self, *_):
         """The tool in use, always in view: its toolbar button is checked, its name and hint are here."""
-        self._mode_label.setText(tool_text(self.scene.mode, self.live_tools.tool))
+        self._mode_label.setText(tool_text(self.scene.tool))
 
     def show_properties(self):
         """View ▸ Properties: bring the panel back (also after it was closed or floated away)."""

@@ -1,4 +1,5 @@
-"""The main window's actions and menus: every action has an object name and its shortcut from ``shortcuts``.
+"""The main window's actions and menus: every action has an object name and its key (from ``shortcuts``, or for a
+canvas tool its own); the canvas tools' actions, menu entries and checked state come from the scene's tools.
 
 Later parts of the window (simulation, techniques, manual control) add their own menus after these.
 """
@@ -7,43 +8,26 @@ from __future__ import annotations
 
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
-from robpath.gui.canvas import DRAWN_KINDS, Mode
-from robpath.gui.live_tools import Tool
-from robpath.gui.shortcuts import SHORTCUTS, draw_action_name
+from robpath.gui.shortcuts import ACTION_SHORTCUTS
+from robpath.gui.tools import SELECT
 
-# (object name, text, mode) of the Obstacle menu, one a drawn kind of the registry, in its order
-OBSTACLE_ACTIONS = tuple((draw_action_name(name), kind.TOOL.label, Mode(name)) for name, kind in DRAWN_KINDS.items())
+TOOLS_HERE = "*tools"     # in a menu's list of entries: where the tools that name this menu go, in registry order
 
 
-# what each tool is called and how it is used, for the status bar's mode label
-MODE_HINTS = {
-    Mode.SELECT: ("Select", "click; drag to move"),
-    **{Mode(name): (kind.TOOL.name, kind.TOOL.hint) for name, kind in DRAWN_KINDS.items()},
-    Mode.ROBOT: ("Robot", "click to place"),
-    Mode.ROBOT_AREA: ("Robots in area", "drag the area"),
-    Mode.TARGET: ("Target", "click to place"),
-}
-TOOL_HINTS = {
-    Tool.DRAG_OBSTACLE: ("Drag Obs", "drag an obstacle; Esc ends"),
-    Tool.DELETE_OBSTACLE: ("Obs Delete", "click an obstacle; Esc ends"),
-    Tool.PICK_ROBOT: ("Pick robot", "click the robot to drive; Esc ends"),
-}
-
-
-def tool_text(mode: Mode, tool: Tool) -> str:
-    """The status bar's mode label: a live tool when one is on, else the editor's mode, with its hint."""
-    name, hint = TOOL_HINTS.get(tool) or MODE_HINTS[mode]
-    return f"{name}: {hint}"
+def tool_text(tool) -> str:
+    """The status bar's tool label: the active tool's name and how it is used."""
+    return tool.status_text
 
 
 def make_action(parent, name: str, text: str, slot=None, checkable: bool = False, tip: str = "",
-                group=None) -> QAction:
-    """An action with its object name and its key from the one shortcut table. A checkable action reports
-    ``toggled``, except in an exclusive group, where only the user's choice (``triggered``) calls the slot."""
+                group=None, shortcut: str | None = None) -> QAction:
+    """An action with its object name and its key (``shortcut``, by default the one shortcut table's). A checkable
+    action reports ``toggled``, except in a group, where only the user's choice (``triggered``) calls the slot."""
     action = QAction(text, parent)
     action.setObjectName(name)
-    if name in SHORTCUTS:
-        action.setShortcut(QKeySequence(SHORTCUTS[name]))
+    key = ACTION_SHORTCUTS.get(name, "") if shortcut is None else shortcut
+    if key:
+        action.setShortcut(QKeySequence(key))
     if tip:
         action.setStatusTip(tip)
     action.setCheckable(checkable)
@@ -55,7 +39,8 @@ def make_action(parent, name: str, text: str, slot=None, checkable: bool = False
 
 
 class EditorActions:
-    """Creates the editor's QActions on ``window`` and the File/Edit/View/Obstacle/Robots/Target menus.
+    """Creates the editor's QActions on ``window`` and the File/Edit/View/Obstacle/Robots/Target menus, and one
+    checkable action per canvas tool of the scene (``tool_actions``), in one group: the active tool's is checked.
 
     ``window`` provides the slots: new_scenario, open_dialog, save, save_as, close, undo_stack, controller,
     scene, view, and populate_recent_menu.
@@ -64,13 +49,16 @@ class EditorActions:
     def __init__(self, window):
         self.window = window
         self.by_name: dict[str, QAction] = {}
-        self.mode_group = QActionGroup(window)
-        self.mode_group.setExclusive(True)
-        self.mode_group.triggered.connect(self._on_mode_action)
-        self._mode_of: dict[QAction, Mode] = {}
+        self.tool_group = QActionGroup(window)
+        # at most one checked: none while a tool without an action of its own (Pick robot) is on
+        self.tool_group.setExclusionPolicy(QActionGroup.ExclusionPolicy.ExclusiveOptional)
+        self.tool_group.triggered.connect(self._on_tool_action)
+        self._tool_of: dict[QAction, object] = {}
         self._make_actions()
+        self._make_tool_actions()
         self._make_menus()
-        window.scene.modeChanged.connect(self.show_mode)
+        window.scene.toolChanged.connect(self.show_tool)
+        self.show_tool(window.scene.tool)
 
     def __getitem__(self, name: str) -> QAction:
         return self.by_name[name]
@@ -78,12 +66,6 @@ class EditorActions:
     def _action(self, name: str, text: str, slot=None, checkable=False, tip: str = "") -> QAction:
         action = make_action(self.window, name, text, slot, checkable, tip)
         self.by_name[name] = action
-        return action
-
-    def _mode_action(self, name: str, text: str, mode: Mode, tip: str = "") -> QAction:
-        action = self._action(name, text, checkable=True, tip=tip)
-        self.mode_group.addAction(action)
-        self._mode_of[action] = mode
         return action
 
     def _make_actions(self):
@@ -96,15 +78,13 @@ class EditorActions:
         self._action("quitAction", "&Quit", w.close)
         undo = w.undo_stack.createUndoAction(w, "&Undo")
         undo.setObjectName("undoAction")
-        undo.setShortcut(QKeySequence(SHORTCUTS["undoAction"]))
+        undo.setShortcut(QKeySequence(ACTION_SHORTCUTS["undoAction"]))
         redo = w.undo_stack.createRedoAction(w, "&Redo")
         redo.setObjectName("redoAction")
-        redo.setShortcut(QKeySequence(SHORTCUTS["redoAction"]))
+        redo.setShortcut(QKeySequence(ACTION_SHORTCUTS["redoAction"]))
         self.by_name.update(undoAction=undo, redoAction=redo)
         self._action("deleteAction", "&Delete", w.controller.delete_selection, tip="Delete the selection")
         self._action("selectAllAction", "Select &All", w.scene.select_all)
-        self._mode_action("selectModeAction", "&Select / Move", Mode.SELECT,
-                          tip=f"Select: {MODE_HINTS[Mode.SELECT][1]}").setChecked(True)
         self._action("fitWorldAction", "&Fit World", w.view.fit_world)
         self._action("zoomInAction", "Zoom &In", w.zoom_in)
         self._action("zoomOutAction", "Zoom &Out", w.zoom_out)
@@ -115,23 +95,35 @@ class EditorActions:
         properties.setText("&Properties")
         properties.setStatusTip("Show or hide the Properties panel")
         self.by_name["showPropertiesAction"] = properties
-        for name, text, mode in OBSTACLE_ACTIONS:
-            self._mode_action(name, text, mode, tip=f"Draw a {mode.value} obstacle: {MODE_HINTS[mode][1]}; Esc cancels")
-        self._mode_action("placeRobotAction", "Place &One Robot", Mode.ROBOT, tip="Click to place a robot")
-        self._mode_action("placeRobotsInAreaAction", "Place Robots in &Area...", Mode.ROBOT_AREA,
-                          tip="Drag the area, then choose how many robots")
-        self._mode_action("placeTargetAction", "&Place Target", Mode.TARGET, tip="Click to place a target")
         self._action("assignTargetAction", "&Assign Target...", w.controller.assign_target,
                      tip="Aim the selected robots at a target, or at the nearest one")
 
-    def _menu(self, title: str, name: str, action_names):
+    def _make_tool_actions(self):
+        for tool in self.window.scene.tools.values():
+            if tool.action:
+                action = make_action(self.window, tool.action, tool.label, checkable=True, tip=tool.tooltip,
+                                     group=self.tool_group, shortcut=tool.shortcut)
+                self.by_name[tool.action] = action
+                self._tool_of[action] = tool
+
+    def tool_actions(self, menu: str) -> list[QAction]:
+        """The actions of the tools that name the menu ``menu``, in registry order."""
+        return [action for action, tool in self._tool_of.items() if tool.menu == menu]
+
+    def fill_menu(self, menu, entries):
+        """Add ``entries`` to ``menu``: action names, "-" for a separator, TOOLS_HERE for the menu's tools."""
+        for entry in entries:
+            if entry == "-":
+                menu.addSeparator()
+            elif entry == TOOLS_HERE:
+                menu.addActions(self.tool_actions(menu.objectName()))
+            else:
+                menu.addAction(self.by_name[entry])
+
+    def _menu(self, title: str, name: str, entries):
         menu = self.window.menuBar().addMenu(title)
         menu.setObjectName(name)
-        for action_name in action_names:
-            if action_name == "-":
-                menu.addSeparator()
-            else:
-                menu.addAction(self.by_name[action_name])
+        self.fill_menu(menu, entries)
         return menu
 
     def _make_menus(self):
@@ -139,22 +131,23 @@ class EditorActions:
         self.recent_menu = file_menu.addMenu("Open &Recent")
         self.recent_menu.setObjectName("recentMenu")
         self.recent_menu.aboutToShow.connect(self.window.populate_recent_menu)
-        for name in ("-", "saveAction", "saveAsAction", "revertAction", "-", "quitAction"):
-            file_menu.addSeparator() if name == "-" else file_menu.addAction(self.by_name[name])
+        self.fill_menu(file_menu, ["-", "saveAction", "saveAsAction", "revertAction", "-", "quitAction"])
         self._menu("&Edit", "editMenu", ["undoAction", "redoAction", "-", "deleteAction", "selectAllAction", "-",
-                                         "selectModeAction"])
+                                         TOOLS_HERE])
         self._menu("&View", "viewMenu", ["fitWorldAction", "zoomInAction", "zoomOutAction", "-", "showGridAction",
                                          "snapToGridAction", "showPropertiesAction"])
-        self._menu("&Obstacle", "obstacleMenu", [name for name, _, _ in OBSTACLE_ACTIONS])
-        self._menu("&Number of Robots", "robotsMenu", ["placeRobotAction", "placeRobotsInAreaAction"])
-        self._menu("&Target", "targetMenu", ["placeTargetAction", "assignTargetAction"])
+        self._menu("&Obstacle", "obstacleMenu", [TOOLS_HERE])
+        self._menu("&Number of Robots", "robotsMenu", [TOOLS_HERE])
+        self._menu("&Target", "targetMenu", [TOOLS_HERE, "assignTargetAction"])
 
-    def _on_mode_action(self, action: QAction):
-        mode = self._mode_of.get(action)
-        if mode is not None:
-            self.window.scene.set_mode(mode)
+    def _on_tool_action(self, action: QAction):
+        scene = self.window.scene
+        tool = self._tool_of[action]
+        # a live tool's entry turns it off again (Manual Command's Drag Obs, Obs Delete); an editing tool's keeps it
+        scene.set_tool(SELECT if tool is scene.tool and tool.live else tool.name)
+        self.show_tool(scene.tool)         # the group unchecks an entry chosen twice: check the active tool's
 
-    def show_mode(self, mode: Mode):
-        for action, m in self._mode_of.items():
-            if m == mode:
-                action.setChecked(True)
+    def show_tool(self, tool):
+        for action, t in self._tool_of.items():
+            if action.isChecked() != (t is tool):
+                action.setChecked(t is tool)

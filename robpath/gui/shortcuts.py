@@ -1,17 +1,11 @@
 """Every keyboard shortcut of the main window, in one table (action object name → key sequence).
 
-Keys the canvas handles itself are listed in CANVAS_KEYS so that no action is given one of them.
+The actions' keys are listed here; each canvas tool carries its own (``CanvasTool.shortcut``), and ``SHORTCUTS``
+is the whole table: these and the registered tools' keys. Keys the canvas handles itself are listed in
+CANVAS_KEYS so that no action is given one of them.
 """
 
-from robpath.model.obstacles import KINDS
-
-
-def draw_action_name(type_name: str) -> str:
-    """The object name of the action that draws the obstacle kind ``type_name`` ("rect" → "drawRectAction")."""
-    return f"draw{type_name.capitalize()}Action"
-
-
-SHORTCUTS: dict[str, str] = {
+ACTION_SHORTCUTS: dict[str, str] = {
     # File
     "newAction": "Ctrl+N",
     "openAction": "Ctrl+O",
@@ -23,20 +17,13 @@ SHORTCUTS: dict[str, str] = {
     "redoAction": "Ctrl+Shift+Z",
     "deleteAction": "Delete",
     "selectAllAction": "Ctrl+A",
-    "selectModeAction": "V",
     # View
     "fitWorldAction": "Ctrl+0",
     "zoomInAction": "Ctrl+=",
     "zoomOutAction": "Ctrl+-",
     "showGridAction": "Ctrl+G",
     "snapToGridAction": "Ctrl+Shift+G",
-    # Obstacle: each drawn kind's own key (its Tool's), from the registry
-    **{draw_action_name(name): kind.TOOL.key for name, kind in KINDS.items() if kind.TOOL and kind.TOOL.key},
-    # Number of Robots
-    "placeRobotAction": "B",
-    "placeRobotsInAreaAction": "Shift+B",
     # Target
-    "placeTargetAction": "T",
     "assignTargetAction": "Ctrl+T",
     # Run
     "startPauseAction": "Space",       # held with a drag on the canvas, it pans instead (the view tells them apart)
@@ -52,8 +39,6 @@ SHORTCUTS: dict[str, str] = {
     "startAgainAction": "Ctrl+R",
     "refreshScreenAction": "Ctrl+L",
     "robotBehaviourAction": "Ctrl+M",
-    "dragObsAction": "Ctrl+D",
-    "obsDeleteAction": "Ctrl+Shift+D",
     # View (live)
     "showTrailsAction": "Ctrl+Shift+T",
     "potentialOverlayAction": "Ctrl+Shift+P",
@@ -64,3 +49,17 @@ CANVAS_KEYS: dict[str, str] = {
     "finishDrawing": "Return",
     "removeLastPoint": "Backspace",
 }
+
+
+def all_shortcuts() -> dict[str, str]:
+    """The actions' keys and the registered canvas tools' (V, R, B, T, Ctrl+D, ...)."""
+    from robpath.gui.tools import registry  # the tools' registry reads this module's tables
+
+    return {**ACTION_SHORTCUTS, **registry().shortcuts()}
+
+
+def __getattr__(name: str):
+    # SHORTCUTS is computed when asked for, so that it holds the tools registered by then
+    if name == "SHORTCUTS":
+        return all_shortcuts()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

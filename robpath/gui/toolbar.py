@@ -1,21 +1,18 @@
 """The main toolbar: the menus' own QActions (the same objects, with their object names) with icons, and the speed.
 
-File and run commands take the style's standard icons; the editor's tools take the SVG icons shipped in
-``robpath.gui.icons`` (``tool-*.svg``), and the obstacle kinds' drawing tools the icons their kinds describe
-(``Tool.icon``). The toolbar only shows actions; the menus own them.
+File and run commands take the style's standard icons; the canvas tools that have an icon (``CanvasTool.icon``:
+Select, every obstacle kind's drawing tool, the robot and target tools, and any tool registered later) stand
+between them, in registry order, each with its own. The toolbar only shows actions; the menus own them.
 """
 
 from __future__ import annotations
-
-from importlib.resources import files
 
 from PySide6.QtCore import QByteArray, QSize, Qt
 from PySide6.QtGui import QIcon, QKeySequence, QPainter, QPixmap
 from PySide6.QtSvg import QSvgRenderer
 from PySide6.QtWidgets import QLabel, QStyle, QToolBar
 
-from robpath.gui.canvas import DRAWN_KINDS
-from robpath.gui.shortcuts import draw_action_name
+from robpath.gui.menus import TOOLS_HERE
 
 # action object name -> the style's standard icon
 STYLE_ICONS = {
@@ -29,27 +26,14 @@ STYLE_ICONS = {
 }
 PLAY_ICON, PAUSE_ICON = QStyle.StandardPixmap.SP_MediaPlay, QStyle.StandardPixmap.SP_MediaPause
 
-# action object name -> robpath/gui/icons/tool-NAME.svg
-SVG_ICONS = {
-    "selectModeAction": "select", "placeRobotAction": "robot", "placeRobotsInAreaAction": "robots-area",
-    "placeTargetAction": "target",
-}
-# action object name -> the SVG document of an obstacle kind's drawing tool, one a drawn kind of the registry
-KIND_ICONS = {draw_action_name(name): kind.TOOL.svg for name, kind in DRAWN_KINDS.items()}
-ICON_SIDES = (24, 48)     # [px] the sizes each kind's icon is rendered at (48 for high-density screens)
-
-LAYOUT = ("newAction", "openAction", "saveAction", "-",
-          "selectModeAction", *KIND_ICONS, "placeRobotAction", "placeRobotsInAreaAction",
-          "placeTargetAction", "-",
+ICON_SIDES = (24, 48)     # [px] the sizes each tool's icon is rendered at (48 for high-density screens)
+# TOOLS_HERE: the canvas tools that have an icon
+LAYOUT = ("newAction", "openAction", "saveAction", "-", TOOLS_HERE, "-",
           "startPauseAction", "stepAction", "startAgainAction", "-", "slowerAction", "speed", "fasterAction")
 
 
-def svg_icon(name: str) -> QIcon:
-    return QIcon(str(files("robpath.gui.icons") / f"tool-{name}.svg"))
-
-
 def markup_icon(svg: str) -> QIcon:
-    """An icon drawn from an SVG document (an obstacle kind's)."""
+    """An icon drawn from an SVG document (a canvas tool's)."""
     renderer = QSvgRenderer(QByteArray(svg.encode()))
     icon = QIcon()
     for side in ICON_SIDES:
@@ -82,27 +66,28 @@ class MainToolBar(QToolBar):
         for name in LAYOUT:
             if name == "-":
                 self.addSeparator()
-                continue
-            if name == "speed":
+            elif name == "speed":
                 self.addWidget(self.speed_label)
-                continue
-            action = self._find(name)
-            if name in STYLE_ICONS:
-                action.setIcon(style.standardIcon(STYLE_ICONS[name]))
-            elif name in SVG_ICONS:
-                action.setIcon(svg_icon(SVG_ICONS[name]))
-            elif name in KIND_ICONS:
-                action.setIcon(markup_icon(KIND_ICONS[name]))
-            self.addAction(action)
-            key = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
-            text = action.text().replace("&", "").rstrip(".")
-            action.setToolTip(f"{text} ({key})" if key else text)
+            elif name == TOOLS_HERE:
+                for tool in window.scene.tools.values():
+                    if tool.icon and tool.action:
+                        self._add(self._find(tool.action), markup_icon(tool.icon))
+            else:
+                self._add(self._find(name), style.standardIcon(STYLE_ICONS[name]) if name in STYLE_ICONS else None)
         self._play = style.standardIcon(PLAY_ICON)
         self._pause = style.standardIcon(PAUSE_ICON)
         self.simulation.stateChanged.connect(self._show_running)
         self.simulation.statusChanged.connect(self._show_speed)
         self._show_running(self.simulation.running)
         self._show_speed()
+
+    def _add(self, action, icon):
+        if icon is not None:
+            action.setIcon(icon)
+        self.addAction(action)
+        key = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
+        text = action.text().replace("&", "").rstrip(".")
+        action.setToolTip(f"{text} ({key})" if key else text)
 
     def _find(self, name: str):
         w = self.window_

@@ -3,7 +3,6 @@
 import pytest
 from PySide6.QtCore import Qt
 
-from robpath.gui.canvas import Mode
 from robpath.model.obstacles import (
     CircleObstacle,
     LObstacle,
@@ -30,7 +29,7 @@ def test_world_is_shown_with_y_up(window):
 
 def test_draw_rect(window, ui):
     ui.trigger("drawRectAction")
-    assert window.scene.mode == Mode.RECT
+    assert window.scene.tool.name == "rect"
     ui.drag((10, 10), (20, 15))
     o = only_obstacle(window)
     assert isinstance(o, RectObstacle)
@@ -112,7 +111,7 @@ def test_escape_cancels_the_drawing(window, ui):
     ui.key(Qt.Key.Key_Return)          # only one point since the cancel: no polygon
     assert window.document.scenario.obstacles == ()
     ui.key(Qt.Key.Key_Escape)          # nothing in progress: back to select
-    assert window.scene.mode == Mode.SELECT
+    assert window.scene.tool.name == "select"
     assert window.findChild(type(window.actions["selectModeAction"]), "selectModeAction").isChecked()
 
 

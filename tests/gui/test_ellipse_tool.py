@@ -7,7 +7,6 @@ from PySide6.QtGui import QAction
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMenu, QToolBar
 
-from robpath.gui.canvas import Mode
 from robpath.gui.main_window import MainWindow
 from robpath.io import load_scenario
 from robpath.model.obstacles.ellipse import EllipseObstacle
@@ -25,7 +24,7 @@ def test_in_the_obstacle_menu_and_on_the_toolbar_with_its_icon_and_key(window):
 def draw_by_the_toolbar(window, ui):
     bar = window.findChild(QToolBar, "mainToolBar")
     QTest.mouseClick(bar.widgetForAction(window.findChild(QAction, "drawEllipseAction")), Qt.MouseButton.LeftButton)
-    assert window.scene.mode == Mode.ELLIPSE
+    assert window.scene.tool.name == "ellipse"
     ui.drag((20, 20), (30, 26))
 
 

@@ -7,7 +7,6 @@ from PySide6.QtGui import QAction
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QLabel, QPushButton
 
-from robpath.gui.live_tools import Tool
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
 from robpath.model.params import World
@@ -125,23 +124,23 @@ def test_after_choosing_by_id_the_arrows_drive_at_once_wherever_the_focus_is(win
 # --- 3: "Pick on canvas" ends with the dialog, Esc or V -------------------------------------------------------
 def test_pick_on_canvas_ends_when_the_dialog_closes_and_with_escape_or_v(window, ui):
     opened(window)
-    tools = window.live_tools
+    scene = window.scene
     dialog = window.live_actions.show_manual_dialog()
     pick = dialog.findChild(QPushButton, "manualPickButton")
     pick.click()
-    assert tools.tool == Tool.PICK_ROBOT
+    assert scene.tool.name == "pick-robot"
     dialog.close()
-    assert tools.tool == Tool.NONE
+    assert not scene.tool.live                                 # no live tool on
     ui.trigger("drawCircleAction")                             # the drawing tools work again
     ui.drag((15.0, 15.0), (17.0, 15.0))
     assert len(window.document.scenario.obstacles) == 2
     dialog = window.live_actions.show_manual_dialog()
     pick.click()
     QTest.keyClick(window.view, Qt.Key.Key_Escape)
-    assert tools.tool == Tool.NONE
+    assert not scene.tool.live                                 # no live tool on
     pick.click()
     ui.trigger("selectModeAction")                             # V
-    assert tools.tool == Tool.NONE
+    assert not scene.tool.live                                 # no live tool on
     dialog.close()
 
 
@@ -205,7 +204,7 @@ def test_enter_in_the_id_field_does_not_also_press_pick_on_canvas(window, ui):
     dialog.id_edit.setFocus()
     QTest.keyClicks(dialog.id_edit, "r2")
     QTest.keyClick(dialog.id_edit, Qt.Key.Key_Return)
-    assert dialog.robot == 1 and window.live_tools.tool == Tool.NONE
+    assert dialog.robot == 1 and not window.scene.tool.live
     dialog.close()
 
 

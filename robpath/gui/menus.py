@@ -40,7 +40,7 @@ def make_action(parent, name: str, text: str, slot=None, checkable: bool = False
 
 class EditorActions:
     """Creates the editor's QActions on ``window`` and the File/Edit/View/Obstacle/Robots/Target menus, and one
-    checkable action per canvas tool of the scene (``tool_actions``), in one group: the active tool's is checked.
+    checkable action per canvas tool of the scene (``tool_actions``): the active tool's is checked.
 
     ``window`` provides the slots: new_scenario, open_dialog, save, save_as, close, undo_stack, controller,
     scene, view, and populate_recent_menu.
@@ -49,10 +49,15 @@ class EditorActions:
     def __init__(self, window):
         self.window = window
         self.by_name: dict[str, QAction] = {}
+        # The editing tools' entries look like radio buttons (at most one checked: none while a tool without an
+        # action of its own, Pick robot, is on), the live tools' like check boxes, as Manual Command's always did;
+        # show_tool keeps exactly the active tool's checked across both.
         self.tool_group = QActionGroup(window)
-        # at most one checked: none while a tool without an action of its own (Pick robot) is on
         self.tool_group.setExclusionPolicy(QActionGroup.ExclusionPolicy.ExclusiveOptional)
-        self.tool_group.triggered.connect(self._on_tool_action)
+        self.live_tool_group = QActionGroup(window)
+        self.live_tool_group.setExclusionPolicy(QActionGroup.ExclusionPolicy.None_)
+        for group in (self.tool_group, self.live_tool_group):
+            group.triggered.connect(self._on_tool_action)
         self._tool_of: dict[QAction, object] = {}
         self._make_actions()
         self._make_tool_actions()
@@ -101,8 +106,9 @@ class EditorActions:
     def _make_tool_actions(self):
         for tool in self.window.scene.tools.values():
             if tool.action:
+                group = self.live_tool_group if tool.live else self.tool_group
                 action = make_action(self.window, tool.action, tool.label, checkable=True, tip=tool.tooltip,
-                                     group=self.tool_group, shortcut=tool.shortcut)
+                                     group=group, shortcut=tool.shortcut)
                 self.by_name[tool.action] = action
                 self._tool_of[action] = tool
 

@@ -115,8 +115,8 @@ def test_tools_switch_by_their_keys(window, ui):
         QTest.keySequence(window.view, key)
         assert window.scene.tool.name == name, key
         assert mode_label(window).startswith(f"{title}: "), key
-        checked = [a.objectName() for a in window.actions.tool_group.actions() if a.isChecked()]
-        assert checked == [window.scene.tool.action], key
+        names = [t.action for t in window.scene.tools.values() if t.action]
+        assert [n for n in names if action(window, n).isChecked()] == [window.scene.tool.action], key
     QTest.keySequence(window.view, "Ctrl+D")                   # a live tool's key turns it on ...
     assert window.scene.tool.name == "drag-obstacle"
     QTest.keySequence(window.view, "Ctrl+D")                   # ... and off again, back to Select

@@ -248,7 +248,7 @@ class EditorScene(QGraphicsScene):
         if tool is not self.tool:
             self.tool = tool
             self.toolChanged.emit(tool)
-            tool.activate()
+        tool.activate()
 
     @property
     def drawing(self) -> bool:

@@ -79,7 +79,8 @@ class CanvasTool:
 
     # --- the hooks ------------------------------------------------------------------------------------------
     def activate(self):
-        """The tool was chosen (after the canvas said so): say how it is used, if it needs saying."""
+        """The tool was chosen (after the canvas said so), or chosen again while on: say how it is used, if that
+        needs saying."""
 
     def press(self, event) -> bool:
         return False

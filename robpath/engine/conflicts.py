@@ -14,7 +14,7 @@ rounds of the T3 matching.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -29,6 +29,7 @@ __all__ = [
     "ConflictSettings",
     "ConflictNet",
     "PairGeometry",
+    "PairRecords",
     "closest_approach",
     "pair_geometry",
     "greedy_matching",
@@ -323,6 +324,112 @@ def greedy_matching(n_robots: int, i: np.ndarray, j: np.ndarray, d_min: np.ndarr
     return order[np.sort(np.concatenate(accepted))]
 
 
+@dataclass(frozen=True)
+class PairRecords:
+    """The auxiliary place K: one row per pair record ⟨w, l, created, swaps, since, key_w, key_l⟩
+    (``docs/model.md`` §5.1). A value: :meth:`keep`, :meth:`append` and :meth:`swapped` return new records.
+
+    winner, loser : (K,) intp robot indices; created : (K,) int64, the step of T3 [step]; swaps : (K,) int64,
+    the T4' firings so far; since : (K,) int64, the step of creation or of the last swap [step];
+    key_winner, key_loser : (K,) float, the priority keys frozen at T3 (smaller wins).
+
+    >>> k = PairRecords.created_at(7, np.array([0, 2]), np.array([1, 3]), np.array([0.5, 1.0]), np.array([2.0, 3.0]))
+    >>> k = k.append(PairRecords.empty()).keep(np.array([False, True]))
+    >>> len(k), k.winner.tolist(), k.created.tolist()
+    (1, [2], [7])
+    """
+
+    winner: np.ndarray
+    loser: np.ndarray
+    created: np.ndarray
+    swaps: np.ndarray
+    since: np.ndarray
+    key_winner: np.ndarray
+    key_loser: np.ndarray
+
+    @classmethod
+    def empty(cls) -> PairRecords:
+        """No records (K = ∅)."""
+        index, step, key = np.empty(0, dtype=np.intp), np.empty(0, dtype=np.int64), np.empty(0, dtype=float)
+        return cls(index, index, step, step, step, key, key)
+
+    @classmethod
+    def created_at(cls, step: int, winner: np.ndarray, loser: np.ndarray, key_winner: np.ndarray,
+                   key_loser: np.ndarray) -> PairRecords:
+        """New records made by T3 at ``step``: no swaps yet; (k,) arrays each."""
+        k = len(winner)
+        return cls(winner, loser, np.full(k, step, dtype=np.int64), np.zeros(k, dtype=np.int64),
+                   np.full(k, step, dtype=np.int64), key_winner, key_loser)
+
+    def __len__(self) -> int:
+        return len(self.winner)
+
+    def columns(self) -> tuple[np.ndarray, ...]:
+        """The arrays in field order."""
+        return tuple(getattr(self, f.name) for f in fields(self))
+
+    def keep(self, rows: np.ndarray) -> PairRecords:
+        """The records at ``rows``, a (K,) bool mask or an array of record indices."""
+        return PairRecords(*(column[rows] for column in self.columns()))
+
+    def append(self, other: PairRecords) -> PairRecords:
+        """These records followed by ``other``'s."""
+        return PairRecords(*(np.concatenate((mine, theirs)) for mine, theirs in zip(self.columns(), other.columns())))
+
+    def swapped(self, swap: np.ndarray, step: int) -> PairRecords:
+        """T4' on the records where ``swap`` (K,) bool: winner and loser (and their keys) change roles at ``step``."""
+        return PairRecords(winner=np.where(swap, self.loser, self.winner),
+                           loser=np.where(swap, self.winner, self.loser), created=self.created,
+                           swaps=self.swaps + swap, since=np.where(swap, step, self.since),
+                           key_winner=np.where(swap, self.key_loser, self.key_winner),
+                           key_loser=np.where(swap, self.key_winner, self.key_loser))
+
+
+class _RecordColumn:
+    """``ConflictNet.rec_NAME``: the column NAME of the net's :class:`PairRecords`, to read and to replace."""
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.column = name.removeprefix("rec_")
+
+    def __get__(self, net, owner=None):
+        return self if net is None else getattr(net.records, self.column)
+
+    def __set__(self, net, value) -> None:
+        net.records = replace(net.records, **{self.column: value})
+
+
+class _NearPairs(NamedTuple):
+    """near_pair after T3: each (robot, member) conflicting pair with the robot outside P4 and the member in it.
+
+    robot, member : (M,) intp; d_min : (M,) [m] their closest approach; near : (N,) bool, near_pair(i)
+    """
+
+    robot: np.ndarray
+    member: np.ndarray
+    d_min: np.ndarray
+    near: np.ndarray
+
+
+@dataclass
+class _StepState:
+    """What the phases of one update read: the step, the continuous state at its start (see
+    :meth:`ConflictNet.update`), the conflicting pairs a < b with their closest approach d_min, t* (C,) each,
+    and near_pair once evaluated after T3."""
+
+    step: int
+    pos: np.ndarray
+    vel: np.ndarray
+    radius: np.ndarray
+    rho_g: np.ndarray
+    arrived: np.ndarray
+    stuck_steps: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    d_min: np.ndarray
+    t_star: np.ndarray
+    near: _NearPairs | None = None
+
+
 class ConflictNet:
     """The marking of the conflict net for N robots, as arrays, and its synchronous update.
 
@@ -339,12 +446,18 @@ class ConflictNet:
         the pair coming clear, else -1
       renegotiated : (N,) bool, True for both members of a record between the same two robots as their last
         one, which timed out (the Simulation's stuck detector then keeps counting, ``docs/crowds.md`` §5)
-    The records K (axis 0 is the record):
-      rec_winner, rec_loser : (K,) intp; rec_created : (K,) int [step]; rec_swaps : (K,) int;
-      rec_since : (K,) int, step of creation or of the last swap [step];
-      rec_key_winner, rec_key_loser : (K,) float, the priority keys frozen at T3 (smaller wins)
+    records : PairRecords, the records K (axis 0 is the record); ``rec_winner``, ``rec_loser``, ``rec_created``,
+      ``rec_swaps``, ``rec_since``, ``rec_key_winner`` and ``rec_key_loser`` name its columns
     counters : dict[str, int], cumulative firing counts (see ``_COUNTER_NAMES``).
     """
+
+    rec_winner = _RecordColumn()
+    rec_loser = _RecordColumn()
+    rec_created = _RecordColumn()
+    rec_swaps = _RecordColumn()
+    rec_since = _RecordColumn()
+    rec_key_winner = _RecordColumn()
+    rec_key_loser = _RecordColumn()
 
     def __init__(self, n_robots: int, settings: ConflictSettings | None = None):
         if isinstance(n_robots, bool) or not isinstance(n_robots, (int, np.integer)) or n_robots < 0:
@@ -366,13 +479,7 @@ class ConflictNet:
         self.timed_out = np.zeros(n, dtype=bool)
         self.timed_out_with = np.full(n, -1, dtype=np.intp)
         self.renegotiated = np.zeros(n, dtype=bool)
-        self.rec_winner = np.empty(0, dtype=np.intp)
-        self.rec_loser = np.empty(0, dtype=np.intp)
-        self.rec_created = np.empty(0, dtype=np.int64)
-        self.rec_swaps = np.empty(0, dtype=np.int64)
-        self.rec_since = np.empty(0, dtype=np.int64)
-        self.rec_key_winner = np.empty(0, dtype=float)
-        self.rec_key_loser = np.empty(0, dtype=float)
+        self.records = PairRecords.empty()
         self.counters = {name: 0 for name in _COUNTER_NAMES}
         self.started = False
         self.last_step: int | None = None
@@ -381,7 +488,7 @@ class ConflictNet:
     @property
     def n_records(self) -> int:
         """|K|, the number of pair records."""
-        return len(self.rec_winner)
+        return len(self.records)
 
     def start(self) -> None:
         """Raise the start signal. It stays raised until :meth:`reset`: from the next update on, T1 moves
@@ -403,7 +510,8 @@ class ConflictNet:
     # ------------------------------------------------------------------ update
     def update(self, step: int, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray, rho_g: np.ndarray,
                arrived: np.ndarray, stuck_steps: np.ndarray, pairs: np.ndarray) -> None:
-        """Fire the transitions of one step, in the phase order T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1.
+        """Fire the transitions of one step: run the phases of :attr:`PHASES` in order (T9, T4, T4', T8, T5/T6,
+        T3/T3', T7, T2, T1).
 
         step : int, the step counter [steps], increasing by one per call
         pos : (N, 2) float [m]; vel : (N, 2) float [m/s], the velocities the robots moved with last step
@@ -412,9 +520,17 @@ class ConflictNet:
         pairs : (2, P) int, candidate pairs with |p_i − p_j| ≤ max R_c (each unordered pair at most once;
           the orientation does not matter). Pairs farther apart than their R_c are ignored.
         """
+        st = self._step_state(step, pos, vel, radius, rho_g, arrived, stuck_steps, pairs)
+        self.last_step = st.step
+        self.last_pos = st.pos.copy()          # where the robots stood when the marking was decided
+        self.fired.fill(-1)
+        self.timed_out.fill(False)
+        for phase in self.PHASES:
+            phase(self, st)
+
+    def _step_state(self, step, pos, vel, radius, rho_g, arrived, stuck_steps, pairs) -> _StepState:
+        """The inputs of :meth:`update` checked and converted, with the predicate conflict evaluated once."""
         n = self.n_robots
-        s = self.settings
-        step = int(step)
         pos = np.asarray(pos, dtype=float)
         vel = np.asarray(vel, dtype=float)
         radius = np.asarray(radius, dtype=float)
@@ -427,159 +543,182 @@ class ConflictNet:
                 f"update: expected pos and vel of shape ({n}, 2) and radius, rho_g, arrived, stuck_steps of "
                 f"shape ({n},), got {pos.shape}, {vel.shape}, {radius.shape}, {np.shape(rho_g)}, "
                 f"{arrived.shape}, {stuck_steps.shape}")
-        self.last_step = step
-        self.last_pos = pos.copy()          # where the robots stood when the marking was decided
-        place = self.place
-        fired = self.fired
-        fired.fill(-1)
-        self.timed_out.fill(False)
-        counters = self.counters
-
-        # Predicates on the continuous state, once per step. Only conflicting pairs are kept; a < b.
+        # Only conflicting pairs are kept, as a < b.
         a = np.minimum(pairs[0], pairs[1])
         b = np.maximum(pairs[0], pairs[1])
-        keep = a != b
-        a, b = a.compress(keep), b.compress(keep)      # compress: several times faster than a[mask] here
-        geo = pair_geometry(pos, vel, radius, a, b, s)
+        distinct = a != b
+        a, b = a.compress(distinct), b.compress(distinct)      # compress: several times faster than a[mask] here
+        geo = pair_geometry(pos, vel, radius, a, b, self.settings)
         conflicting = geo.conflict()
-        ca, cb = a.compress(conflicting), b.compress(conflicting)
-        cd, ct = geo.d_min.compress(conflicting), geo.t_star.compress(conflicting)
+        return _StepState(step=int(step), pos=pos, vel=vel, radius=radius, rho_g=rho_g, arrived=arrived,
+                          stuck_steps=stuck_steps, a=a.compress(conflicting), b=b.compress(conflicting),
+                          d_min=geo.d_min.compress(conflicting), t_star=geo.t_star.compress(conflicting))
 
-        def free_conflict(free: np.ndarray) -> np.ndarray:
-            """(N,) bool: ∃j conflict(i, j) ∧ free(j), for the given free mask."""
-            out = np.zeros(n, dtype=bool)
-            out[ca[free[cb]]] = True
-            out[cb[free[ca]]] = True
-            return out
+    def _move(self, mask: np.ndarray, target: np.int8, transition: Transition, step: int) -> int:
+        """Fire ``transition`` for the tokens in ``mask`` (N,) bool: they enter ``target`` at ``step``.
+        Returns how many fired."""
+        self.place[mask] = target
+        self.fired[mask] = transition
+        self.entered[mask] = step
+        return int(np.count_nonzero(mask))
 
-        def free_mask() -> np.ndarray:
-            return (place == _P2) | (place == _P3) | (place == _P5)
+    def _unfired(self, place: np.int8) -> np.ndarray:
+        """(N,) bool: the tokens in ``place`` that have not fired this step."""
+        return (self.place == place) & (self.fired < 0)
 
-        def move(mask: np.ndarray, target: np.int8, transition: Transition) -> int:
-            place[mask] = target
-            fired[mask] = transition
-            self.entered[mask] = step
-            return int(np.count_nonzero(mask))
+    def _free(self) -> np.ndarray:
+        """(N,) bool: free(j), j in P2, P3 or P5, on the marking as it stands."""
+        place = self.place
+        return (place == _P2) | (place == _P3) | (place == _P5)
 
-        # T9 arrive: P2/P5 -> P1.
-        counters["arrivals"] += move(((place == _P2) | (place == _P5)) & arrived, _P1, Transition.T9_ARRIVE)
+    def _conflict_with_free(self, st: _StepState) -> np.ndarray:
+        """(N,) bool: ∃j conflict(i, j) ∧ free(j), free on the marking as it stands."""
+        free = self._free()
+        out = np.zeros(self.n_robots, dtype=bool)
+        out[st.a[free[st.b]]] = True
+        out[st.b[free[st.a]]] = True
+        return out
 
-        # T4 resolve: records that are clear or older than t_neg release both robots to P5.
-        if self.n_records:
-            rw, rl = self.rec_winner, self.rec_loser
-            clear = pair_geometry(pos, vel, radius, rw, rl, s).clear()
-            too_old = (step - self.rec_created) > s.t_neg
-            done = clear | too_old
-            if done.any():
-                members = np.concatenate((rw[done], rl[done]))
-                released = np.zeros(n, dtype=bool)
-                released[members] = True
-                move(released, _P5, Transition.T4_RESOLVE)
-                stale = done & ~clear               # timed out without the pair coming clear
-                self.timed_out_with[members] = -1
-                self.timed_out_with[rw[stale]] = rl[stale]
-                self.timed_out_with[rl[stale]] = rw[stale]
-                self.renegotiated[members] = False
-                self.partner[members] = -1
-                self.winner[members] = False
-                self.timed_out[rl[done & ~clear]] = True
-                counters["resolved"] += int(np.count_nonzero(done))
-                counters["timeouts"] += int(np.count_nonzero(too_old & ~clear))
-                self._keep_records(~done)
+    # The phases, in firing order (docs/model.md §5.4). Each takes the step's _StepState; a token fires at most
+    # once per step, so a phase only looks at the tokens that have not fired yet.
+    def _t9_arrive(self, st: _StepState) -> None:
+        """T9 arrive: P2/P5 -> P1 for the robots that arrived."""
+        arriving = ((self.place == _P2) | (self.place == _P5)) & st.arrived
+        self.counters["arrivals"] += self._move(arriving, _P1, Transition.T9_ARRIVE, st.step)
 
-        # T4' swap: a winner without progress for W steps (counted since it became the winner) hands over.
-        if self.n_records:
-            rw, rl = self.rec_winner, self.rec_loser
-            blocked = np.minimum(stuck_steps[rw], step - self.rec_since) >= s.progress_window
-            swap = blocked & (self.rec_swaps < s.max_swaps)
-            if swap.any():
-                old_w, old_l = rw[swap], rl[swap]
-                self.rec_winner = np.where(swap, rl, rw)
-                self.rec_loser = np.where(swap, rw, rl)
-                self.rec_key_winner, self.rec_key_loser = (
-                    np.where(swap, self.rec_key_loser, self.rec_key_winner),
-                    np.where(swap, self.rec_key_winner, self.rec_key_loser))
-                self.rec_swaps = self.rec_swaps + swap
-                self.rec_since = np.where(swap, step, self.rec_since)
-                self.winner[old_w] = False
-                self.winner[old_l] = True
-                # Waiters name a record by its winner; rename theirs so T8 still finds it.
-                rename = np.arange(n)
-                rename[old_w] = old_l
-                waiting = place == _P6
-                self.waits_on[waiting] = rename[self.waits_on[waiting]]
-                counters["swaps"] += int(np.count_nonzero(swap))
+    def _t4_resolve(self, st: _StepState) -> None:
+        """T4 resolve: records that are clear or older than t_neg leave K and release both robots to P5."""
+        if not self.n_records:
+            return
+        n, records = self.n_robots, self.records
+        rw, rl = records.winner, records.loser
+        clear = pair_geometry(st.pos, st.vel, st.radius, rw, rl, self.settings).clear()
+        too_old = (st.step - records.created) > self.settings.t_neg
+        done = clear | too_old
+        if not done.any():
+            return
+        members = np.concatenate((rw[done], rl[done]))
+        released = np.zeros(n, dtype=bool)
+        released[members] = True
+        self._move(released, _P5, Transition.T4_RESOLVE, st.step)
+        stale = done & ~clear               # timed out without the pair coming clear
+        self.timed_out_with[members] = -1
+        self.timed_out_with[rw[stale]] = rl[stale]
+        self.timed_out_with[rl[stale]] = rw[stale]
+        self.renegotiated[members] = False
+        self.partner[members] = -1
+        self.winner[members] = False
+        self.timed_out[rl[stale]] = True
+        self.counters["resolved"] += int(np.count_nonzero(done))
+        self.counters["timeouts"] += int(np.count_nonzero(too_old & ~clear))
+        self.records = records.keep(~done)
 
-        # T8 resume: P6 -> P2 when the awaited record is gone or the wait is older than t_wait.
-        waiting = (place == _P6) & (fired < 0)
-        if waiting.any():
-            awaited = np.where(waiting, self.waits_on, 0)
-            present = waiting & (awaited >= 0) & (place[awaited] == _P4) & self.winner[awaited]
-            too_long = waiting & ((step - self.entered) > s.t_wait)
-            resume = waiting & (~present | too_long)
-            counters["wait_timeouts"] += int(np.count_nonzero(resume & present))
-            counters["resumed"] += move(resume, _P2, Transition.T8_RESUME)
-            self.waits_on[resume] = -1
+    def _t4prime_swap(self, st: _StepState) -> None:
+        """T4' swap: a winner without progress for W steps (counted since it became the winner) hands over to
+        its loser, at most S_max times per record. No token moves."""
+        if not self.n_records:
+            return
+        s, records = self.settings, self.records
+        blocked = np.minimum(st.stuck_steps[records.winner], st.step - records.since) >= s.progress_window
+        swap = blocked & (records.swaps < s.max_swaps)
+        if not swap.any():
+            return
+        old_w, old_l = records.winner[swap], records.loser[swap]
+        self.records = records.swapped(swap, st.step)
+        self.winner[old_w] = False
+        self.winner[old_l] = True
+        # Waiters name a record by its winner; rename theirs so T8 still finds it.
+        rename = np.arange(self.n_robots)
+        rename[old_w] = old_l
+        waiting = self.place == _P6
+        self.waits_on[waiting] = rename[self.waits_on[waiting]]
+        self.counters["swaps"] += int(np.count_nonzero(swap))
 
-        # T5 free / T6 again: P5 robots past their dwell leave to P3 on a conflict with a free robot, else P2.
-        checking = (place == _P5) & (fired < 0) & ((step - self.entered) >= s.min_dwell)
-        if checking.any():
-            again = checking & free_conflict(free_mask())
-            counters["again"] += move(again, _P3, Transition.T6_AGAIN)
-            counters["freed"] += move(checking & ~again, _P2, Transition.T5_FREE)
+    def _t8_resume(self, st: _StepState) -> None:
+        """T8 resume: P6 -> P2 when the awaited record is gone or the wait is older than t_wait."""
+        waiting = self._unfired(_P6)
+        if not waiting.any():
+            return
+        place = self.place
+        awaited = np.where(waiting, self.waits_on, 0)
+        present = waiting & (awaited >= 0) & (place[awaited] == _P4) & self.winner[awaited]
+        too_long = waiting & ((st.step - self.entered) > self.settings.t_wait)
+        resume = waiting & (~present | too_long)
+        self.counters["wait_timeouts"] += int(np.count_nonzero(resume & present))
+        self.counters["resumed"] += self._move(resume, _P2, Transition.T8_RESUME, st.step)
+        self.waits_on[resume] = -1
 
-        # T3 negotiate / T3' drop, on the P3 robots that have not fired this step.
-        eligible = (place == _P3) & (fired < 0)
-        if eligible.any():
-            has_free = free_conflict(free_mask())  # T3' sees the marking at the start of this phase
-            both = eligible[ca] & eligible[cb]
-            if both.any():
-                pa, pb = ca[both], cb[both]
-                chosen = greedy_matching(n, pa, pb, cd[both], ct[both])
-                self._negotiate(step, pa[chosen], pb[chosen], rho_g)
-            drop = eligible & (place == _P3) & ~has_free
-            counters["dropped"] += move(drop, _P2, Transition.T3_DROP)
+    def _t5_t6_free_or_again(self, st: _StepState) -> None:
+        """T5 free / T6 again: P5 robots past their dwell leave to P3 on a conflict with a free robot, else P2."""
+        checking = self._unfired(_P5) & ((st.step - self.entered) >= self.settings.min_dwell)
+        if not checking.any():
+            return
+        again = checking & self._conflict_with_free(st)
+        self.counters["again"] += self._move(again, _P3, Transition.T6_AGAIN, st.step)
+        self.counters["freed"] += self._move(checking & ~again, _P2, Transition.T5_FREE, st.step)
 
-        # near_pair with the records as they stand after T3; shared by T7 and T2 (T7 does not touch K).
-        in_pair = place == _P4
-        near_a = in_pair[cb] & ~in_pair[ca]  # robot ca is near the record of cb
-        near_b = in_pair[ca] & ~in_pair[cb]
-        near_robot = np.concatenate((ca[near_a], cb[near_b]))
-        near_member = np.concatenate((cb[near_a], ca[near_b]))
-        near = np.zeros(n, dtype=bool)
-        near[near_robot] = True
+    def _t3_negotiate_or_drop(self, st: _StepState) -> None:
+        """T3 negotiate / T3' drop, on the P3 robots that have not fired this step: the matched conflicting pairs
+        enter K, and the P3 robots left without a conflict with a free robot go back to P2."""
+        eligible = self._unfired(_P3)
+        if not eligible.any():
+            return
+        has_free = self._conflict_with_free(st)  # T3' sees the marking at the start of this phase
+        both = eligible[st.a] & eligible[st.b]
+        if both.any():
+            pa, pb = st.a[both], st.b[both]
+            chosen = greedy_matching(self.n_robots, pa, pb, st.d_min[both], st.t_star[both])
+            self._negotiate(st.step, pa[chosen], pb[chosen], st.rho_g)
+        drop = eligible & (self.place == _P3) & ~has_free
+        self.counters["dropped"] += self._move(drop, _P2, Transition.T3_DROP, st.step)
 
-        # T7 wait: P2/P3 robots near a pair become static, waiting on the closest-approaching record.
-        wait = ((place == _P2) | (place == _P3)) & (fired < 0) & near
-        if wait.any():
-            sel = wait[near_robot]
-            robots, members = near_robot[sel], near_member[sel]
-            d = np.concatenate((cd[near_a], cd[near_b]))[sel]
-            order = np.lexsort((members, d, robots))
-            robots, members = robots[order], members[order]
-            first = np.ones(len(robots), dtype=bool)
-            first[1:] = robots[1:] != robots[:-1]
-            robots, members = robots[first], members[first]
-            self.waits_on[robots] = np.where(self.winner[members], members, self.partner[members])
-            counters["waits"] += move(wait, _P6, Transition.T7_WAIT)
+    def _near_pair(self, st: _StepState) -> None:
+        """near_pair (a predicate, no transition): evaluated on the records as they stand after T3, and shared by
+        T7 and T2 (T7 does not touch K)."""
+        in_pair = self.place == _P4
+        a, b = st.a, st.b
+        near_a = in_pair[b] & ~in_pair[a]  # robot a is near the record of b
+        near_b = in_pair[a] & ~in_pair[b]
+        robot = np.concatenate((a[near_a], b[near_b]))
+        near = np.zeros(self.n_robots, dtype=bool)
+        near[robot] = True
+        st.near = _NearPairs(robot=robot, member=np.concatenate((b[near_a], a[near_b])),
+                             d_min=np.concatenate((st.d_min[near_a], st.d_min[near_b])), near=near)
 
-        # T2 detect: P2 -> P3 on a conflict with a free robot, unless near a pair.
-        detect = (place == _P2) & (fired < 0) & ~near
+    def _t7_wait(self, st: _StepState) -> None:
+        """T7 wait: P2/P3 robots near a pair become static, waiting on the closest-approaching record."""
+        near = st.near
+        place = self.place
+        wait = ((place == _P2) | (place == _P3)) & (self.fired < 0) & near.near
+        if not wait.any():
+            return
+        sel = wait[near.robot]
+        robots, members, d = near.robot[sel], near.member[sel], near.d_min[sel]
+        order = np.lexsort((members, d, robots))
+        robots, members = robots[order], members[order]
+        first = np.ones(len(robots), dtype=bool)
+        first[1:] = robots[1:] != robots[:-1]
+        robots, members = robots[first], members[first]
+        self.waits_on[robots] = np.where(self.winner[members], members, self.partner[members])
+        self.counters["waits"] += self._move(wait, _P6, Transition.T7_WAIT, st.step)
+
+    def _t2_detect(self, st: _StepState) -> None:
+        """T2 detect: P2 -> P3 on a conflict with a free robot, unless near a pair."""
+        detect = self._unfired(_P2) & ~st.near.near
         if detect.any():
-            counters["detected"] += move(detect & free_conflict(free_mask()), _P3, Transition.T2_DETECT)
+            detect &= self._conflict_with_free(st)
+            self.counters["detected"] += self._move(detect, _P3, Transition.T2_DETECT, st.step)
 
-        # T1 start.
+    def _t1_start(self, st: _StepState) -> None:
+        """T1 start: P1 -> P2 for the robots that have not arrived, once the start signal is raised."""
         if self.started:
-            counters["starts"] += move((place == _P1) & (fired < 0) & ~arrived, _P2, Transition.T1_START)
+            start = self._unfired(_P1) & ~st.arrived
+            self.counters["starts"] += self._move(start, _P2, Transition.T1_START, st.step)
 
-    def _keep_records(self, keep: np.ndarray) -> None:
-        self.rec_winner = self.rec_winner[keep]
-        self.rec_loser = self.rec_loser[keep]
-        self.rec_created = self.rec_created[keep]
-        self.rec_swaps = self.rec_swaps[keep]
-        self.rec_since = self.rec_since[keep]
-        self.rec_key_winner = self.rec_key_winner[keep]
-        self.rec_key_loser = self.rec_key_loser[keep]
+    #: The phase table: one update runs these in order (``docs/model.md`` §5.4). Marking-dependent guards (free,
+    #: near_pair) see the marking left by the earlier phases.
+    PHASES = (_t9_arrive, _t4_resolve, _t4prime_swap, _t8_resume, _t5_t6_free_or_again, _t3_negotiate_or_drop,
+              _near_pair, _t7_wait, _t2_detect, _t1_start)
 
     def _negotiate(self, step: int, i: np.ndarray, j: np.ndarray, rho_g: np.ndarray) -> None:
         """T3 for the matched pairs (i[k], j[k]): freeze the priority keys and append the records."""
@@ -600,15 +739,8 @@ class ConflictNet:
         self.renegotiated[loser] = again
         self.winner[w] = True
         self.winner[loser] = False
-        k = len(w)
-        self.rec_winner = np.concatenate((self.rec_winner, w))
-        self.rec_loser = np.concatenate((self.rec_loser, loser))
-        self.rec_created = np.concatenate((self.rec_created, np.full(k, step, dtype=np.int64)))
-        self.rec_swaps = np.concatenate((self.rec_swaps, np.zeros(k, dtype=np.int64)))
-        self.rec_since = np.concatenate((self.rec_since, np.full(k, step, dtype=np.int64)))
-        self.rec_key_winner = np.concatenate((self.rec_key_winner, key[w]))
-        self.rec_key_loser = np.concatenate((self.rec_key_loser, key[loser]))
-        self.counters["negotiated"] += k
+        self.records = self.records.append(PairRecords.created_at(step, w, loser, key[w], key[loser]))
+        self.counters["negotiated"] += len(w)
 
     # ------------------------------------------------------------------ invariants
     def waits_for_edges(self) -> np.ndarray:

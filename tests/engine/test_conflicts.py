@@ -515,7 +515,7 @@ def test_cycle_detection_on_a_corrupted_pairing():
     # l → w and w → l edges by listing the same pair twice, reversed.
     b = negotiated_bench()
     net = b.net
-    net._keep_records(np.array([0, 0]))  # the record twice ...
+    net.records = net.records.keep(np.array([0, 0]))  # the record twice ...
     net.rec_winner = np.array([0, 1])  # ... the second one reversed: edges 1 → 0 and 0 → 1
     net.rec_loser = np.array([1, 0])
     problems = net.check_invariants(b.pos, b.vel, b.radius)

@@ -1,11 +1,12 @@
 """The Petri-net conflict resolver (Task 1–Task 6): the marking as arrays and one synchronous update per step.
 
-Places P1..P6 hold one token per robot (its colour is the robot index); the auxiliary place K holds pair
-records ⟨winner, loser, created, swaps⟩ as parallel arrays. Every step, :meth:`ConflictNet.update` evaluates
-the predicates once on the continuous state (positions and velocities at the start of the step) and fires the
-transitions in the phase order T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1. Each token fires at most once per
-step; marking-dependent guards (``free``, ``near_pair``) see the marking left by the earlier phases, and
-transitions of one phase see the marking at the start of that phase. See ``docs/model.md`` §5.
+Places P1..P6 hold one token per robot (its colour is the robot index); the auxiliary place K holds the pair
+records ⟨winner, loser, created, swaps, since, keys⟩ as one :class:`PairRecords`. Every step,
+:meth:`ConflictNet.update` evaluates the predicates once on the continuous state (positions and velocities at
+the start of the step) and runs the phase table :attr:`ConflictNet.PHASES`, one method per phase, in the order
+T9, T4, T4', T8, T5/T6, T3/T3', T7, T2, T1. Each token fires at most once per step; marking-dependent guards
+(``free``, ``near_pair``) see the marking left by the earlier phases, and transitions of one phase see the
+marking at the start of that phase. See ``docs/model.md`` §5.
 
 Everything is vectorised over robots and candidate pairs; the only loops are over the phases and over the
 rounds of the T3 matching.
@@ -14,7 +15,7 @@ rounds of the T3 matching.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -366,7 +367,7 @@ class PairRecords:
 
     def columns(self) -> tuple[np.ndarray, ...]:
         """The arrays in field order."""
-        return tuple(getattr(self, f.name) for f in fields(self))
+        return (self.winner, self.loser, self.created, self.swaps, self.since, self.key_winner, self.key_loser)
 
     def keep(self, rows: np.ndarray) -> PairRecords:
         """The records at ``rows``, a (K,) bool mask or an array of record indices."""
@@ -748,8 +749,8 @@ class ConflictNet:
         waiting = np.flatnonzero((self.place == _P6) & (self.waits_on >= 0))
         w_of = self.waits_on[waiting]
         l_of = np.where(w_of >= 0, self.partner[w_of], -1)
-        src = np.concatenate((self.rec_loser, waiting, waiting))
-        dst = np.concatenate((self.rec_winner, w_of, l_of))
+        src = np.concatenate((self.records.loser, waiting, waiting))
+        dst = np.concatenate((self.records.winner, w_of, l_of))
         return np.stack((src, dst))
 
     def closing_speeds(self, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
@@ -768,7 +769,7 @@ class ConflictNet:
         place = self.place
         in_pair = place == _P4
         k = self.n_records
-        rw, rl = self.rec_winner, self.rec_loser
+        rw, rl = self.records.winner, self.records.loser
         if np.count_nonzero(in_pair) != 2 * k:
             problems.append(f"pairing: |P4| = {np.count_nonzero(in_pair)} but |K| = {k}")
         members = np.concatenate((rw, rl))
@@ -800,68 +801,69 @@ class ConflictNet:
         robot–robot overlap (5, only with ``check_overlap``; obstacles are not known here), bounded waiting (6)
         and an acyclic waits-for graph (7).
         """
-        problems: list[str] = []
-        n = self.n_robots
-        s = self.settings
         place = self.place
-        if place.shape != (n,) or not np.all((place >= _P1) & (place <= _P6)):
+        if place.shape != (self.n_robots,) or not np.all((place >= _P1) & (place <= _P6)):
             outside = np.flatnonzero((place < _P1) | (place > _P6))[:10]
-            problems.append(f"P-invariant: tokens outside P1..P6 at robots {outside}")
-            return problems
-
-        pairing, fatal = self._pairing_problems()
-        problems += pairing
+            return [f"P-invariant: tokens outside P1..P6 at robots {outside}"]
+        problems, fatal = self._pairing_problems()
         if fatal:
             return problems
-        k = self.n_records
-        rw, rl = self.rec_winner, self.rec_loser
+        problems += self._priority_problems()
+        problems += self._static_problems(pos, vel)
+        if check_overlap:
+            problems += _overlap_problems(pos, radius)
+        problems += self._bounded_waiting_problems()
+        problems += self._waits_for_problems()
+        return problems
 
-        # Priority: the frozen keys decide, ties to the lower index.
-        fresh = self.rec_swaps == 0
-        kw, kl = self.rec_key_winner[fresh], self.rec_key_loser[fresh]
-        ok = (kw < kl) | ((kw == kl) & (rw[fresh] < rl[fresh]))
-        if not np.all(ok):
-            problems.append(f"priority: unswapped records whose winner has the lower priority: "
-                            f"{np.flatnonzero(fresh)[~ok][:10]}")
+    def _priority_problems(self) -> list[str]:
+        """Invariant 3 (priority): in the unswapped records the frozen keys decide, ties to the lower index."""
+        records = self.records
+        fresh = records.swaps == 0
+        kw, kl = records.key_winner[fresh], records.key_loser[fresh]
+        ok = (kw < kl) | ((kw == kl) & (records.winner[fresh] < records.loser[fresh]))
+        if np.all(ok):
+            return []
+        return [f"priority: unswapped records whose winner has the lower priority: {np.flatnonzero(fresh)[~ok][:10]}"]
 
-        # Static: what stands still does; with give_way, who gives way never closes on whom it waits for.
+    def _static_problems(self, pos: np.ndarray, vel: np.ndarray) -> list[str]:
+        """Invariant 4 (static): what stands still does; with give_way, who gives way never closes on whom it
+        waits for."""
+        problems: list[str] = []
+        place = self.place
         held = self.standing()
         speed = np.hypot(vel[:, 0], vel[:, 1])
         moving_held = held & ~(speed <= STATIC_SPEED_TOL)
         if moving_held.any():
             problems.append(f"static: held robots moved: {np.flatnonzero(moving_held)[:10]} "
                             f"(places {place[moving_held][:10]}, speeds {speed[moving_held][:10]})")
-        if s.give_way:
+        if self.settings.give_way:
             closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel)
             if np.any(closing > STATIC_SPEED_TOL):
                 src = self.waits_for_edges()[0]
                 problems.append(f"give way: robots moved toward the robot they wait for: "
                                 f"{src[closing > STATIC_SPEED_TOL][:10]} (closing {closing[closing > 0][:10]})")
+        return problems
 
-        # Safety between robots.
-        if check_overlap and n > 1:
-            from scipy.spatial import cKDTree
+    def _bounded_waiting_problems(self) -> list[str]:
+        """Invariant 6 (bounded waiting): time in P6 ≤ t_wait + 1 steps, record age ≤ t_neg + 1 steps."""
+        if self.last_step is None:
+            return []
+        problems: list[str] = []
+        s = self.settings
+        if np.any(self.last_step - self.entered[self.place == _P6] > s.t_wait + 1):
+            problems.append("bounded waiting: a robot has been in P6 longer than t_wait + 1 steps")
+        if self.n_records and np.any(self.last_step - self.records.created > s.t_neg + 1):
+            problems.append("bounded waiting: a record is older than t_neg + 1 steps")
+        return problems
 
-            tree = cKDTree(pos)
-            close = tree.query_pairs(2.0 * float(radius.max()), output_type="ndarray")
-            if len(close):
-                i, j = close[:, 0], close[:, 1]
-                gap = np.hypot(*(pos[i] - pos[j]).T) - (radius[i] + radius[j])
-                bad = gap < -OVERLAP_TOL
-                if bad.any():
-                    problems.append(f"safety: overlapping robots {close[bad][:10].tolist()}")
-
-        # Bounded waiting.
-        if self.last_step is not None:
-            waiting = place == _P6
-            if np.any(self.last_step - self.entered[waiting] > s.t_wait + 1):
-                problems.append("bounded waiting: a robot has been in P6 longer than t_wait + 1 steps")
-            if k and np.any(self.last_step - self.rec_created > s.t_neg + 1):
-                problems.append("bounded waiting: a record is older than t_neg + 1 steps")
-
-        # Waits-for graph: P6 robots wait on a present record, nobody waits on a P6 robot, and no cycle.
+    def _waits_for_problems(self) -> list[str]:
+        """Invariant 7 (waits-for): P6 robots wait on a present record, nobody waits on a P6 robot, and no cycle."""
+        n = self.n_robots
+        place = self.place
         waiting = place == _P6
         wo = self.waits_on
+        problems: list[str] = []
         if np.any(wo[~waiting] != -1):
             problems.append("waits-for: waits_on set for a robot outside P6")
         target = wo[waiting]
@@ -876,6 +878,23 @@ class ConflictNet:
             if _has_cycle(n, edges):
                 problems.append("waits-for: the graph has a cycle")
         return problems
+
+
+def _overlap_problems(pos: np.ndarray, radius: np.ndarray) -> list[str]:
+    """Invariant 5 (safety between robots): no two robots overlap by more than OVERLAP_TOL."""
+    if len(pos) < 2:
+        return []
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(pos)
+    close = tree.query_pairs(2.0 * float(radius.max()), output_type="ndarray")
+    if len(close):
+        i, j = close[:, 0], close[:, 1]
+        gap = np.hypot(*(pos[i] - pos[j]).T) - (radius[i] + radius[j])
+        bad = gap < -OVERLAP_TOL
+        if bad.any():
+            return [f"safety: overlapping robots {close[bad][:10].tolist()}"]
+    return []
 
 
 def _has_cycle(n: int, edges: np.ndarray) -> bool:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ from hypothesis import strategies as st
 from robpath.engine.conflicts import (
     ConflictNet,
     ConflictSettings,
+    PairRecords,
     Place,
     Transition,
     closest_approach,
@@ -529,6 +532,55 @@ def test_reset_clears_everything():
     b.net.reset()
     assert np.all(b.net.place == P1) and b.net.n_records == 0 and not b.net.started
     assert all(v == 0 for v in b.net.counters.values()) and np.all(b.net.waits_on == -1)
+
+
+# --------------------------------------------------------------------------- the records K and the phase table
+def hand_made_records() -> PairRecords:
+    """Three records with a different value in every cell, so that a row or column mixed up shows."""
+    return PairRecords(winner=np.array([0, 2, 4], dtype=np.intp), loser=np.array([1, 3, 5], dtype=np.intp),
+                       created=np.array([10, 11, 12], dtype=np.int64), swaps=np.array([0, 1, 2], dtype=np.int64),
+                       since=np.array([20, 21, 22], dtype=np.int64), key_winner=np.array([0.5, 1.5, 2.5]),
+                       key_loser=np.array([3.5, 4.5, 5.5]))
+
+
+def rows(records: PairRecords) -> list[tuple]:
+    return list(zip(*(column.tolist() for column in records.columns())))
+
+
+def test_pair_records_keep_append_and_swap_whole_rows():
+    k = hand_made_records()
+    assert len(k) == 3 and len(PairRecords.empty()) == 0
+    assert rows(k.keep(np.array([True, False, True]))) == [(0, 1, 10, 0, 20, 0.5, 3.5), (4, 5, 12, 2, 22, 2.5, 5.5)]
+    assert rows(k.keep(np.array([2, 2]))) == [(4, 5, 12, 2, 22, 2.5, 5.5)] * 2      # index arrays too
+    new = PairRecords.created_at(30, np.array([6], dtype=np.intp), np.array([7], dtype=np.intp), np.array([0.1]),
+                                 np.array([0.2]))
+    assert rows(new) == [(6, 7, 30, 0, 30, 0.1, 0.2)]                                # no swaps, since = created
+    both = k.append(new)
+    assert rows(both) == rows(k) + rows(new)
+    assert [c.dtype for c in both.columns()] == [c.dtype for c in k.columns()]
+    assert [c.dtype for c in PairRecords.empty().append(new).columns()] == [c.dtype for c in k.columns()]
+    assert rows(k.append(PairRecords.empty())) == rows(k) and len(k.keep(np.zeros(3, bool))) == 0
+    swapped = k.swapped(np.array([False, True, False]), 40)
+    assert rows(swapped) == [(0, 1, 10, 0, 20, 0.5, 3.5), (3, 2, 11, 2, 40, 4.5, 1.5), (4, 5, 12, 2, 22, 2.5, 5.5)]
+    assert rows(k) == rows(hand_made_records())                                      # a value: k is unchanged
+
+
+def test_the_nets_rec_columns_read_and_replace_its_records():
+    net = negotiated_bench().net
+    assert net.rec_winner is net.records.winner and net.rec_key_loser is net.records.key_loser
+    net.rec_loser = np.array([2])
+    assert net.records.loser.tolist() == [2] and net.rec_loser.tolist() == [2]
+
+
+def test_the_phase_table_fires_the_transitions_in_the_documented_order():
+    # Each phase's docstring opens with the transitions it fires ("T5 free / T6 again: ...").
+    heads = [phase.__doc__.split(":")[0] for phase in ConflictNet.PHASES]
+    fired = ["/".join(re.findall(r"T\d'?", head)) for head in heads]
+    assert heads[fired.index("T7") - 1].startswith("near_pair")       # evaluated after T3, read by T7 and T2
+    documented = re.search(r"Phase order: ([^;]*);", (Path(__file__).resolve().parents[2] / "docs" / "model.md")
+                           .read_text(encoding="utf-8")).group(1)
+    assert [f for f in fired if f] == documented.split(", ") == ["T9", "T4", "T4'", "T8", "T5/T6", "T3/T3'", "T7",
+                                                                 "T2", "T1"]
 
 
 # --------------------------------------------------------------------------- random inputs

@@ -325,10 +325,12 @@ def greedy_matching(n_robots: int, i: np.ndarray, j: np.ndarray, d_min: np.ndarr
     return order[np.sort(np.concatenate(accepted))]
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True, eq=False)
 class PairRecords:
     """The auxiliary place K: one row per pair record ⟨w, l, created, swaps, since, key_w, key_l⟩
-    (``docs/model.md`` §5.1). A value: :meth:`keep`, :meth:`append` and :meth:`swapped` return new records.
+    (``docs/model.md`` §5.1). Used as a value: :meth:`keep`, :meth:`append` and :meth:`swapped` return new
+    records and leave these as they are. (Not frozen: a frozen dataclass takes several times longer to build,
+    and the net builds one or two every step.)
 
     winner, loser : (K,) intp robot indices; created : (K,) int64, the step of T3 [step]; swaps : (K,) int64,
     the T4' firings so far; since : (K,) int64, the step of creation or of the last swap [step];
@@ -371,11 +373,11 @@ class PairRecords:
 
     def keep(self, rows: np.ndarray) -> PairRecords:
         """The records at ``rows``, a (K,) bool mask or an array of record indices."""
-        return PairRecords(*(column[rows] for column in self.columns()))
+        return PairRecords(*[column[rows] for column in self.columns()])
 
     def append(self, other: PairRecords) -> PairRecords:
         """These records followed by ``other``'s."""
-        return PairRecords(*(np.concatenate((mine, theirs)) for mine, theirs in zip(self.columns(), other.columns())))
+        return PairRecords(*[np.concatenate((mine, theirs)) for mine, theirs in zip(self.columns(), other.columns())])
 
     def swapped(self, swap: np.ndarray, step: int) -> PairRecords:
         """T4' on the records where ``swap`` (K,) bool: winner and loser (and their keys) change roles at ``step``."""
@@ -402,16 +404,18 @@ class _RecordColumn:
 class _NearPairs(NamedTuple):
     """near_pair after T3: each (robot, member) conflicting pair with the robot outside P4 and the member in it.
 
-    robot, member : (M,) intp; d_min : (M,) [m] their closest approach; near : (N,) bool, near_pair(i)
+    robot, member : (M,) intp; near : (N,) bool, near_pair(i); near_a, near_b : (C,) bool over the step's
+    conflicting pairs a < b, where a (near_a) or b (near_b) is the robot
     """
 
     robot: np.ndarray
     member: np.ndarray
-    d_min: np.ndarray
     near: np.ndarray
+    near_a: np.ndarray
+    near_b: np.ndarray
 
 
-@dataclass
+@dataclass(slots=True)
 class _StepState:
     """What the phases of one update read: the step, the continuous state at its start (see
     :meth:`ConflictNet.update`), the conflicting pairs a < b with their closest approach d_min, t* (C,) each,
@@ -683,8 +687,8 @@ class ConflictNet:
         robot = np.concatenate((a[near_a], b[near_b]))
         near = np.zeros(self.n_robots, dtype=bool)
         near[robot] = True
-        st.near = _NearPairs(robot=robot, member=np.concatenate((b[near_a], a[near_b])),
-                             d_min=np.concatenate((st.d_min[near_a], st.d_min[near_b])), near=near)
+        st.near = _NearPairs(robot=robot, member=np.concatenate((b[near_a], a[near_b])), near=near, near_a=near_a,
+                             near_b=near_b)
 
     def _t7_wait(self, st: _StepState) -> None:
         """T7 wait: P2/P3 robots near a pair become static, waiting on the closest-approaching record."""
@@ -694,7 +698,8 @@ class ConflictNet:
         if not wait.any():
             return
         sel = wait[near.robot]
-        robots, members, d = near.robot[sel], near.member[sel], near.d_min[sel]
+        robots, members = near.robot[sel], near.member[sel]
+        d = np.concatenate((st.d_min[near.near_a], st.d_min[near.near_b]))[sel]
         order = np.lexsort((members, d, robots))
         robots, members = robots[order], members[order]
         first = np.ones(len(robots), dtype=bool)

@@ -156,6 +156,11 @@ def _ros_meta(filename: str) -> dict:
         raise ScenarioError("expected a mapping with image, resolution, origin, ... (a ROS map_server map)",
                             file=filename)
     lines = {k.value: k.start_mark.line + 1 for k, _ in node.value} if isinstance(node, yaml.MappingNode) else {}
+    return _ros_fields(data, filename, lines)
+
+
+def _ros_fields(data: dict, filename: str, lines: dict[str, int]) -> dict:
+    """A ROS map YAML's mapping checked key by key (``lines``: the line of each key), with its defaults."""
 
     def fail(key, message):
         raise ScenarioError(f"{key}: {message}", file=filename, line=lines.get(key))

@@ -99,7 +99,7 @@ class WorldBatch(Simulation):
         self.geometry = _tiled(one, self.n_worlds)
         self.index = _world_index(self.geometry, self.index.reach, one, self.n_worlds, self.world_of,
                                   self.scenario.world)
-        self.technique.obstacles_changed(self)
+        self.technique.obstacles_changed(self._surroundings())
 
     def reset(self) -> None:
         super().reset()

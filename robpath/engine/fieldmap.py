@@ -187,11 +187,8 @@ class FieldMap:
             u_rep = fields.repulsive_potential(clear[use], f.rho0, alpha, rho_g=rho_g[r], n=self.n_exponent,
                                                length_scale=f.length_scale)
             u = u + np.bincount(r, weights=u_rep, minlength=n)
-            f_rep = fields.repulsive_force(clear[use], pairs.normal[use], f.rho0, alpha, rho_g=rho_g[r],
-                                           goal_unit=goal_unit[r], n=self.n_exponent,
-                                           length_scale=f.length_scale)
-            force[:, 0] += np.bincount(r, weights=f_rep[:, 0], minlength=n)
-            force[:, 1] += np.bincount(r, weights=f_rep[:, 1], minlength=n)
+            force += fields.repulsion_sum(r, clear[use], pairs.normal[use], f.rho0, alpha, n, rho_g=rho_g[r],
+                                          goal_unit=goal_unit[r], n=self.n_exponent, length_scale=f.length_scale)
         world = self.scenario.world
         if world.walls:
             blocked |= ((pts[:, 0] < self.radius) | (pts[:, 1] < self.radius)

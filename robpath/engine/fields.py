@@ -238,3 +238,44 @@ def vortex_force(force: np.ndarray, normal: np.ndarray, weight) -> np.ndarray:
     push = force[:, 0] * normal[:, 0] + force[:, 1] * normal[:, 1]
     push = np.maximum(push, 0.0) * weight
     return np.column_stack([-push * normal[:, 1], push * normal[:, 0]])
+
+
+def repulsion_sum(rows: np.ndarray, clearance: np.ndarray, normal: np.ndarray, rho0: float, alpha, n_rows: int, *,
+                  rho_g=None, goal_unit=None, n: float | None = None, length_scale: float = 1.0,
+                  vortex=None) -> np.ndarray:
+    """The repulsion of many interaction pairs summed per robot (or sample point): the one force sum of the
+    engine's step and of the field map (``docs/model.md`` §2).
+
+    Parameters
+    ----------
+    rows : ndarray of int, shape (P,)
+        The row (robot or sample point) each pair pushes, in ``range(n_rows)``.
+    clearance, normal, rho0, alpha, rho_g, goal_unit, n, length_scale
+        Per pair, as for ``repulsive_force``.
+    n_rows : int
+        Rows of the result.
+    vortex : float or ndarray, shape (P,), optional
+        The rotational weight of ``vortex_force`` added to every pair's push (robot–robot pairs); None: none.
+
+    Returns
+    -------
+    ndarray, shape (n_rows, 2)
+        Σ over the pairs of each row, in pair order (so the sum is the same bit for bit wherever it is taken).
+
+    Examples
+    --------
+    Two pairs push row 0 (the classic push 0.5 of ``repulsive_force``, once along +x, once along +y); row 1
+    has none.
+
+    >>> rows, normal = np.array([0, 0]), np.array([[1.0, 0.0], [0.0, 1.0]])
+    >>> repulsion_sum(rows, np.array([1.0, 1.0]), normal, 2.0, 1.0, 2).tolist()
+    [[0.5, 0.5], [0.0, 0.0]]
+    """
+    push = repulsive_force(clearance, normal, rho0, alpha, rho_g=rho_g, goal_unit=goal_unit, n=n,
+                           length_scale=length_scale)
+    if vortex is not None:
+        push = push + vortex_force(push, normal, vortex)
+    out = np.empty((n_rows, 2))
+    out[:, 0] = np.bincount(rows, weights=push[:, 0], minlength=n_rows)
+    out[:, 1] = np.bincount(rows, weights=push[:, 1], minlength=n_rows)
+    return out

@@ -1,9 +1,10 @@
 """Simulation: owns the robots' state arrays and advances them one step at a time.
 
-One step: move the moving obstacles → sense (obstacles and robots within each robot's sensor range) →
-the Petri net decides who must stand still → forces → the technique's steering vector → heading-angle
-steering with the speed law, then the half-gap cap on the motion toward each contact → integrate → arrivals
-and metrics.
+One step is ``advance(plan())`` once the moving obstacles have moved, and ``plan`` reads top to bottom: the goal
+frame → sense (obstacles and robots within each robot's reach) → record contacts → forces → the Petri net
+decides who must stand still → the technique's steering vector, from its context → heading-angle steering with
+the speed law → the half-gap cap on the motion toward each contact. ``advance`` integrates the plan, then
+arrivals and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
 """
 
@@ -23,7 +24,7 @@ from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
 from robpath.engine.raster import obstacle_index
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
-from robpath.engine.techniques import StepContext, make_technique
+from robpath.engine.techniques import StepContext, Surroundings, make_technique
 from robpath.model.obstacles import translated
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
@@ -44,6 +45,25 @@ class Event:
     kind: str
     robot: int
     other: str = ""
+
+
+@dataclass(frozen=True)
+class StepPlan:
+    """The commands ``plan`` computed for the current poses, which ``advance`` integrates.
+
+    speed (N,) [m/s] and omega (N,) [rad/s]: the commands; heading_unit: (cos, sin) (N,) of the headings after
+    the turn (``advance`` needs no trigonometry for them); context: what the technique read; held (N,) bool: robots
+    the Petri net holds still (not parked ones); pinned (N,) bool or None: held again by the same partner after
+    their record timed out; events: the contacts found at the planned poses.
+    """
+
+    speed: np.ndarray
+    omega: np.ndarray
+    heading_unit: tuple[np.ndarray, np.ndarray]
+    context: StepContext
+    held: np.ndarray
+    pinned: np.ndarray | None
+    events: tuple[Event, ...]
 
 
 class Simulation:
@@ -82,6 +102,16 @@ class Simulation:
         check_robot_pairs(self._initial_pos, self.robot_pair_reach() + NEIGHBOUR_SKIN)   # before any pair list
         self.technique = make_technique(self.technique_name)
         self.notes: list[str] = []
+        self._heading_unit: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # (headings, cos, sin)
+        self._obstacle_velocity: np.ndarray | None = None    # (M, 2) [m/s] this step's, None: no obstacle moves
+        # the obstacles, their geometry, motion and index: set by set_obstacles
+        self.obstacles: tuple = ()
+        self.geometry = None
+        self.motion: ObstacleMotion | None = None
+        self._motion_ids: tuple = ()           # the obstacles the motion's offsets belong to
+        self._map_exact = self._map_precise = 0.0
+        self.index = None
+        self._reset_state()
         self.set_obstacles(scenario.obstacles)
         self.reset()
 
@@ -89,9 +119,15 @@ class Simulation:
     def reset(self) -> None:
         """Back to the initial state exactly (the GUI's Start Again): robots at their starts, moving obstacles
         back at their start positions; edits made to the obstacles and targets are kept."""
-        n = self.n_robots
-        if hasattr(self, "motion") and self.motion.moving:
+        if self.motion.moving:
             self.set_obstacles(self.obstacles, keep_motion=False)
+        self._reset_state()
+        self.technique.bind(self._surroundings())
+        self._arrive(self.events)
+
+    def _reset_state(self) -> None:
+        """The robots' state, the counters and the bookkeeping of a run, as at its start."""
+        n = self.n_robots
         self.pos = self._initial_pos.copy()
         self.heading = self._initial_heading.copy()
         self.vel = np.zeros((n, 2), DTYPE)
@@ -107,19 +143,21 @@ class Simulation:
         self.rng = np.random.default_rng(self.seed)
         self._pairs_at = None          # robot-pair list: positions it was built at, its reach, its pairs
         self._pairs_reach = -1.0
+        self._pairs: np.ndarray | None = None
+        self._pairs_tree: cKDTree | None = None        # the tree the pair list was found with
+        self._tree: cKDTree | None = None              # robot_tree, built at step _tree_step
         self._tree_step = None
         self.metrics = Metrics(n)
         self._anchor = self.pos.copy()
         self._anchor_step = np.zeros(n, np.int64)
         self.events: list[Event] = []
+        self.last_plan: StepPlan | None = None      # the plan of the last step (its context, the net's holds)
         self.conflicts = None
         if self.scenario.conflicts.enabled:
             from robpath.engine.conflicts import ConflictNet, ConflictSettings
             settings = ConflictSettings.from_params(self.scenario.conflicts, self.scenario.field.robot_rho0, self.dt)
             self.conflicts = ConflictNet(n, settings)
             self.conflicts.start()
-        self.technique.bind(self)
-        self._arrive()
 
     def rng_for(self, rows: np.ndarray) -> np.random.Generator:
         """The random stream that draws for the robots ``rows`` (ascending), one draw each, in row order: the
@@ -156,7 +194,7 @@ class Simulation:
         self.obstacles = tuple(obstacles)
         f = self.scenario.field
         self.geometry = build_geometry(self.obstacles, self.scenario.world, f.alpha)
-        old = getattr(self, "motion", None)
+        old = self.motion
         bounds = np.array([bounding_box(o) for o in self.obstacles], DTYPE).reshape(-1, 4)
         self.motion = ObstacleMotion([o.motion for o in self.obstacles], bounds,
                                      (self.scenario.world.width, self.scenario.world.height))
@@ -176,7 +214,7 @@ class Simulation:
         self._map_exact = float(np.max(self.radius + 2 * self.max_speed * self.dt, initial=0.0)) + 1e-6
         self._map_precise = f.rho0 + float(np.max(self.radius, initial=0.0))     # where the repulsion acts
         self.index = obstacle_index(self.geometry, reach, self._map_exact, self._map_precise)
-        self.technique.obstacles_changed(self)
+        self.technique.obstacles_changed(self._surroundings())
 
     def set_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
         """Replace the targets (an edit in the GUI) and, optionally, every robot's target id (None: none).
@@ -184,12 +222,12 @@ class Simulation:
         Robots keep their poses; a robot whose target changed, or that no longer lies inside its target, is no
         longer parked.
         """
-        self._target_names = list(self.target_ids)
+        old_names = list(self.target_ids)
         self.target_ids = [t.id for t in targets]
         self.target_pos = np.array([t.position for t in targets], DTYPE).reshape(-1, 2)
         self.target_radius = np.array([t.radius for t in targets], DTYPE)
-        if robot_targets is None:
-            robot_targets = self._robot_target_names()
+        if robot_targets is None:       # the same target names as before
+            robot_targets = [old_names[k] if k >= 0 else None for k in self.target_index]
         index_of = {tid: k for k, tid in enumerate(self.target_ids)}
         new_index = np.array([index_of.get(t, -1) if t is not None else -1 for t in robot_targets], np.intp)
         changed = new_index != self.target_index
@@ -203,10 +241,7 @@ class Simulation:
         unpark = self.arrived & (changed | ~still_in)
         self.arrived[unpark] = False
         self.arrival_step[unpark] = -1
-        self._arrive()
-
-    def _robot_target_names(self) -> list[str | None]:
-        return [self._target_names[k] if k >= 0 else None for k in self.target_index]
+        self._arrive(self.events)
 
     def move_obstacle(self, obstacle_id: str, dx: float, dy: float) -> None:
         """Translate one obstacle by (dx, dy) [m] at once (a drag)."""
@@ -237,7 +272,7 @@ class Simulation:
         self.manual_command[robot] = 0.0
         if self.target_index[robot] >= 0:
             self.arrived[robot] = False
-            self._arrive()
+            self._arrive(self.events)
 
     def with_field(self, **changes) -> None:
         """Change field parameters live (δ, α, ρ0, n, ...)."""
@@ -248,51 +283,73 @@ class Simulation:
         """Switch technique live; per-robot escape state starts afresh."""
         self.technique = make_technique(name)
         self.technique_name = name
-        self.technique.bind(self)
+        self.technique.bind(self._surroundings())
 
     # ------------------------------------------------------------------ step
     def step(self) -> list[Event]:
         """Advance one Δt; returns the events of this step."""
+        self._move_obstacles()
+        return self.advance(self.plan())
+
+    def _move_obstacles(self) -> None:
+        """The moving obstacles' motion over this step, and the index found again round their new places."""
         moved = self.motion.advance(self.dt)
-        if moved:
-            self._obstacle_velocity = np.zeros((self.geometry.n_obstacles, 2))
-        else:
-            self._obstacle_velocity = None
+        self._obstacle_velocity = np.zeros((self.geometry.n_obstacles, 2)) if moved else None
         for k, dx, dy in moved:
             self.geometry.translate(k, dx, dy)
             self._obstacle_velocity[k] = (dx / self.dt, dy / self.dt)
         if moved:      # the index keeps the edges it found near each robot: find them again
             self.index = obstacle_index(self.geometry, self.index.reach, self._map_exact, self._map_precise)
-            self.technique.obstacles_changed(self)
-        v, omega = self.plan()
-        return self.advance(v, omega, heading_unit=self._planned_heading_unit)
+            self.technique.obstacles_changed(self._surroundings())
 
-    def plan(self) -> tuple[np.ndarray, np.ndarray]:
-        """Commands for the current poses: speed (N,) [m/s] and turn rate (N,) [rad/s]. Changes no pose.
+    def plan(self) -> StepPlan:
+        """Commands for the current poses: speed (N,) [m/s] and turn rate (N,) [rad/s], in a plan that ``advance``
+        takes. Changes no pose; records the contacts of the current poses in the metrics.
 
         In real-robot mode the poses are measured and these commands are sent instead of integrated.
         """
-        self._events: list[Event] = []
+        events: list[Event] = []
+        to_goal, rho_g, goal_unit = self._goal_frame()
         sensed = self._sense()
-        if self.conflicts is not None:
-            stuck_steps = self.step_count - self._anchor_step
-            self.conflicts.update(self.step_count, self.pos, self.vel, self.radius, sensed.rho_g, self.arrived,
-                                  stuck_steps, sensed.pairs)
-            hold = self.conflicts.hold()
-        else:
-            hold = self.arrived.copy()
-        self._held = hold & ~self.arrived            # waiting in the net (standing or giving way)
-        # held again by the same partner after a record with it timed out: pinned together, not in traffic
-        self._pinned = None if self.conflicts is None else self._held & self.conflicts.renegotiated
-        self._give_way = None
-        if self.conflicts is not None and self.conflicts.settings.give_way:
-            hold = self.conflicts.standing()
-            self._give_way = self.conflicts.waits_for_edges()
-        active = ~hold & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
-        ctx = self._context(sensed, active, self._held)
+        self._record_contacts(sensed, events)
+        force, attractive = self._forces(sensed, to_goal, rho_g, goal_unit)
+        standing, held, pinned, give_way = self._hold(sensed, rho_g)
+        active = ~standing & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
+        ctx = self._context(sensed, force, attractive, to_goal, rho_g, active, held)
         steer_by = self.technique.steer_force(self, ctx)
+        speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
+        speed = self._directional_cap(speed, new_cos, new_sin, sensed, give_way)
+        plan = StepPlan(speed, omega, (new_cos, new_sin), ctx, held, pinned, tuple(events))
+        self.last_plan = plan
+        return plan
+
+    def _hold(self, sensed: "_Sensed", rho_g: np.ndarray):
+        """The Petri net's say for this step: (standing, held, pinned, give_way).
+
+        standing (N,) bool: robots that take no step (parked ones included); held (N,) bool: robots waiting in the
+        net (standing or giving way, not parked); pinned (N,) bool or None (no net): held again by the same
+        partner after a record with it timed out, pinned together, not in traffic; give_way (2, E) or None: the
+        edges (robot, robot it waits for) along which a robot giving way may not close at all.
+        """
+        if self.conflicts is None:
+            standing = self.arrived.copy()
+            return standing, standing & ~self.arrived, None, None
+        self.conflicts.update(self.step_count, self.pos, self.vel, self.radius, rho_g, self.arrived,
+                              self.stuck_steps(), sensed.pairs)
+        standing = self.conflicts.hold()
+        held = standing & ~self.arrived
+        pinned = held & self.conflicts.renegotiated
+        give_way = None
+        if self.conflicts.settings.give_way:
+            standing = self.conflicts.standing()
+            give_way = self.conflicts.waits_for_edges()
+        return standing, held, pinned, give_way
+
+    def _steer(self, steer_by: np.ndarray, rho_g: np.ndarray, active: np.ndarray):
+        """Heading-angle steering toward ``steer_by`` (N, 2) with the speed law, for the robots that navigate, and
+        the commands of the hand-driven ones: (speed (N,) [m/s], omega (N,) [rad/s], (cos, sin) after the turn)."""
         speed_cap = np.minimum(self.max_speed, SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
-        speed_cap = np.minimum(speed_cap, sensed.rho_g / self.dt)
+        speed_cap = np.minimum(speed_cap, rho_g / self.dt)
         cos_h, sin_h = self.heading_unit
         speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap,
                                                  limit_unit=self._turn_limit_unit)
@@ -307,20 +364,18 @@ class Simulation:
             speed[m] = np.clip(self.manual_command[m, 0], -self.max_speed[m], self.max_speed[m])
             turned = self.heading[m] + omega[m] * self.dt
             new_cos[m], new_sin[m] = np.cos(turned), np.sin(turned)
-        speed = self._directional_cap(speed, new_cos, new_sin, sensed)
-        self._ctx = ctx
-        self._planned_heading_unit = (new_cos, new_sin)
-        return speed, omega
+        return speed, omega, (new_cos, new_sin)
 
     def _directional_cap(self, speed: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray,
-                         sensed: "_Sensed") -> np.ndarray:
+                         sensed: "_Sensed", give_way: np.ndarray | None = None) -> np.ndarray:
         """The hard safety cap, per contact and along the motion: for every sensed obstacle and robot, with n the
         unit normal pointing away from it and c the gap, the closing speed v·(−n) ≤ ½·(c − floor)/Δt (less what
         a moving obstacle closes itself). Motion along or away from a contact is never held back, so a robot at
         the floor can still leave it, and one touching a neighbour is still capped toward all the others.
 
         speed (N,) [m/s] signed (a hand-driven robot may reverse); cos_h, sin_h (N,) the heading it will move
-        along. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
+        along; give_way (2, E) or None: the edges (robot, robot it waits for) along which a robot may not close at
+        all. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
         and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
         """
         obs = sensed.obstacles
@@ -338,7 +393,7 @@ class Simulation:
             o_normal = np.concatenate([o_normal, m_normal])
             o_clear = np.concatenate([o_clear, m_dist - self.radius.take(m_robot)])
         o_allow = SAFETY_FRACTION * (o_clear - CONTACT_FLOOR) / self.dt
-        moving = getattr(self, "_obstacle_velocity", None)
+        moving = self._obstacle_velocity
         if moving is not None and len(o_robot):
             # a moving obstacle closes the gap by its own normal speed: leave that much of it to the obstacle
             u = moving.take(o_obstacle, axis=0)
@@ -348,10 +403,9 @@ class Simulation:
         robot = np.concatenate([o_robot, i, j])
         normal = np.concatenate([o_normal, sensed.robot_unit, -sensed.robot_unit])
         allow = np.maximum(np.concatenate([o_allow, r_allow, r_allow]), 0.0)
-        edges = getattr(self, "_give_way", None)
-        if edges is not None and edges.shape[1]:
+        if give_way is not None and give_way.shape[1]:
             # giving way (Petri net): no closing at all on a robot waited for
-            src, dst = edges
+            src, dst = give_way
             d = self.pos.take(src, axis=0) - self.pos.take(dst, axis=0)
             robot = np.concatenate([robot, src])
             normal = np.concatenate([normal, unit_rows(d, length(d[:, 0], d[:, 1]))])
@@ -365,33 +419,28 @@ class Simulation:
         np.minimum.at(factor, robot.take(over), allow.take(over) / closing.take(over))
         return speed * factor
 
-    def advance(self, speed: np.ndarray, omega: np.ndarray,
-                heading_unit: tuple[np.ndarray, np.ndarray] | None = None) -> list[Event]:
-        """Integrate the commands over Δt (turn first, then move), then arrivals and metrics.
-
-        heading_unit : (cos, sin) of the headings after the turn, when the caller has them: ``plan`` does, for
-        its own commands, without trigonometry (cos and sin are the dearest calls of a step).
-        """
-        self.heading[:] = wrap_turned(self.heading + omega * self.dt)
-        if heading_unit is not None:
-            self._heading_unit = (self.heading.copy(), *heading_unit)
+    def advance(self, plan: StepPlan) -> list[Event]:
+        """Integrate the plan's commands over Δt (turn first, then move), then arrivals and metrics; returns the
+        step's events (the plan's contacts, then the arrivals)."""
+        self.heading[:] = wrap_turned(self.heading + plan.omega * self.dt)
+        self._heading_unit = (self.heading.copy(), *plan.heading_unit)
         cos_h, sin_h = self.heading_unit
         self.vel = np.empty((self.n_robots, 2), DTYPE)
-        np.multiply(speed, cos_h, out=self.vel[:, 0])
-        np.multiply(speed, sin_h, out=self.vel[:, 1])
+        np.multiply(plan.speed, cos_h, out=self.vel[:, 0])
+        np.multiply(plan.speed, sin_h, out=self.vel[:, 1])
         step = self.vel * self.dt
         self.pos += step             # in place: a view may hold this array
-        self.speed = speed
-        self.turn_rate = omega
-        return self._finish_step(step)
+        self.speed = plan.speed
+        self.turn_rate = plan.omega
+        return self._finish_step(step, plan.held, plan.pinned, list(plan.events))
 
     def observe(self, pos: np.ndarray, heading: np.ndarray, lost: np.ndarray | None = None) -> list[Event]:
         """Real-robot mode: take measured poses instead of integrating, then arrivals and metrics.
 
         pos (N, 2) [m]; heading (N,) [rad]; lost (N,) bool: robots whose pose is stale. A lost robot takes no
-        command and stays where it was last seen, a static obstacle to the others.
+        command and stays where it was last seen, a static obstacle to the others. The poses are the outcome of
+        the last plan's commands, so the net's holds of that plan go into the stuck detector.
         """
-        self._events = []
         pos = np.asarray(pos, DTYPE)
         if lost is not None:
             self.enabled = ~np.asarray(lost, bool)
@@ -402,23 +451,27 @@ class Simulation:
         self.speed = length(self.vel[:, 0], self.vel[:, 1])
         self.pos[:] = pos
         self.heading[:] = wrap_angle(np.asarray(heading, DTYPE))
-        return self._finish_step(moved)
+        last = self.last_plan
+        held = np.zeros(self.n_robots, bool) if last is None else last.held
+        return self._finish_step(moved, held, None if last is None else last.pinned, [])
 
-    def _finish_step(self, moved: np.ndarray) -> list[Event]:
-        """The end of every step, simulated or measured: moved (N, 2) [m] this step."""
+    def _finish_step(self, moved: np.ndarray, held: np.ndarray, pinned: np.ndarray | None,
+                     events: list[Event]) -> list[Event]:
+        """The end of every step, simulated or measured: moved (N, 2) [m] this step; held and pinned the net's
+        holds (``StepPlan``); events the step's so far, which the arrivals join."""
         self.metrics.path_length += length(moved[:, 0], moved[:, 1])
         self.step_count += 1
         self.time = self.step_count * self.dt
-        self._update_progress()
-        self._arrive()
-        self.events.extend(self._events)
-        return self._events
+        self._update_progress(held, pinned)
+        self._arrive(events)
+        self.events.extend(events)
+        return events
 
     @property
     def heading_unit(self) -> tuple[np.ndarray, np.ndarray]:
         """(cos θ, sin θ) of the current headings, each (N,). Kept until the headings change: steering, the
         integration and the escape layer share it, and cos and sin are the dearest calls of a step."""
-        cached = getattr(self, "_heading_unit", None)
+        cached = self._heading_unit
         if cached is None or not np.array_equal(cached[0], self.heading):
             cached = (self.heading.copy(), np.cos(self.heading), np.sin(self.heading))
             self._heading_unit = cached
@@ -428,8 +481,12 @@ class Simulation:
     def last_clearance(self) -> np.ndarray | None:
         """(N,) each robot's smallest sensed clearance [m] in the last planned step (inf: nothing sensed; None
         before the first): what the live clearance chart reads."""
-        ctx = getattr(self, "_ctx", None)
-        return None if ctx is None else ctx.clearance
+        return None if self.last_plan is None else self.last_plan.context.clearance
+
+    @property
+    def last_context(self) -> StepContext | None:
+        """The context the technique read in the last planned step (None before the first)."""
+        return None if self.last_plan is None else self.last_plan.context
 
     def stuck_steps(self) -> np.ndarray:
         """(N,) steps since each robot last moved more than the progress threshold."""
@@ -437,12 +494,12 @@ class Simulation:
 
     def measure(self) -> None:
         """Record contacts and clearances of the current state (the last step's result) into the metrics."""
-        self._events = []
-        self._sense()
-        self.events.extend(self._events)
+        events: list[Event] = []
+        self._record_contacts(self._sense(), events)
+        self.events.extend(events)
 
     # --------------------------------------------------------------- helpers
-    def _update_progress(self) -> None:
+    def _update_progress(self, held: np.ndarray, pinned: np.ndarray | None) -> None:
         """The stuck detector's anchor: a robot the net holds still is waiting, not stuck, so its count restarts.
 
         Except when the net holds it again by the same partner after their last record timed out: two robots
@@ -452,16 +509,16 @@ class Simulation:
         """
         d = self.pos - self._anchor
         moved = length(d[:, 0], d[:, 1]) > STUCK_FRACTION * self.max_speed * PROGRESS_WINDOW * self.dt
-        pinned = getattr(self, "_pinned", None)
         if pinned is None:
             pinned = np.zeros(self.n_robots, bool)
-        moved |= getattr(self, "_held", False) & ~pinned
+        moved |= held & ~pinned
         rows = np.flatnonzero(moved)        # row indices: boolean masks on (N, 2) arrays are far slower
         self._anchor[rows] = self.pos.take(rows, axis=0)
         self._anchor_step[rows] = self.step_count
         self._anchor_step[np.flatnonzero(pinned & ~moved)] += 1
 
-    def _arrive(self) -> None:
+    def _arrive(self, events: list[Event]) -> None:
+        """Park the robots now inside their targets; an "arrived" event for each joins ``events``."""
         if len(self.target_pos) == 0:
             return
         has = self.target_index >= 0
@@ -475,13 +532,7 @@ class Simulation:
             self.speed[new] = 0.0
             self.vel[new] = 0.0
             for i in np.flatnonzero(new):
-                self._events_append(Event(self.step_count, "arrived", int(i), self.target_ids[self.target_index[i]]))
-
-    def _events_append(self, event: Event) -> None:
-        if hasattr(self, "_events"):
-            self._events.append(event)
-        else:
-            self.events.append(event)
+                events.append(Event(self.step_count, "arrived", int(i), self.target_ids[self.target_index[i]]))
 
     @property
     def robot_tree(self) -> cKDTree:
@@ -540,74 +591,89 @@ class Simulation:
         keep = (dist <= reach) & (a != b)
         return a.compress(keep), b.compress(keep), dist.compress(keep)
 
-    def _sense(self) -> "_Sensed":
-        n = self.n_robots
-        f = self.scenario.field
-        has = self.target_index >= 0
-        no_target = np.flatnonzero(~has)
+    def _goal_frame(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(to_goal (N, 2) [m], ρ_g (N,) [m], n_RG (N, 2)) toward each robot's target, zero for a robot without
+        one, as the technique frames it (``Technique.goal_frame``)."""
         if len(self.target_pos):
             to_goal = self.target_pos.take(np.maximum(self.target_index, 0), axis=0) - self.pos
-            to_goal[no_target] = 0.0
+            to_goal[np.flatnonzero(self.target_index < 0)] = 0.0
         else:
-            to_goal = np.zeros((n, 2), DTYPE)
+            to_goal = np.zeros((self.n_robots, 2), DTYPE)
         rho_g = length(to_goal[:, 0], to_goal[:, 1])
         goal_unit = unit_rows(to_goal, rho_g)
-        to_goal, rho_g, goal_unit = self.technique.goal_frame(self, to_goal, rho_g, goal_unit)
+        return self.technique.goal_frame(self._surroundings(), to_goal, rho_g, goal_unit)
 
+    def _sense(self) -> "_Sensed":
+        """The obstacles within each robot's reach (its sensor range or one step, whichever is larger) and the
+        robot pairs within the robot reach, with their clearances, at the current poses."""
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
         i, j, d_ij, dist_ij = self._robot_pairs(self.robot_pair_reach())
-        pairs = np.array((i, j))
         rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
+        clearance = self._smallest_clearance(obs.robot, obs_clear, i, j, rr_clear)
+        return _Sensed(obs, obs_clear, clearance, np.array((i, j)), rr_clear, unit_rows(d_ij, dist_ij))
 
-        outside = ((self.pos[:, 0] < 0) | (self.pos[:, 1] < 0) | (self.pos[:, 0] > self.scenario.world.width)
-                   | (self.pos[:, 1] > self.scenario.world.height)) if self.scenario.world.walls \
-            else np.zeros(n, bool)
-        new_obs, new_rr = self.metrics.record_contacts(obs.robot, obs.obstacle, obs_clear,
-                                                       self.geometry.n_obstacles, i, j, rr_clear, outside)
-        if len(new_obs) or len(new_rr):
-            for r in np.unique(np.concatenate([new_obs, new_rr])):
-                self._events_append(Event(self.step_count, "collided", int(r)))
-
-        # clearance for the safety cap: everything within one step's reach or sensed
-        clearance = np.full(n, np.inf)
-        sensed_obs = obs_clear <= self.safety_range.take(obs.robot)
-        np.minimum.at(clearance, obs.robot.compress(sensed_obs), obs_clear.compress(sensed_obs))
+    def _smallest_clearance(self, o_robot: np.ndarray, o_clear: np.ndarray, i: np.ndarray, j: np.ndarray,
+                            rr_clear: np.ndarray) -> np.ndarray:
+        """(N,) [m] each robot's smallest clearance to the obstacles within its safety range and to the robots
+        of its pairs (inf: none)."""
+        clearance = np.full(self.n_robots, np.inf)
+        sensed_obs = o_clear <= self.safety_range.take(o_robot)
+        np.minimum.at(clearance, o_robot.compress(sensed_obs), o_clear.compress(sensed_obs))
         np.minimum.at(clearance, i, rr_clear)
         np.minimum.at(clearance, j, rr_clear)
+        return clearance
 
-        # forces: each robot sees obstacles and robots within its sensor range only
-        modified = self.technique.repulsion == "modified"
-        n_exp = f.n if modified else None
-        force = fields.attractive_force(to_goal, f.delta, f.m)
-        attractive = force.copy()
+    def _record_contacts(self, sensed: "_Sensed", events: list[Event]) -> None:
+        """Contacts and clearances into the metrics; a "collided" event joins ``events`` for every robot that
+        starts a new contact episode (with an obstacle, a robot, or the world's border walls)."""
+        world = self.scenario.world
+        x, y = self.pos[:, 0], self.pos[:, 1]
+        outside = ((x < 0) | (y < 0) | (x > world.width) | (y > world.height)) if world.walls \
+            else np.zeros(self.n_robots, bool)
+        obs = sensed.obstacles
+        i, j = sensed.pairs
+        new_obs, new_rr = self.metrics.record_contacts(obs.robot, obs.obstacle, sensed.obstacle_clearance,
+                                                       self.geometry.n_obstacles, i, j, sensed.robot_clearance,
+                                                       outside)
+        if len(new_obs) or len(new_rr):
+            for r in np.unique(np.concatenate([new_obs, new_rr])):
+                events.append(Event(self.step_count, "collided", int(r)))
+
+    def _forces(self, sensed: "_Sensed", to_goal: np.ndarray, rho_g: np.ndarray,
+                goal_unit: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(force, attractive), each (N, 2): the total potential-field force and its attractive part. Each robot
+        sees the obstacles and robots within its sensor range only; a robot without a target feels no force."""
+        n = self.n_robots
+        f = self.scenario.field
+        n_exp = f.n if self.technique.repulsion == "modified" else None
+        attractive = fields.attractive_force(to_goal, f.delta, f.m)
+        force = attractive.copy()
+        obs = sensed.obstacles
+        obs_clear = sensed.obstacle_clearance
         use = np.flatnonzero(obs_clear <= np.minimum(f.rho0, self.sensor_range.take(obs.robot)))
         r_idx = obs.robot.take(use)
-        rep = fields.repulsive_force(obs_clear.take(use), obs.normal.take(use, axis=0), f.rho0,
-                                     self.geometry.alpha.take(obs.obstacle.take(use)), rho_g=rho_g.take(r_idx),
-                                     goal_unit=goal_unit.take(r_idx, axis=0), n=n_exp, length_scale=f.length_scale)
-        force += _scatter_sum(r_idx, rep, n)
+        force += fields.repulsion_sum(r_idx, obs_clear.take(use), obs.normal.take(use, axis=0), f.rho0,
+                                      self.geometry.alpha.take(obs.obstacle.take(use)), n, rho_g=rho_g.take(r_idx),
+                                      goal_unit=goal_unit.take(r_idx, axis=0), n=n_exp, length_scale=f.length_scale)
+        i, j = sensed.pairs
         if len(i):
-            unit_ij = unit_rows(d_ij, dist_ij)
             # both ends of every pair at once: robot i is pushed along +unit_ij, robot j along −unit_ij
             a = np.concatenate([i, j])
-            a_clear = np.concatenate([rr_clear, rr_clear])
+            a_clear = np.concatenate([sensed.robot_clearance, sensed.robot_clearance])
             seen = np.flatnonzero(a_clear <= np.minimum(f.robot_rho0, self.sensor_range.take(a)))
             a_seen = a.take(seen)
-            away = np.concatenate([unit_ij, -unit_ij]).take(seen, axis=0)
+            away = np.concatenate([sensed.robot_unit, -sensed.robot_unit]).take(seen, axis=0)
             other = np.concatenate([j, i]).take(seen)
-            rep = fields.repulsive_force(a_clear.take(seen), away, f.robot_rho0, f.robot_alpha,
-                                         rho_g=self._goal_distance_past(a_seen, other, rho_g),
-                                         goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
-                                         length_scale=f.length_scale)
-            if f.robot_vortex and self.technique.robot_vortex:
-                # round each other, not round a robot already home: circling a parked robot only orbits it
-                rep = rep + fields.vortex_force(rep, away, f.robot_vortex * ~self.arrived.take(other))
-            force += _scatter_sum(a_seen, rep, n)
-        else:
-            unit_ij = np.empty((0, 2))
-        force[no_target] = 0.0
-        return _Sensed(force, attractive, to_goal, rho_g, obs, obs_clear, clearance, pairs, rr_clear, unit_ij)
+            # round each other, not round a robot already home: circling a parked robot only orbits it
+            vortex = f.robot_vortex * ~self.arrived.take(other) if f.robot_vortex and self.technique.robot_vortex \
+                else None
+            force += fields.repulsion_sum(a_seen, a_clear.take(seen), away, f.robot_rho0, f.robot_alpha, n,
+                                          rho_g=self._goal_distance_past(a_seen, other, rho_g),
+                                          goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
+                                          length_scale=f.length_scale, vortex=vortex)
+        force[np.flatnonzero(self.target_index < 0)] = 0.0
+        return force, attractive
 
     def _goal_distance_past(self, robot: np.ndarray, other: np.ndarray, rho_g: np.ndarray) -> np.ndarray:
         """(P,) [m] the goal distance ρ_g that scales the modified repulsion of ``other`` on ``robot``.
@@ -626,7 +692,18 @@ class Simulation:
         past = np.maximum(rho - self.target_radius.take(np.maximum(k, 0)), 0.0)
         return np.where(own, past, rho)
 
-    def _context(self, sensed: "_Sensed", active: np.ndarray, held: np.ndarray) -> StepContext:
+    def _surroundings(self) -> Surroundings:
+        """What a technique may read of the run at any moment (``Surroundings``)."""
+        return Surroundings(
+            n_robots=self.n_robots, pos=self.pos, radius=self.radius, max_speed=self.max_speed,
+            sensor_range=self.sensor_range, dt=self.dt, step_count=self.step_count, arrived=self.arrived,
+            target_index=self.target_index, target_pos=self.target_pos, field=self.scenario.field,
+            world=self.scenario.world, obstacle_shapes=self.obstacles, geometry=self.geometry,
+            obstacles_near=self.index.pairs)
+
+    def _context(self, sensed: "_Sensed", force: np.ndarray, attractive: np.ndarray, to_goal: np.ndarray,
+                 rho_g: np.ndarray, active: np.ndarray, held: np.ndarray) -> StepContext:
+        """What the technique reads in this step (``StepContext``)."""
         n = self.n_robots
         obs = sensed.obstacles
         nearest = np.full(n, -1, np.intp)
@@ -645,31 +722,23 @@ class Simulation:
             near_clear[r] = sensed.obstacle_clearance[pick]
             near_normal[r] = obs.normal[pick]
             near_point[r] = obs.nearest[pick]
-        return StepContext(force=sensed.force, attractive=sensed.attractive, to_goal=sensed.to_goal,
-                           rho_g=sensed.rho_g, obstacles=obs, nearest_obstacle=nearest, nearest_clearance=near_clear,
+        return StepContext(**vars(self._surroundings()),
+                           heading_unit=self.heading_unit, speed=self.speed,
+                           force=force, attractive=attractive, to_goal=to_goal,
+                           rho_g=rho_g, obstacles=obs, nearest_obstacle=nearest, nearest_clearance=near_clear,
                            nearest_normal=near_normal, nearest_point=near_point, clearance=sensed.clearance,
                            stuck_steps=self.stuck_steps(), active=active, held=held,
                            robot_pairs=sensed.pairs, robot_clearance=sensed.robot_clearance,
-                           robot_unit=sensed.robot_unit)
+                           robot_unit=sensed.robot_unit, rng_for=self.rng_for, robots_within=self.robots_within)
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Sensed:
-    force: np.ndarray
-    attractive: np.ndarray
-    to_goal: np.ndarray
-    rho_g: np.ndarray
-    obstacles: ObstaclePairs
-    obstacle_clearance: np.ndarray
-    clearance: np.ndarray
-    pairs: np.ndarray          # (2, P) robot pairs i < j within reach
-    robot_clearance: np.ndarray  # (P,) rim to rim [m]
-    robot_unit: np.ndarray     # (P, 2) unit vector from j to i
+    """What the robots sense at the current poses (``Simulation._sense``)."""
 
-
-def _scatter_sum(index: np.ndarray, values: np.ndarray, n: int) -> np.ndarray:
-    """Sum (P, 2) values into (n, 2) rows by index."""
-    out = np.empty((n, 2))
-    out[:, 0] = np.bincount(index, weights=values[:, 0], minlength=n)
-    out[:, 1] = np.bincount(index, weights=values[:, 1], minlength=n)
-    return out
+    obstacles: ObstaclePairs       # (robot, obstacle) pairs within each robot's safety range
+    obstacle_clearance: np.ndarray  # (P,) rim to obstacle [m]
+    clearance: np.ndarray          # (N,) the smallest of them and of the robot pairs' [m] (inf: none)
+    pairs: np.ndarray              # (2, Q) robot pairs i < j within reach
+    robot_clearance: np.ndarray    # (Q,) rim to rim [m]
+    robot_unit: np.ndarray         # (Q, 2) unit vector from j to i

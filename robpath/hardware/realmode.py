@@ -163,7 +163,8 @@ class RealRun:
         now = self.clock()
         pos, heading = self.predict(pos, heading, now)
         events = sim.observe(pos, heading, self.lost)
-        speed, omega = sim.plan()
+        plan = sim.plan()
+        speed, omega = plan.speed, plan.omega
         moving = ~self.lost & ~sim.arrived
         v = np.where(moving, speed, 0.0)
         w = np.where(moving, omega, 0.0)

@@ -1,4 +1,4 @@
-"""The navigation techniques: the base class, the per-step context, the built-ins and the registry.
+"""The navigation techniques: the base class, the contexts a technique reads, the built-ins and the registry.
 
 A technique is a subclass of ``Technique`` with a ``name``, a one-line ``summary`` and a ``repulsion``
 ("classic" or "modified", ``docs/model.md`` §2); it may override ``steer_force`` to replace the force a robot
@@ -17,6 +17,7 @@ The classes live in ``robpath.engine.techniques``; this module is their public n
 from robpath.engine.techniques import (
     ENTRY_POINT_GROUP,
     StepContext,
+    Surroundings,
     Technique,
     TechniqueError,
     make_technique,
@@ -29,6 +30,7 @@ from robpath.engine.techniques.escape import ModifiedEscape
 from robpath.engine.techniques.potential import Classic, Modified
 from robpath.engine.techniques.wavefront import Wavefront
 
-__all__ = ["Technique", "StepContext", "Classic", "Modified", "ModifiedEscape", "Wavefront", "register", "make_technique",
+__all__ = ["Technique", "StepContext", "Surroundings", "Classic", "Modified", "ModifiedEscape", "Wavefront", "register",
+           "make_technique",
            "technique_names", "technique_summaries", "TechniqueError", "ENTRY_POINT_GROUP", "MODE_NAMES",
            "MODE_DESCENDING", "MODE_WALL_FOLLOWING", "MODE_RANDOM_WALK"]

@@ -143,7 +143,7 @@ def test_wall_following_keeps_its_distance_and_leaves_before_arriving():
         sim.step()
         modes.append(int(sim.mode[0]))
         if sim.mode[0] == MODE_WALL_FOLLOWING:
-            clear_following.append(sim._ctx.nearest_clearance[0])
+            clear_following.append(sim.last_context.nearest_clearance[0])
         if sim.all_arrived:
             break
     assert sim.all_arrived and sim.metrics.robot_obstacle == 0

@@ -216,7 +216,7 @@ def test_obstacle_dragged_mid_run_moves_in_the_engine_at_once(window, ui, qtbot)
 def test_obstacle_deleted_mid_run_no_longer_repels(window, ui, qtbot):
     ctl = opened(window, next_to_a_post())
     ui.trigger("stepAction")
-    ctx = ctl.sim._ctx
+    ctx = ctl.sim.last_context
     assert not np.allclose(ctx.force, ctx.attractive)          # the post pushes the robot
     ui.trigger("startAction")
     ui.trigger("obsDeleteAction")
@@ -226,7 +226,7 @@ def test_obstacle_deleted_mid_run_no_longer_repels(window, ui, qtbot):
     assert window.document.scenario.obstacles == ()
     at = ctl.sim.step_count
     wait_steps(qtbot, ctl, at + 1)
-    ctx = ctl.sim._ctx
+    ctx = ctl.sim.last_context
     assert np.allclose(ctx.force, ctx.attractive)              # only the target pulls now
 
 

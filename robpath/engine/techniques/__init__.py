@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 from importlib.metadata import entry_points
 
-from robpath.engine.techniques.base import StepContext, Technique
+from robpath.engine.techniques.base import StepContext, Surroundings, Technique
 from robpath.errors import RobpathError, ScenarioError
 
 ENTRY_POINT_GROUP = "robpath.techniques"
@@ -103,5 +103,5 @@ def _load() -> None:
         _loading = False
 
 
-__all__ = ["ENTRY_POINT_GROUP", "Technique", "TechniqueError", "StepContext", "register", "technique_names",
-           "technique_summaries", "make_technique"]
+__all__ = ["ENTRY_POINT_GROUP", "Technique", "TechniqueError", "StepContext", "Surroundings", "register",
+           "technique_names", "technique_summaries", "make_technique"]

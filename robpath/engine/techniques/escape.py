@@ -33,6 +33,7 @@ from robpath.engine.techniques.base import (
     MODE_RANDOM_WALK,
     MODE_WALL_FOLLOWING,
     StepContext,
+    Surroundings,
     Technique,
 )
 
@@ -102,12 +103,12 @@ class ModifiedEscape(Technique):
         self.no_gain = np.zeros(n, np.int64)          # active steps since best_distance last improved
         self.misaligned = np.zeros(n, np.int64)
 
-    def bind(self, sim: "Simulation") -> None:
-        self._allocate(sim.n_robots)
-        self._cache_geometry(sim)
+    def bind(self, around: Surroundings) -> None:
+        self._allocate(around.n_robots)
+        self._cache_geometry(around)
 
-    def _cache_geometry(self, sim: "Simulation") -> None:
-        g = sim.geometry
+    def _cache_geometry(self, around: Surroundings) -> None:
+        g = around.geometry
         self._ids = list(g.ids)
         self._bounds = g.bounds() if g.n_obstacles else np.zeros((0, 4))
         edge = np.hypot(*(g.b - g.a).T) + 2 * np.pi * g.cap
@@ -118,24 +119,24 @@ class ModifiedEscape(Technique):
         """(N, 2) steering vector: the field force while descending, an escape vector of length v_max [m/s]
         while following a wall or walking at random."""
         act = ctx.active
-        self.mode[~act & sim.arrived] = MODE_DESCENDING
-        self._sense_neighbours(sim, ctx)
-        stuck = self._stuck(sim, ctx)
-        self._standing_robots_as_walls(sim, ctx, stuck | (act & (self.mode == MODE_WALL_FOLLOWING)))
-        self._escape(sim, ctx, stuck)
-        self._update_following(sim, ctx)
-        self._update_walk(sim, ctx)
+        self.mode[~act & ctx.arrived] = MODE_DESCENDING
+        self._sense_neighbours(ctx)
+        stuck = self._stuck(ctx)
+        self._standing_robots_as_walls(ctx, stuck | (act & (self.mode == MODE_WALL_FOLLOWING)))
+        self._escape(ctx, stuck)
+        self._update_following(ctx)
+        self._update_walk(ctx)
 
         out = ctx.force.copy()
         follow = act & (self.mode == MODE_WALL_FOLLOWING)
         if follow.any():
-            out[follow] = self._follow_vector(sim, ctx, follow)
+            out[follow] = self._follow_vector(ctx, follow)
         walk = act & (self.mode == MODE_RANDOM_WALK)
         if walk.any():
-            out[walk] = self._walk_vector(sim, ctx, walk)
+            out[walk] = self._walk_vector(ctx, walk)
         return out
 
-    def _stuck(self, sim: "Simulation", ctx: StepContext) -> np.ndarray:
+    def _stuck(self, ctx: StepContext) -> np.ndarray:
         """(N,) bool: descending robots the detector finds stuck this step (it also updates its counters)."""
         act = ctx.active
         progressed = ctx.stuck_steps == 0
@@ -145,7 +146,7 @@ class ModifiedEscape(Technique):
         # a robot the net makes wait or give way is waiting in traffic, not stuck: its counts restart
         waiting = ctx.held
         self.no_gain = np.where(gained | waiting, 0, self.no_gain + act)
-        cos_h, sin_h = sim.heading_unit
+        cos_h, sin_h = ctx.heading_unit
         against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
         self.misaligned = np.where(against & (ctx.stuck_steps > 0) & ~waiting, self.misaligned + act, 0)
 
@@ -153,37 +154,37 @@ class ModifiedEscape(Technique):
         return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
                              | (self.misaligned >= MISALIGNED_WINDOW))
 
-    def _escape(self, sim: "Simulation", ctx: StepContext, stuck: np.ndarray) -> None:
+    def _escape(self, ctx: StepContext, stuck: np.ndarray) -> None:
         # wall following needs a wall; a robot stuck in the open (robots around it) walks at random instead
         walled = stuck & (self._wall_clearance < np.inf)
         if walled.any():
-            self._start_following(sim, ctx, walled, new_hit=True)
+            self._start_following(ctx, walled, new_hit=True)
         blind = stuck & ~walled
         if blind.any():
-            self._start_walk(sim, blind)
+            self._start_walk(ctx, blind)
 
-    def _start_following(self, sim: "Simulation", ctx: StepContext, start: np.ndarray, new_hit: bool) -> None:
+    def _start_following(self, ctx: StepContext, start: np.ndarray, new_hit: bool) -> None:
         idx = np.flatnonzero(start)
         n_out = self._wall_normal[idx]
         tangent = _rot90(n_out)
         goal = _unit(ctx.to_goal[idx])
         gap = np.einsum("ij,ij->i", tangent, goal)        # cos to the goal of +tangent; −tangent has −gap
-        coin = np.where(sim.rng_for(idx).random(len(idx)) < 0.5, 1.0, -1.0)
+        coin = np.where(ctx.rng_for(idx).random(len(idx)) < 0.5, 1.0, -1.0)
         choose = np.where(np.abs(gap) < TIE_COS, coin, np.sign(gap))
         if new_hit:
             self.follow_dir[idx] = choose
-            self.hit_point[idx] = sim.pos[idx]
+            self.hit_point[idx] = ctx.pos[idx]
             self.hit_distance[idx] = ctx.rho_g[idx]
             self.failed_cycles[idx] = 0
         else:                                           # the next cycle goes the other way round
             self.follow_dir[idx] = -self.follow_dir[idx]
         self.mode[idx] = MODE_WALL_FOLLOWING
-        self.follow_start[idx] = sim.step_count
+        self.follow_start[idx] = ctx.step_count
         obstacle = self._wall_obstacle[idx]
         self.followed[idx] = obstacle
         on_obstacle = obstacle >= 0
         self.followed_bounds[idx[on_obstacle]] = self._bounds[obstacle[on_obstacle]]
-        speed = np.maximum(sim.max_speed[idx] * sim.dt, TINY)
+        speed = np.maximum(ctx.max_speed[idx] * ctx.dt, TINY)
         perimeter = np.zeros(len(idx))          # a standing robot as the wall has no perimeter (and there may
         perimeter[on_obstacle] = self._perimeter[obstacle[on_obstacle]]     # be no obstacle at all)
         steps = CYCLE_PERIMETERS * perimeter / speed
@@ -193,7 +194,7 @@ class ModifiedEscape(Technique):
         self.idle[idx] = 0
         self.misaligned[idx] = 0
 
-    def _update_following(self, sim: "Simulation", ctx: StepContext) -> None:
+    def _update_following(self, ctx: StepContext) -> None:
         follow = ctx.active & (self.mode == MODE_WALL_FOLLOWING)
         if not follow.any():
             return
@@ -203,14 +204,14 @@ class ModifiedEscape(Technique):
         # each newly reached obstacle extends the cycle by its own share
         switched = seen & (self._wall_obstacle >= 0) & (self._wall_obstacle != self.followed)
         if switched.any():
-            speed = np.maximum(sim.max_speed[switched] * sim.dt, TINY)
+            speed = np.maximum(ctx.max_speed[switched] * ctx.dt, TINY)
             extra = np.ceil(CYCLE_PERIMETERS * self._perimeter[self._wall_obstacle[switched]] / speed)
             self.cycle_limit[switched] = np.minimum(self.cycle_limit[switched] + extra.astype(np.int64),
                                                     CYCLE_MAX_STEPS)
         self.followed[seen] = self._wall_obstacle[seen]
         on_obstacle = seen & (self._wall_obstacle >= 0)
         self.followed_bounds[on_obstacle] = self._bounds[self._wall_obstacle[on_obstacle]]
-        away = length(*(sim.pos - self.hit_point).T)
+        away = length(*(ctx.pos - self.hit_point).T)
         self.left_hit |= follow & (away > RETURN_AWAY)
         closer = ctx.rho_g < self.hit_distance - LEAVE_MARGIN
         goal_free = ctx.to_goal[:, 0] * self._wall_normal[:, 0] + ctx.to_goal[:, 1] * self._wall_normal[:, 1] > 0
@@ -218,7 +219,7 @@ class ModifiedEscape(Technique):
         self._descend(leave | lost)
 
         follow &= ~(leave | lost)
-        too_long = sim.step_count - self.follow_start > self.cycle_limit
+        too_long = ctx.step_count - self.follow_start > self.cycle_limit
         back = self.left_hit & (away < RETURN_NEAR)
         # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
         blocked = self.idle >= PROGRESS_WINDOW
@@ -228,12 +229,12 @@ class ModifiedEscape(Technique):
             self.failed_cycles[failed] += 1
             give_up = failed & (self.failed_cycles >= MAX_FAILED_CYCLES)
             if give_up.any():
-                self._start_walk(sim, give_up)
+                self._start_walk(ctx, give_up)
             retry = failed & ~give_up
             if retry.any():
-                self._start_following(sim, ctx, retry, new_hit=False)
+                self._start_following(ctx, retry, new_hit=False)
 
-    def _follow_vector(self, sim: "Simulation", ctx: StepContext, follow: np.ndarray) -> np.ndarray:
+    def _follow_vector(self, ctx: StepContext, follow: np.ndarray) -> np.ndarray:
         """(F, 2) [m/s]: along the wall's tangent, corrected toward the clearance ρ* = CLEARANCE_SHARE·ρ0."""
         idx = np.flatnonzero(follow)
         n_out = self._wall_normal[idx]
@@ -243,7 +244,7 @@ class ModifiedEscape(Technique):
         self.follow_dir[idx[flipped]] *= -1
         tangent[flipped] *= -1
         self.prev_tangent[idx] = tangent
-        target_clearance = np.where(self._wall_obstacle[idx] >= 0, CLEARANCE_SHARE * sim.scenario.field.rho0,
+        target_clearance = np.where(self._wall_obstacle[idx] >= 0, CLEARANCE_SHARE * ctx.field.rho0,
                                     np.where(self._wall_home[idx], HOME_CLEARANCE, ROBOT_CLEARANCE))
         error = np.clip((self._wall_clearance[idx] - target_clearance) / target_clearance, -1.0, 1.0)
         direction = _unit(tangent - CLEARANCE_GAIN * error[:, None] * n_out)
@@ -253,19 +254,19 @@ class ModifiedEscape(Technique):
         home = self._wall_home[idx]
         if home.any():
             direction[home] = _unit(direction[home] + HOME_PULL * _unit(ctx.to_goal[idx[home]]))
-        return sim.max_speed[idx, None] * direction
+        return ctx.max_speed[idx, None] * direction
 
     # ------------------------------------------------------------------ random walk
-    def _start_walk(self, sim: "Simulation", start: np.ndarray) -> None:
+    def _start_walk(self, ctx: StepContext, start: np.ndarray) -> None:
         idx = np.flatnonzero(start)
         self.mode[idx] = MODE_RANDOM_WALK
         self.walk_left[idx] = self.walk_length[idx]
         self.walk_length[idx] = np.minimum(2 * self.walk_length[idx], WALK_MAX_STEPS)
-        self.walk_heading[idx] = sim.rng_for(idx).uniform(-np.pi, np.pi, len(idx))
+        self.walk_heading[idx] = ctx.rng_for(idx).uniform(-np.pi, np.pi, len(idx))
         self.failed_cycles[idx] = 0
         self.followed[idx] = -1
 
-    def _update_walk(self, sim: "Simulation", ctx: StepContext) -> None:
+    def _update_walk(self, ctx: StepContext) -> None:
         walk = ctx.active & (self.mode == MODE_RANDOM_WALK)
         if not walk.any():
             return
@@ -275,18 +276,18 @@ class ModifiedEscape(Technique):
         redraw = walk & ~done & (self.walk_left % WALK_SEGMENT == 0)
         if redraw.any():
             rows = np.flatnonzero(redraw)
-            self.walk_heading[rows] = sim.rng_for(rows).uniform(-np.pi, np.pi, len(rows))
+            self.walk_heading[rows] = ctx.rng_for(rows).uniform(-np.pi, np.pi, len(rows))
 
-    def _walk_vector(self, sim: "Simulation", ctx: StepContext, walk: np.ndarray) -> np.ndarray:
+    def _walk_vector(self, ctx: StepContext, walk: np.ndarray) -> np.ndarray:
         """(R, 2) [m/s]: the random heading, pushed off a wall closer than ρ*."""
         idx = np.flatnonzero(walk)
         heading = np.column_stack([np.cos(self.walk_heading[idx]), np.sin(self.walk_heading[idx])])
-        target_clearance = CLEARANCE_SHARE * sim.scenario.field.rho0
+        target_clearance = CLEARANCE_SHARE * ctx.field.rho0
         push = np.clip(1.0 - ctx.nearest_clearance[idx] / target_clearance, 0.0, 1.0)
         away = heading + 2.0 * push[:, None] * ctx.nearest_normal[idx] + ROBOT_GAIN * self._robot_push[idx]
-        return sim.max_speed[idx, None] * _unit(away)
+        return ctx.max_speed[idx, None] * _unit(away)
 
-    def _sense_neighbours(self, sim: "Simulation", ctx: StepContext) -> None:
+    def _sense_neighbours(self, ctx: StepContext) -> None:
         """The boundary to follow and the push away from robots, for this step.
 
         ``_wall_normal`` (N, 2), ``_wall_clearance`` (N,) [m] (inf: nothing sensed), ``_wall_obstacle`` (N,)
@@ -297,7 +298,7 @@ class ModifiedEscape(Technique):
         c), 1 at contact and fading out at the influence distance. The escape vectors replace the field force,
         which carried the robot–robot repulsion, so it is put back with this.
         """
-        n = sim.n_robots
+        n = ctx.n_robots
         self._wall_normal = ctx.nearest_normal.copy()
         self._wall_clearance = ctx.nearest_clearance.copy()
         self._wall_obstacle = ctx.nearest_obstacle.copy()
@@ -306,7 +307,7 @@ class ModifiedEscape(Technique):
         i, j = ctx.robot_pairs
         if len(i) == 0:
             return
-        f = sim.scenario.field
+        f = ctx.field
         a = np.concatenate([i, j])
         unit = np.concatenate([ctx.robot_unit, -ctx.robot_unit])
         clearance = np.concatenate([ctx.robot_clearance, ctx.robot_clearance])
@@ -314,23 +315,23 @@ class ModifiedEscape(Technique):
         self._robot_push[:, 0] = np.bincount(a, weights=weight * unit[:, 0], minlength=n)
         self._robot_push[:, 1] = np.bincount(a, weights=weight * unit[:, 1], minlength=n)
 
-    def _standing_robots_as_walls(self, sim: "Simulation", ctx: StepContext, who: np.ndarray) -> None:
+    def _standing_robots_as_walls(self, ctx: StepContext, who: np.ndarray) -> None:
         """For the robots in ``who`` (stuck or following), a standing robot nearer than the nearest obstacle is
         the wall. Only these few robots look that far, through the engine's neighbour tree."""
         rows_of = np.flatnonzero(who)
-        if len(rows_of) == 0 or sim.n_robots < 2:
+        if len(rows_of) == 0 or ctx.n_robots < 2:
             return
-        r_max = float(np.max(sim.radius))
-        reach = 2 * r_max + 2 * CLEARANCE_SHARE * sim.scenario.field.rho0
-        a, b, dist = sim.robots_within(rows_of, reach)
+        r_max = float(np.max(ctx.radius))
+        reach = 2 * r_max + 2 * CLEARANCE_SHARE * ctx.field.rho0
+        a, b, dist = ctx.robots_within(rows_of, reach)
         keep = ~ctx.active[b]
         a, b, dist = a[keep], b[keep], dist[keep]
-        clearance = dist - sim.radius[a] - sim.radius[b]
-        seen = clearance <= sim.sensor_range[a]
+        clearance = dist - ctx.radius[a] - ctx.radius[b]
+        seen = clearance <= ctx.sensor_range[a]
         a, b, clearance, dist = a[seen], b[seen], clearance[seen], dist[seen]
         if len(a) == 0:
             return
-        unit = (sim.pos[a] - sim.pos[b]) / np.maximum(dist, 1e-12)[:, None]
+        unit = (ctx.pos[a] - ctx.pos[b]) / np.maximum(dist, 1e-12)[:, None]
         order = np.lexsort((clearance, a))
         first = np.ones(len(order), bool)
         first[1:] = a[order][1:] != a[order][:-1]
@@ -340,8 +341,8 @@ class ModifiedEscape(Technique):
         self._wall_normal[rows] = unit[pick]
         self._wall_clearance[rows] = clearance[pick]
         self._wall_obstacle[rows] = -1
-        k = sim.target_index[rows]
-        self._wall_home[rows] = sim.arrived[b[pick]] & (k >= 0) & (sim.target_index[b[pick]] == k)
+        k = ctx.target_index[rows]
+        self._wall_home[rows] = ctx.arrived[b[pick]] & (k >= 0) & (ctx.target_index[b[pick]] == k)
 
     # ------------------------------------------------------------------ transitions
     def _descend(self, mask: np.ndarray) -> None:
@@ -355,11 +356,11 @@ class ModifiedEscape(Technique):
         self.misaligned[mask] = 0
         self.best_distance[mask] = np.inf
 
-    def obstacles_changed(self, sim: "Simulation") -> None:
+    def obstacles_changed(self, around: Surroundings) -> None:
         """Drop wall following whose obstacle was removed, displaced by more than STALE_MOVE or is out of sight."""
         old_ids = self._ids
-        self._cache_geometry(sim)
-        if len(self.mode) != sim.n_robots:
+        self._cache_geometry(around)
+        if len(self.mode) != around.n_robots:
             return
         follow = (self.mode == MODE_WALL_FOLLOWING) & (self.followed >= 0)
         if not follow.any():
@@ -376,13 +377,13 @@ class ModifiedEscape(Technique):
         keep = ok & ~moved
         if keep.any():
             rows = idx[keep]
-            pairs = sim.index.pairs(sim.pos[rows], sim.sensor_range[rows] + sim.radius[rows])
+            pairs = around.obstacles_near(around.pos[rows], around.sensor_range[rows] + around.radius[rows])
             seen_keys = pairs.robot * max(len(self._ids), 1) + pairs.obstacle
             want = np.arange(len(rows)) * max(len(self._ids), 1) + now[keep]
             far[np.flatnonzero(keep)] = ~np.isin(want, seen_keys)
         stale = gone | moved | far
         self.followed[idx[~stale]] = now[~stale]
-        drop = np.zeros(sim.n_robots, bool)
+        drop = np.zeros(around.n_robots, bool)
         drop[idx[stale]] = True
         self._descend(drop)
         self.failed_cycles[drop] = 0

@@ -20,15 +20,11 @@ its target (within CLOSE_CELLS grid cells) a robot goes straight, as the grid ca
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from robpath.engine.techniques import register
+from robpath.engine.techniques.base import StepContext, Surroundings
 from robpath.engine.techniques.escape import ModifiedEscape
-
-if TYPE_CHECKING:
-    from robpath.engine.simulation import Simulation
 
 CLOSE_CELLS = 1.5
 STANDING_SPEED = 0.1   # a robot slower than this share of its top speed stands in a jam
@@ -51,81 +47,81 @@ class Wavefront(ModifiedEscape):
         self.fields = None
         self._key = None
 
-    def bind(self, sim: "Simulation") -> None:
-        super().bind(sim)
-        self._ensure(sim)
+    def bind(self, around: Surroundings) -> None:
+        super().bind(around)
+        self._ensure(around)
 
-    def obstacles_changed(self, sim: "Simulation") -> None:
-        super().obstacles_changed(sim)
-        self._ensure(sim)
+    def obstacles_changed(self, around: Surroundings) -> None:
+        super().obstacles_changed(around)
+        self._ensure(around)
 
-    def _ensure(self, sim: "Simulation") -> None:
+    def _ensure(self, around: Surroundings) -> None:
         """Build the fields unless the static obstacles, the targets and the radius are those they were built for."""
-        static = tuple(o for o in getattr(sim, "obstacles", ()) if o.motion is None)
-        radius = float(np.max(sim.radius, initial=0.0))
-        key = (static, sim.target_pos.tobytes(), radius, sim.scenario.field.rho0, sim.scenario.world)
+        static = tuple(o for o in around.obstacle_shapes if o.motion is None)
+        radius = float(np.max(around.radius, initial=0.0))
+        key = (static, around.target_pos.tobytes(), radius, around.field.rho0, around.world)
         if key == self._key:
             return
         from robpath.engine.wavefront_field import NavigationFields
 
         self._key = key
-        f = sim.scenario.field
-        self.fields = NavigationFields(sim.scenario.world, static, sim.target_pos, radius, f.rho0, f.alpha)
-        self._parked_for = np.zeros((len(sim.target_pos), sim.n_robots), bool)   # parked robots each field knows
-        self._detour_until = np.full(len(sim.target_pos), -1, np.int64)   # step a field round a jam lasts to
+        f = around.field
+        self.fields = NavigationFields(around.world, static, around.target_pos, radius, f.rho0, f.alpha)
+        self._parked_for = np.zeros((len(around.target_pos), around.n_robots), bool)   # parked robots each knows
+        self._detour_until = np.full(len(around.target_pos), -1, np.int64)   # step a field round a jam lasts to
 
-    def _escape(self, sim: "Simulation", ctx, stuck: np.ndarray) -> None:
+    def _escape(self, ctx: StepContext, stuck: np.ndarray) -> None:
         """A stuck robot whose field does not know every parked robot gets its field solved again with them as
         obstacles (a robot parked in a one-way passage blocks it as a wall would) and descends that; the others
         escape as ``modified-escape`` robots do (a jam of moving robots)."""
-        rows = np.flatnonzero(stuck & (sim.target_index >= 0))
-        if len(rows) and sim.arrived.any():
-            known = self._parked_for[sim.target_index[rows]]
-            stale = rows[(known != sim.arrived[None, :]).any(axis=1)]
+        rows = np.flatnonzero(stuck & (ctx.target_index >= 0))
+        if len(rows) and ctx.arrived.any():
+            known = self._parked_for[ctx.target_index[rows]]
+            stale = rows[(known != ctx.arrived[None, :]).any(axis=1)]
             if len(stale):
-                targets = np.unique(sim.target_index[stale])
-                parked = np.flatnonzero(sim.arrived)
-                self.fields.replan(targets, sim.pos[parked], sim.radius[parked])
-                self._parked_for[targets] = sim.arrived
-                replanned = np.zeros(sim.n_robots, bool)
+                targets = np.unique(ctx.target_index[stale])
+                parked = np.flatnonzero(ctx.arrived)
+                self.fields.replan(targets, ctx.pos[parked], ctx.radius[parked])
+                self._parked_for[targets] = ctx.arrived
+                replanned = np.zeros(ctx.n_robots, bool)
                 replanned[stale] = True
                 self._descend(replanned)
                 stuck = stuck & ~replanned
         # a jam: the field is solved round the robots standing near it for a while, if it is not already
-        rows = np.flatnonzero(stuck & (sim.target_index >= 0))
+        rows = np.flatnonzero(stuck & (ctx.target_index >= 0))
         if len(rows):
-            fresh = rows[self._detour_until[sim.target_index[rows]] < 0]
+            fresh = rows[self._detour_until[ctx.target_index[rows]] < 0]
             if len(fresh):
-                standing = np.flatnonzero(sim.arrived | (sim.speed < STANDING_SPEED * sim.max_speed))
-                near = np.zeros(sim.n_robots, bool)
-                a, b, _ = sim.robots_within(fresh, JAM_REACH)
+                standing = np.flatnonzero(ctx.arrived | (ctx.speed < STANDING_SPEED * ctx.max_speed))
+                near = np.zeros(ctx.n_robots, bool)
+                a, b, _ = ctx.robots_within(fresh, JAM_REACH)
                 near[b] = True
-                blocking = np.setdiff1d(np.intersect1d(standing, np.flatnonzero(near | sim.arrived)), fresh)
+                blocking = np.setdiff1d(np.intersect1d(standing, np.flatnonzero(near | ctx.arrived)), fresh)
                 if len(blocking):
-                    targets = np.unique(sim.target_index[fresh])
-                    self.fields.replan(targets, sim.pos[blocking], sim.radius[blocking])
+                    targets = np.unique(ctx.target_index[fresh])
+                    self.fields.replan(targets, ctx.pos[blocking], ctx.radius[blocking])
                     self._parked_for[targets] = False           # solved again, parked robots included, when it ends
-                    self._detour_until[targets] = sim.step_count + DETOUR_STEPS
-                    replanned = np.zeros(sim.n_robots, bool)
+                    self._detour_until[targets] = ctx.step_count + DETOUR_STEPS
+                    replanned = np.zeros(ctx.n_robots, bool)
                     replanned[fresh] = True
                     self._descend(replanned)
                     stuck = stuck & ~replanned
-        ended = np.flatnonzero((self._detour_until >= 0) & (self._detour_until <= sim.step_count))
+        ended = np.flatnonzero((self._detour_until >= 0) & (self._detour_until <= ctx.step_count))
         if len(ended):
-            parked = np.flatnonzero(sim.arrived)
-            self.fields.replan(ended, sim.pos[parked], sim.radius[parked])
-            self._parked_for[ended] = sim.arrived
+            parked = np.flatnonzero(ctx.arrived)
+            self.fields.replan(ended, ctx.pos[parked], ctx.radius[parked])
+            self._parked_for[ended] = ctx.arrived
             self._detour_until[ended] = -1
-        super()._escape(sim, ctx, stuck)
+        super()._escape(ctx, stuck)
 
-    def goal_frame(self, sim: "Simulation", to_goal: np.ndarray, rho_g: np.ndarray, goal_unit: np.ndarray):
+    def goal_frame(self, around: Surroundings, to_goal: np.ndarray, rho_g: np.ndarray, goal_unit: np.ndarray):
         """The geodesic distance and the field's descent direction instead of the straight line."""
-        self._ensure(sim)          # targets edited since the last step
+        self._ensure(around)          # targets edited since the last step
         fields = self.fields
-        has = np.flatnonzero((sim.target_index >= 0) & (rho_g > CLOSE_CELLS * fields.h))
+        has = np.flatnonzero((around.target_index >= 0) & (rho_g > CLOSE_CELLS * fields.h))
         if len(has) == 0 or len(fields.fields) == 0:
             return to_goal, rho_g, goal_unit
-        dist, direction, known = fields.sample(sim.pos.take(has, axis=0), sim.target_index.take(has))
+        dist, direction, known = fields.sample(around.pos.take(has, axis=0), around.target_index.take(has))
         rows = has[known]
         rho = np.maximum(dist[known], rho_g[rows])          # never nearer than the straight line
         rho_g, goal_unit, to_goal = rho_g.copy(), goal_unit.copy(), to_goal.copy()

@@ -4,7 +4,7 @@
 
 Wraps the step's parts in timers (a handful of calls per step, so the timers cost nothing measurable) and prints
 each part's milliseconds per step and share of the step. Parts nest: "sense" contains "robot pairs" and
-"obstacle pairs"; "plan" contains sense, the Petri net and the technique.
+"obstacle pairs"; "plan" contains sense, contacts, forces, the Petri net and the technique.
 """
 
 from __future__ import annotations
@@ -20,10 +20,12 @@ from robpath.engine.techniques import escape
 # (class, method, label), outermost first
 PARTS = [
     (simulation.Simulation, "step", "step"),
-    (simulation.Simulation, "plan", "plan (sense, net, technique, steering)"),
-    (simulation.Simulation, "_sense", "  sense: neighbours, clearances, forces"),
+    (simulation.Simulation, "plan", "plan (sense, forces, net, technique, steering)"),
+    (simulation.Simulation, "_sense", "  sense: neighbours, clearances"),
     (simulation.Simulation, "_robot_pairs", "    robot pairs (Verlet list, KD-tree)"),
     (geometry.ObstacleIndex, "pairs", "    obstacle pairs (nearest points, inside test)"),
+    (simulation.Simulation, "_record_contacts", "  contacts into the metrics"),
+    (simulation.Simulation, "_forces", "  forces (attraction, repulsion sums)"),
     (conflicts.ConflictNet, "update", "  Petri net update"),
     (escape.ModifiedEscape, "steer_force", "  technique (escape layer)"),
     (simulation.Simulation, "_context", "  step context (nearest obstacle per robot)"),

@@ -694,12 +694,14 @@ class Simulation:
 
     def _surroundings(self) -> Surroundings:
         """What a technique may read of the run at any moment (``Surroundings``)."""
-        return Surroundings(
-            n_robots=self.n_robots, pos=self.pos, radius=self.radius, max_speed=self.max_speed,
-            sensor_range=self.sensor_range, dt=self.dt, step_count=self.step_count, arrived=self.arrived,
-            target_index=self.target_index, target_pos=self.target_pos, field=self.scenario.field,
-            world=self.scenario.world, obstacle_shapes=self.obstacles, geometry=self.geometry,
-            obstacles_near=self.index.pairs)
+        return Surroundings(**self._surroundings_fields())
+
+    def _surroundings_fields(self) -> dict:
+        return dict(n_robots=self.n_robots, pos=self.pos, radius=self.radius, max_speed=self.max_speed,
+                    sensor_range=self.sensor_range, dt=self.dt, step_count=self.step_count, arrived=self.arrived,
+                    target_index=self.target_index, target_pos=self.target_pos, field=self.scenario.field,
+                    world=self.scenario.world, obstacle_shapes=self.obstacles, geometry=self.geometry,
+                    obstacles_near=self.index.pairs)
 
     def _context(self, sensed: "_Sensed", force: np.ndarray, attractive: np.ndarray, to_goal: np.ndarray,
                  rho_g: np.ndarray, active: np.ndarray, held: np.ndarray) -> StepContext:
@@ -722,7 +724,7 @@ class Simulation:
             near_clear[r] = sensed.obstacle_clearance[pick]
             near_normal[r] = obs.normal[pick]
             near_point[r] = obs.nearest[pick]
-        return StepContext(**vars(self._surroundings()),
+        return StepContext(**self._surroundings_fields(),
                            heading_unit=self.heading_unit, speed=self.speed,
                            force=force, attractive=attractive, to_goal=to_goal,
                            rho_g=rho_g, obstacles=obs, nearest_obstacle=nearest, nearest_clearance=near_clear,

@@ -20,7 +20,7 @@ MODE_RANDOM_WALK = 2
 MODE_NAMES = ("descending", "wall-following", "random-walk")
 
 
-@dataclass(frozen=True)
+@dataclass
 class Surroundings:
     """What a technique may read of the run at any moment: when it is bound, when the obstacles change, and in
     ``goal_frame``. Every array has the robot index on axis 0 and is the engine's own (read it, do not write it).
@@ -51,7 +51,7 @@ class Surroundings:
     obstacles_near: Callable[[np.ndarray, np.ndarray], ObstaclePairs]
 
 
-@dataclass(frozen=True)
+@dataclass
 class StepContext(Surroundings):
     """What a technique may read in one step: the ``Surroundings``, the robots' motion, what they sense and the
     forces on them. Every array has the robot index on axis 0.

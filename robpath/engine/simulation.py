@@ -378,26 +378,7 @@ class Simulation:
         all. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
         and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
         """
-        obs = sensed.obstacles
-        sensed_obs = np.flatnonzero(sensed.obstacle_clearance <= self.safety_range.take(obs.robot))
-        o_robot = obs.robot.take(sensed_obs)
-        o_obstacle = obs.obstacle.take(sensed_obs)
-        o_normal = obs.normal.take(sensed_obs, axis=0)
-        o_clear = sensed.obstacle_clearance.take(sensed_obs)
-        cap_contacts = getattr(self.index, "cap_contacts", None)
-        if cap_contacts is not None:
-            # a map gives one pair (its nearest cell); the cap needs every cell a step could reach
-            m_robot, m_obstacle, m_dist, m_normal = cap_contacts(self.pos, self.radius + self.step_reach)
-            o_robot = np.concatenate([o_robot, m_robot])
-            o_obstacle = np.concatenate([o_obstacle, m_obstacle])
-            o_normal = np.concatenate([o_normal, m_normal])
-            o_clear = np.concatenate([o_clear, m_dist - self.radius.take(m_robot)])
-        o_allow = SAFETY_FRACTION * (o_clear - CONTACT_FLOOR) / self.dt
-        moving = self._obstacle_velocity
-        if moving is not None and len(o_robot):
-            # a moving obstacle closes the gap by its own normal speed: leave that much of it to the obstacle
-            u = moving.take(o_obstacle, axis=0)
-            o_allow = o_allow - np.maximum(u[:, 0] * o_normal[:, 0] + u[:, 1] * o_normal[:, 1], 0.0)
+        o_robot, o_normal, o_allow = self._obstacle_contacts(sensed)
         i, j = sensed.pairs
         r_allow = SAFETY_FRACTION * (sensed.robot_clearance - CONTACT_FLOOR) / self.dt
         robot = np.concatenate([o_robot, i, j])
@@ -418,6 +399,31 @@ class Simulation:
         factor = np.ones(self.n_robots)
         np.minimum.at(factor, robot.take(over), allow.take(over) / closing.take(over))
         return speed * factor
+
+    def _obstacle_contacts(self, sensed: "_Sensed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The obstacle contacts the cap holds each robot to: (robot (C,), unit normal away from the obstacle
+        (C, 2), closing speed allowed (C,) [m/s], before the floor at 0)."""
+        obs = sensed.obstacles
+        sensed_obs = np.flatnonzero(sensed.obstacle_clearance <= self.safety_range.take(obs.robot))
+        o_robot = obs.robot.take(sensed_obs)
+        o_obstacle = obs.obstacle.take(sensed_obs)
+        o_normal = obs.normal.take(sensed_obs, axis=0)
+        o_clear = sensed.obstacle_clearance.take(sensed_obs)
+        cap_contacts = getattr(self.index, "cap_contacts", None)
+        if cap_contacts is not None:
+            # a map gives one pair (its nearest cell); the cap needs every cell a step could reach
+            m_robot, m_obstacle, m_dist, m_normal = cap_contacts(self.pos, self.radius + self.step_reach)
+            o_robot = np.concatenate([o_robot, m_robot])
+            o_obstacle = np.concatenate([o_obstacle, m_obstacle])
+            o_normal = np.concatenate([o_normal, m_normal])
+            o_clear = np.concatenate([o_clear, m_dist - self.radius.take(m_robot)])
+        o_allow = SAFETY_FRACTION * (o_clear - CONTACT_FLOOR) / self.dt
+        moving = self._obstacle_velocity
+        if moving is not None and len(o_robot):
+            # a moving obstacle closes the gap by its own normal speed: leave that much of it to the obstacle
+            u = moving.take(o_obstacle, axis=0)
+            o_allow = o_allow - np.maximum(u[:, 0] * o_normal[:, 0] + u[:, 1] * o_normal[:, 1], 0.0)
+        return o_robot, o_normal, o_allow
 
     def advance(self, plan: StepPlan) -> list[Event]:
         """Integrate the plan's commands over Δt (turn first, then move), then arrivals and metrics; returns the

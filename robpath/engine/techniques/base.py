@@ -1,4 +1,4 @@
-"""The technique protocol and the per-step context the simulation hands to it."""
+"""The technique protocol and the contexts the simulation hands to it: what a technique may read."""
 
 from __future__ import annotations
 

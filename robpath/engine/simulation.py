@@ -705,7 +705,8 @@ class Simulation:
     def _surroundings_fields(self) -> dict:
         return dict(n_robots=self.n_robots, pos=self.pos, radius=self.radius, max_speed=self.max_speed,
                     sensor_range=self.sensor_range, dt=self.dt, step_count=self.step_count, arrived=self.arrived,
-                    target_index=self.target_index, target_pos=self.target_pos, field=self.scenario.field,
+                    target_index=self.target_index, target_pos=self.target_pos, enabled=self.enabled,
+                    manual=self.manual, field=self.scenario.field,
                     world=self.scenario.world, obstacle_shapes=self.obstacles, geometry=self.geometry,
                     obstacles_near=self.index.pairs)
 

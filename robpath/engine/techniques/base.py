@@ -27,6 +27,8 @@ class Surroundings:
 
     n_robots : int; pos (N, 2) [m]; radius, max_speed [m/s], sensor_range [m] : (N,); dt [s]; step_count : int
     arrived : (N,) bool; target_index : (N,) int (−1: none); target_pos : (T, 2) [m]
+    enabled : (N,) bool, False for a robot that takes no command (a lost real robot); manual : (N,) bool, driven
+    by hand
     field : the scenario's field parameters (ρ0, α, ρ0,r, ...); world : the scenario's world (size, walls)
     obstacle_shapes : the obstacles as the scenario holds them (at their start positions)
     geometry : their capsules as the engine measures them (``ObstacleGeometry``: ids, bounds, edges, owners)
@@ -44,6 +46,8 @@ class Surroundings:
     arrived: np.ndarray
     target_index: np.ndarray
     target_pos: np.ndarray
+    enabled: np.ndarray
+    manual: np.ndarray
     field: FieldParams
     world: World
     obstacle_shapes: tuple

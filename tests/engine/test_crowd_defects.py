@@ -148,3 +148,32 @@ def test_a_late_robot_slips_into_its_targets_parked_rim(start):
             break
     assert sim.all_arrived
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+
+
+def test_a_robot_stuck_at_the_mouth_of_a_gate_between_parked_robots_gets_through():
+    """The random swaps of the crowd benchmark got 99 of 100 home: the last robot, 18 m from its goal, shuttled for
+    the whole run at the mouth of a 4.6 m gate between two parked robots (it is 3 m wide). The modified repulsion,
+    some 300 times the paper's that far from the goal, makes a shallow local minimum there. Each time the robot
+    was found stuck it followed a parked robot until 0.5 m closer to its goal than where it was stuck, which is
+    still inside that minimum's basin, left the wall and fell back. The same two parked robots and one robot from
+    in front of the gate: it used to shuttle there for good; now it is home in under 60 s."""
+    from robpath.engine.crowdbench import CRUISE, DT, RADIUS, SENSOR, TURN_RATE
+    from robpath.model import ConflictParams, Scenario, SimParams, Target, World
+    from robpath.model.params import RobotDefaults
+
+    posts = {"a": (31.9, 71.9), "b": (32.4, 64.3)}
+    robots = (RobotSpec("m", (36.0, 68.0), heading=180.0, target="tm"),
+              *(RobotSpec(k, p, target=f"t{k}") for k, p in posts.items()))
+    targets = (Target("tm", (16.0, 72.0), 0.5), *(Target(f"t{k}", p, 0.5) for k, p in posts.items()))
+    sc = Scenario(world=World(60.0, 90.0, walls=False), sim=SimParams(dt=DT, max_steps=240),
+                  conflicts=ConflictParams(enabled=True), robot_defaults=RobotDefaults(
+                      radius=RADIUS, max_speed=CRUISE, max_turn_rate=TURN_RATE, sensor_range=SENSOR),
+                  robots=robots, targets=targets)
+    sim = Simulation(sc)
+    assert sim.technique_name == "modified-escape" and sim.arrived[1:].all()
+    for _ in range(240):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived, f"still {np.hypot(*(sim.pos[0] - (16.0, 72.0))):.1f} m from its goal"
+    assert sim.metrics.robot_robot == 0

@@ -79,21 +79,25 @@ def test_measure_counts_contact_episodes_and_the_deepest_overlap():
 def test_two_robots_pinned_together_do_not_renegotiate_for_ever():
     """The random swaps of the crowd benchmark ended with 7 of 100 robots away, in three pairs (and a third robot)
     that negotiated 21 to 32 times each: pinned against each other and against parked robots, they took turns to
-    win record after record, and every held step restarted the stuck detector, so neither ever escaped."""
+    win record after record, and every held step restarted the stuck detector, so neither ever escaped. Pinned,
+    a pair's records end by timing out, not by coming clear: the losers of those pairs lost 20 to 31 records to
+    the timeout; now no robot loses more than 3. (Short records that end clear are traffic, not pinning: three
+    robots meeting head-on in a gate between parked robots make some 30 between two of them before one goes
+    round by another gate.)"""
     from collections import Counter
 
     from robpath.engine.crowdbench import random_swap_world
 
     sim = Simulation(random_swap_world(100).scenario)
     net = sim.conflicts
-    records = Counter()
+    timed_out = Counter()
     for _ in range(sim.scenario.sim.max_steps):
         sim.step()
-        new = np.flatnonzero((net.fired == 3) & net.winner)      # T3: one new record per winner
-        records.update(tuple(sorted(p)) for p in zip(new.tolist(), net.partner[new].tolist()))
+        timed_out.update(np.flatnonzero(net.timed_out).tolist())     # the loser of a record that timed out
         if sim.all_arrived:
             break
-    assert max(records.values()) <= 16
+    assert max(timed_out.values(), default=0) <= 8
     assert int(np.count_nonzero(net.place == P4)) == 0
-    assert int(sim.arrived.sum()) >= 99
+    assert sim.all_arrived, f"{int(sim.arrived.sum())}/100 home"     # 99 before a robot stuck again at a gate's
+                                                                      # mouth left the wall farther on
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -9,8 +9,9 @@ Every robot is in one of three modes, kept as arrays over robots:
   term that holds the rim clearance at ½·ρ0, so it neither touches the wall nor loses it. The direction is the
   tangent closer to the target bearing; a seeded coin decides when both are about as close. It leaves
   (Bug2-like) once it is closer to the target than at the hit point by a margin *and* the target lies on the
-  free side of the wall (to_goal · n > 0), and descends again. Along robots parked on its own target it keeps
-  closer, is pulled toward the target, and keeps going round until a gap between them lets it in.
+  free side of the wall (to_goal · n > 0), and descends again. Found stuck again at the same hit point, it left
+  too early (still in the local minimum's basin): the margin doubles. Along robots parked on its own target it
+  keeps closer, is pulled toward the target, and keeps going round until a gap between them lets it in.
 * **random walk** — after K failed follow cycles (a cycle fails when it lasts longer than a time proportional to
   the followed obstacle's perimeter, or comes back to its hit point), the robot drives in random headings for a
   duration that doubles on every walk, then descends again.
@@ -51,6 +52,8 @@ HOME_CLEARANCE = 0.05        # [m] along robots parked on the robot's own target
 HOME_PULL = 0.5              # weight of the unit pull to the target against the unit escape direction there
 CLEARANCE_GAIN = 1.5         # weight of the clearance error (relative to ρ*) against the unit tangent
 LEAVE_MARGIN = 0.5           # [m] closer to the target than at the hit point before leaving the wall
+LEAVE_GROWTH = 2.0           # stuck again at the same hit point: the leave margin grows by this factor ...
+LEAVE_MARGIN_MAX = 8.0       # [m] ... up to this
 FLIP_COS = -0.3              # the tangent turned back on itself: the nearest wall switched across a corridor
 RETURN_AWAY = 3.0            # [m] a cycle counts as "back at the hit point" only after leaving it by this much
 RETURN_NEAR = 1.0            # [m] ... and coming back within this distance
@@ -101,6 +104,7 @@ class ModifiedEscape(Technique):
         self.best_distance = np.full(n, np.inf)       # [m] best target distance since descending began
         self.no_gain = np.zeros(n, np.int64)          # active steps since best_distance last improved
         self.misaligned = np.zeros(n, np.int64)
+        self.leave_margin = np.full(n, LEAVE_MARGIN)  # [m] closer than at the hit point before leaving the wall
 
     def bind(self, sim: "Simulation") -> None:
         self._allocate(sim.n_robots)
@@ -171,6 +175,7 @@ class ModifiedEscape(Technique):
         coin = np.where(sim.rng_for(idx).random(len(idx)) < 0.5, 1.0, -1.0)
         choose = np.where(np.abs(gap) < TIE_COS, coin, np.sign(gap))
         if new_hit:
+            self._widen_leave_margin(sim, idx)
             self.follow_dir[idx] = choose
             self.hit_point[idx] = sim.pos[idx]
             self.hit_distance[idx] = ctx.rho_g[idx]
@@ -193,6 +198,15 @@ class ModifiedEscape(Technique):
         self.idle[idx] = 0
         self.misaligned[idx] = 0
 
+    def _widen_leave_margin(self, sim: "Simulation", idx: np.ndarray) -> None:
+        """A robot found stuck again where its last follow episode began had left the wall inside the basin of
+        the same local minimum (the mouth of a gate between parked robots, where the modified repulsion is stiff,
+        holds one in a basin wider than LEAVE_MARGIN), so its next leave margin doubles; stuck anywhere else, it
+        starts afresh."""
+        again = (self.hit_distance[idx] < np.inf) & (length(*(sim.pos[idx] - self.hit_point[idx]).T) < RETURN_NEAR)
+        self.leave_margin[idx] = np.where(again, np.minimum(LEAVE_GROWTH * self.leave_margin[idx], LEAVE_MARGIN_MAX),
+                                          LEAVE_MARGIN)
+
     def _update_following(self, sim: "Simulation", ctx: StepContext) -> None:
         follow = ctx.active & (self.mode == MODE_WALL_FOLLOWING)
         if not follow.any():
@@ -212,7 +226,7 @@ class ModifiedEscape(Technique):
         self.followed_bounds[on_obstacle] = self._bounds[self._wall_obstacle[on_obstacle]]
         away = length(*(sim.pos - self.hit_point).T)
         self.left_hit |= follow & (away > RETURN_AWAY)
-        closer = ctx.rho_g < self.hit_distance - LEAVE_MARGIN
+        closer = ctx.rho_g < self.hit_distance - self.leave_margin
         goal_free = ctx.to_goal[:, 0] * self._wall_normal[:, 0] + ctx.to_goal[:, 1] * self._wall_normal[:, 1] > 0
         leave = seen & closer & goal_free
         self._descend(leave | lost)

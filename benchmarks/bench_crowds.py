@@ -3,6 +3,7 @@
     python benchmarks/bench_crowds.py                  # every world, RobPath and ORCA, a table
     python benchmarks/bench_crowds.py --quick --json   # the small worlds only, as JSON
     python benchmarks/bench_crowds.py --worlds circle-50,doorway-24 --no-orca
+    python benchmarks/bench_crowds.py --variants --no-orca     # other seeds and sizes of the random swaps and doorway
     python benchmarks/bench_crowds.py --plot docs/img/crowd_circle.png --worlds circle-100   # trajectories
 
 The same as ``robpath bench --crowds``. Each run stops when every robot is home or at ten times the longest
@@ -14,7 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from robpath.engine.crowdbench import crowd_table, crowd_worlds, run_crowds, run_orca, run_robpath
+from robpath.engine.crowdbench import crowd_table, crowd_variants, crowd_worlds, run_crowds, run_orca, run_robpath
 
 
 def plot_trajectories(world, path: str, orca: bool = True) -> None:
@@ -52,11 +53,15 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--worlds", default=None, help="comma-separated world names (default: all)")
     p.add_argument("--quick", action="store_true", help="leave out the 250-robot circle")
+    p.add_argument("--variants", action="store_true",
+                   help="instead: the random swaps at eight more seeds and four neighbours of the doorway")
     p.add_argument("--no-orca", action="store_true")
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE", help="instead: draw the first world's trajectories into FILE")
     args = p.parse_args()
     names = [w for w in args.worlds.split(",") if w] if args.worlds else None
+    if args.variants:
+        names = [w.name for w in crowd_variants()]
     if args.plot:
         world = {w.name: w for w in crowd_worlds(True)}[names[0] if names else "circle-100"]
         plot_trajectories(world, args.plot, orca=not args.no_orca)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -144,6 +144,15 @@ def crowd_worlds(full: bool = True) -> list[CrowdWorld]:
     return worlds
 
 
+def crowd_variants() -> list[CrowdWorld]:
+    """Neighbours of the random swaps and the doorway: other seeds, door widths and group sizes. One seed of one
+    world says little about a rule (the doorway's outcome turns on which targets fill first), so a change is
+    judged on these too (``bench_crowds.py --variants``)."""
+    worlds = [replace(random_swap_world(100, seed=s), name=f"random-100-seed{s}") for s in range(2, 10)]
+    worlds += [replace(doorway_world(12, door=d), name=f"doorway-24-door{d:.0f}") for d in (9.0, 11.0)]
+    return worlds + [doorway_world(10), doorway_world(14)]
+
+
 # ----------------------------------------------------------------------------- measuring
 def measure(track: np.ndarray, goal: np.ndarray, radius: np.ndarray, dt: float, target_radius: np.ndarray,
             obstacle_index=None) -> dict:
@@ -269,9 +278,10 @@ def run_orca(scenario: Scenario, max_steps: int | None = None) -> dict:
 
 def run_crowds(names: list[str] | None = None, full: bool = True, orca: bool = True, progress=None) -> list[dict]:
     """One row per (world, engine): the world's name, the engine ("robpath" or "orca") and ``measure``'s
-    numbers. ``names`` picks worlds (None: all of ``crowd_worlds(full)``); unknown names raise ValueError."""
+    numbers. ``names`` picks worlds (None: all of ``crowd_worlds(full)``), those of ``crowd_variants`` too;
+    unknown names raise ValueError."""
     worlds = crowd_worlds(full=True) if names else crowd_worlds(full)
-    by_name = {w.name: w for w in worlds}
+    by_name = {w.name: w for w in worlds + (crowd_variants() if names else [])}
     if names:
         unknown = [x for x in names if x not in by_name]
         if unknown:
@@ -291,13 +301,14 @@ def run_crowds(names: list[str] | None = None, full: bool = True, orca: bool = T
 
 def crowd_table(rows: list[dict]) -> str:
     """The rows as a plain-text table."""
-    head = (f"{'world':<12} {'engine':<8} {'home':>9} {'last s':>8} {'contacts':>8} {'deepest m':>9} "
+    w = max([12] + [len(r["world"]) for r in rows])
+    head = (f"{'world':<{w}} {'engine':<8} {'home':>9} {'last s':>8} {'contacts':>8} {'deepest m':>9} "
             f"{'path mean':>9} {'path max':>8} {'ms/step':>8}")
     lines = [head]
     for r in rows:
         last = "-" if r["last_arrival_s"] is None else f"{r['last_arrival_s']:.1f}"
         mean = "-" if r["path_ratio_mean"] is None else f"{r['path_ratio_mean']:.2f}"
         worst = "-" if r["path_ratio_max"] is None else f"{r['path_ratio_max']:.2f}"
-        lines.append(f"{r['world']:<12} {r['engine']:<8} {r['arrived']:>4}/{r['robots']:<4} {last:>8} "
+        lines.append(f"{r['world']:<{w}} {r['engine']:<8} {r['arrived']:>4}/{r['robots']:<4} {last:>8} "
                      f"{r['contacts']:>8} {r['deepest_overlap_m']:>9.3f} {mean:>9} {worst:>8} {r['ms_per_step']:>8.2f}")
     return "\n".join(lines)

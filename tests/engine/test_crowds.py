@@ -101,3 +101,19 @@ def test_two_robots_pinned_together_do_not_renegotiate_for_ever():
     assert sim.all_arrived, f"{int(sim.arrived.sum())}/100 home"     # 99 before a robot stuck again at a gate's
                                                                       # mouth left the wall farther on
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+
+
+def test_crowd_variants_are_other_worlds_of_the_same_kinds():
+    """The neighbours a change is also judged on: named apart from the benchmark's worlds and from each other,
+    and each a different world from the one it varies (other starts and goals, another door)."""
+    from robpath.engine.crowdbench import crowd_variants, crowd_worlds, random_swap_world
+
+    variants = crowd_variants()
+    names = [w.name for w in variants]
+    assert len(set(names)) == len(names) == 12
+    assert not set(names) & {w.name for w in crowd_worlds(full=True)}
+    base = random_swap_world(100).scenario
+    starts = {tuple(r.position for r in w.scenario.robots) for w in variants if w.name.startswith("random")}
+    assert len(starts) == 8 and tuple(r.position for r in base.robots) not in starts
+    door_walls = {w.scenario.obstacles[4].size for w in variants if w.name.startswith("doorway-24-")}
+    assert door_walls == {(1.0, 15.5), (1.0, 14.5)}          # 40 m room: (40 − 9)/2 and (40 − 11)/2

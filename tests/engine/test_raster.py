@@ -187,3 +187,74 @@ def test_cells_within_lists_every_occupied_square_in_reach(seed, density, cell, 
         want = np.sort(d[(d > 0) & (d <= reach[p])])
         assert np.allclose(np.sort(dist[index == p]), want)
     assert np.allclose(np.hypot(normal[:, 0], normal[:, 1]), 1.0)
+
+
+def brute_cells(occupied, cell, origin, p, reach):
+    """Distances from point p to every occupied square within reach (but not touching it), sorted."""
+    rows, cols = np.nonzero(occupied)
+    x0, y0 = origin[0] + cols * cell, origin[1] + rows * cell
+    dx = np.maximum(np.maximum(x0 - p[0], 0), p[0] - (x0 + cell))
+    dy = np.maximum(np.maximum(y0 - p[1], 0), p[1] - (y0 + cell))
+    d = np.sqrt(dx * dx + dy * dy)
+    return np.sort(d[(d > 0) & (d <= reach)])
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), density=st.floats(0.02, 0.5), cell=st.sampled_from([0.05, 0.5, 1.0]),
+       exact_cells=st.floats(0.1, 8.0))
+def test_cap_contacts_after_a_query_are_every_square_in_reach(seed, density, cell, exact_cells):
+    """After a query of the same points, cells_within filters the query's exact block instead of searching again:
+    against a slow reference (every occupied square measured), for points on, next to, inside and off the map."""
+    rng = np.random.default_rng(seed)
+    occupied = rng.random((12, 15)) < density
+    occupied[3, 4] = True
+    origin = (0.4, -0.6)
+    raster = RasterObstacle(occupied, cell, origin)
+    pts = origin + rng.uniform(-1.5, 16.5, (80, 2)) * cell
+    exact = exact_cells * cell
+    raster.query(pts, np.full(len(pts), 3.0 * exact), exact, exact)
+    reach = rng.uniform(0.0, 1.0, len(pts)) * exact
+    reach[:10] = exact + 1e-12                    # a rounding error beyond exact, as the speed cap's reach may be
+    assert raster._near_cells.covers(pts, reach)  # the fast path is the one under test
+    index, dist, normal = raster.cells_within(pts, reach)
+    assert np.all(np.diff(index) >= 0)            # by point, as the search gives them
+    for p in range(len(pts)):
+        assert np.allclose(np.sort(dist[index == p]), brute_cells(occupied, cell, origin, pts[p], reach[p]),
+                           atol=1e-12)
+    assert np.allclose(np.hypot(normal[:, 0], normal[:, 1]), 1.0)
+    search = raster._cells_within_search(pts, reach, np.arange(len(pts)))
+    assert all(np.array_equal(a, b) for a, b in zip((index, dist, normal), search))
+
+
+def test_cap_contacts_of_moved_points_are_searched_again():
+    """The query's block belongs to the points it was asked about: once they move (in place, as the engine moves
+    its robots), or for other points, cells_within searches again."""
+    occupied = np.zeros((10, 10), bool)
+    occupied[:, 5] = True                         # a wall x in [5, 6]
+    raster = RasterObstacle(occupied, 1.0)
+    pts = np.array([[3.5, 5.0], [8.0, 2.0]])
+    raster.query(pts, np.full(2, 4.0), 1.6)
+    reach = np.full(2, 1.6)
+    index, dist, _ = raster.cells_within(pts, reach)
+    assert index.tolist() == [0, 0] and np.allclose(dist, [1.5, 1.5])     # the cells either side of y = 5
+    pts += [[1.0, 0.0], [-1.0, 0.0]]              # both 1 m nearer the wall: 0.5 and 1.0 from it
+    index, dist, _ = raster.cells_within(pts, reach)
+    assert sorted(set(index.tolist())) == [0, 1]
+    for p in range(2):
+        assert np.allclose(np.sort(dist[index == p]), brute_cells(occupied, 1.0, (0, 0), pts[p], 1.6))
+    other = np.array([[7.2, 7.0]])
+    index, dist, _ = raster.cells_within(other, np.full(1, 1.6))
+    assert np.allclose(np.sort(dist), brute_cells(occupied, 1.0, (0, 0), other[0], 1.6))
+
+
+def test_a_map_of_more_than_32767_rows_keeps_its_distances():
+    """The feature transform packs row and column in one int32 up to 32,767 rows; beyond, in one int64."""
+    occupied = np.zeros((40_000, 3), bool)
+    occupied[[5, 33_000, 39_999], [1, 0, 2]] = True
+    raster = RasterObstacle(occupied, 1.0)
+    assert raster.nearest.dtype == np.int64
+    pts = np.array([[1.5, 3.0], [2.9, 33_002.5], [0.2, 39_990.0], [1.5, 20_000.0]])
+    truth = brute_distance(occupied, 1.0, (0.0, 0.0), pts)
+    got, *_ = query_all(raster, pts, 20.0)
+    assert np.allclose(got, truth)
+    assert RasterObstacle(occupied[:30_000], 1.0).nearest.dtype == np.int32

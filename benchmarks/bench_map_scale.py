@@ -6,7 +6,9 @@ against the same robots among a handful of shapes, measured in one run.
 The map is the SLAM-like office of ``tools/make_slam_map.py`` tiled to the size (0.05 m cells, 200 m square).
 Loading = reading the YAML and PGM, the grid, and SciPy's Euclidean distance transform with indices. The two
 worlds hold the same robots (2 m lattice points clear of both the map and the shapes) with the same targets;
-both step with ``modified-escape`` and the Petri net. Prints the medians and the ratio map / shapes per repeat.
+both step with ``modified-escape`` and the Petri net, one step of each in turn. Prints per repeat the medians
+and the ratio map / shapes by the wall clock and by CPU time, and the map world's obstacle look-ups (the map's
+query and the speed cap's contacts) in CPU time.
 """
 
 from __future__ import annotations
@@ -75,19 +77,45 @@ def worlds(path: str, n_robots: int):
             Scenario(world=world, obstacles=shapes, robots=robots, targets=targets))
 
 
-def time_steps(scenario, steps: int) -> float:
+def time_steps(mapped, shaped, steps: int) -> dict:
+    """One step of the map world and one of the shapes world in turn (the shared machine's load then weighs on
+    both alike). Returns the median ms per step of each, by the wall clock and by the process's own CPU time
+    (which a busy machine's other processes do not lengthen), and of the map world's obstacle look-ups (its
+    index's pairs and the speed cap's contacts: the map's own query, with the border walls')."""
     from robpath.engine.simulation import Simulation
 
-    sim = Simulation(scenario, technique="modified-escape")
+    sims = [Simulation(scenario, technique="modified-escape") for scenario in (mapped, shaped)]
+    lookups = [0.0]
+    index = sims[0].index
+    for name in ("pairs", "cap_contacts"):
+        method = getattr(index, name)
+
+        def timed(*args, _method=method, **kwargs):
+            t = time.thread_time()
+            out = _method(*args, **kwargs)
+            lookups[0] += time.thread_time() - t
+            return out
+        setattr(index, name, timed)
     for _ in range(5):
-        sim.step()
-    times = []
+        for sim in sims:
+            sim.step()
+    wall, cpu, look = ([], []), ([], []), []
     for _ in range(steps):
-        t = time.perf_counter()
-        sim.step()
-        times.append(time.perf_counter() - t)
-    assert sim.metrics.robot_obstacle == 0
-    return float(np.median(times) * 1e3)
+        lookups[0] = 0.0
+        for k, sim in enumerate(sims):
+            t, c = time.perf_counter(), time.thread_time()
+            sim.step()
+            cpu[k].append(time.thread_time() - c)
+            wall[k].append(time.perf_counter() - t)
+        look.append(lookups[0])
+    assert all(sim.metrics.robot_obstacle == 0 for sim in sims)
+    return {"map": _ms(wall[0]), "shapes": _ms(wall[1]), "map_cpu": _ms(cpu[0]), "shapes_cpu": _ms(cpu[1]),
+            "lookups_cpu": _ms(look)}
+
+
+def _ms(seconds: list[float]) -> float:
+    """The median of step times [s], in ms."""
+    return float(np.median(seconds) * 1e3)
 
 
 def main(argv=None) -> int:
@@ -105,11 +133,15 @@ def main(argv=None) -> int:
         mapped, shaped = worlds(path, args.robots)
         rows = []
         for _ in range(args.repeats):
-            m, s = time_steps(mapped, args.steps), time_steps(shaped, args.steps)
-            rows.append((m, s, m / s))
-            print(f"{args.robots} robots: map {m:.2f} ms/step, shapes {s:.2f} ms/step, ratio {m / s:.2f}", flush=True)
-        ratios = [r[2] for r in rows]
-        print(f"ratio map / shapes: median {np.median(ratios):.2f} [{min(ratios):.2f}–{max(ratios):.2f}]")
+            t = time_steps(mapped, shaped, args.steps)
+            rows.append((t["map"] / t["shapes"], t["map_cpu"] / t["shapes_cpu"]))
+            print(f"{args.robots} robots: wall clock map {t['map']:.2f} ms/step, shapes {t['shapes']:.2f}, ratio "
+                  f"{rows[-1][0]:.2f}; CPU time map {t['map_cpu']:.2f} (its obstacle look-ups {t['lookups_cpu']:.2f}), "
+                  f"shapes {t['shapes_cpu']:.2f}, ratio {rows[-1][1]:.2f}", flush=True)
+        for k, clock in enumerate(("wall clock", "CPU time")):
+            ratios = [r[k] for r in rows]
+            print(f"ratio map / shapes ({clock}): median {np.median(ratios):.2f} "
+                  f"[{min(ratios):.2f}–{max(ratios):.2f}] over {len(ratios)} repeats")
     return 0
 
 

@@ -10,7 +10,8 @@ finishes the job:
   distance to the occupied set, and at most 2.2 cells more for a point on the map;
 * within ``exact`` metres of the occupied set (the robot's radius plus what a step may cover), every occupied cell
   of the square block that reaches that far is measured too, so there the distance is exact: the speed cap and
-  the zero-collision guarantee hold against a map as against a shape.
+  the zero-collision guarantee hold against a map as against a shape. The same block gives the speed cap its
+  contacts (every occupied cell within a step's reach), so a step searches it once.
 
 A centre inside an occupied cell gets a negative distance (the depth to the nearest free cell of the block).
 ``obstacle_index`` replaces ``ObstacleIndex`` for a geometry with maps: its ``pairs`` gives the shapes' pairs and
@@ -280,7 +281,7 @@ class RasterObstacle:
             np.logical_not(want, out=want)
         if len(edge):
             want[edge] &= ~off_map
-        which, slot = np.nonzero(want)
+        which, slot = np.divmod(np.flatnonzero(want), len(dr))              # one pass, then the few found
         cell_r, cell_k = row.take(which) + dr.take(slot), col.take(which) + dc.take(slot)
         d, f = _to_square(local.take(which, axis=0), cell_r, cell_k)
         return which, d, f

@@ -16,6 +16,7 @@ from robpath.gui.charts import ChartsDock
 from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
 from robpath.gui.document import ScenarioDocument
+from robpath.gui.focus_keys import TogglesKeepSpace
 from robpath.gui.live_menus import LiveActions
 from robpath.gui.live_tools import LiveTools
 from robpath.gui.menus import EditorActions, tool_text
@@ -74,6 +75,7 @@ class MainWindow(QMainWindow):
         self.toolbar = MainToolBar(self)
         self.addToolBar(self.toolbar)
         self.view.spaceTapped.connect(self.live_actions.start_or_pause)
+        self.toggles_keep_space = TogglesKeepSpace(self)   # Space on a focused check box toggles it
         self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
         self.charts = ChartsDock(self)                   # View ▸ Live Charts
         self.autosave = Autosave(self)                   # a recovery file while there are unsaved changes

@@ -179,3 +179,20 @@ def test_every_property_field_has_a_tooltip_with_its_unit(window, ui):
         assert tip and (not spec.suffix or f"[{UNIT_NAMES[spec.suffix]}]" in tip), spec.name
     ui.click((18.0, 5.0))                                       # the target's fields
     assert "[metres]" in window.properties.editor("radius").toolTip()
+
+
+def test_space_on_a_focused_check_box_toggles_it_and_does_not_start(window, qtbot):
+    ctl = opened(window)
+    walls = window.properties.editor("world.walls")
+    assert walls.isChecked()
+    walls.setFocus()
+    qtbot.waitUntil(lambda: QApplication.focusWidget() is walls)
+    QTest.keyClick(walls, Qt.Key.Key_Space)
+    assert not window.document.scenario.world.walls and not ctl.running
+    walls = window.properties.editor("world.walls")
+    assert QApplication.focusWidget() is walls and not walls.isChecked()
+    QTest.keyClick(walls, Qt.Key.Key_Space)
+    assert window.document.scenario.world.walls and walls.isChecked() and not ctl.running
+    window.view.setFocus()                                        # on the canvas Space runs again
+    QTest.keyClick(window.view, Qt.Key.Key_Space)
+    assert ctl.running

@@ -13,7 +13,9 @@ import time
 
 import numpy as np
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QDockWidget, QLabel, QMenu, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QDockWidget, QLabel, QVBoxLayout, QWidget
+
+from robpath.gui.docks import install_dock
 
 CAPACITY = 4096               # rows kept of a run, whatever its length
 REDRAW_S = 0.25               # [s] of wall time between two redraws while running
@@ -93,15 +95,8 @@ class ChartsDock(QDockWidget):
         self._placeholder = QLabel("Charts appear when the dock is shown")
         self._layout.addWidget(self._placeholder)
         self.setWidget(body)
-        window.addDockWidget(Qt.DockWidgetArea.BottomDockWidgetArea, self)
-        self.hide()
-        toggle = self.toggleViewAction()
-        toggle.setObjectName("showChartsAction")
-        toggle.setText("Live &Charts")
-        toggle.setStatusTip("Arrivals, minimum clearance and conflicts over the run's simulated time")
-        view_menu = window.findChild(QMenu, "viewMenu")
-        if view_menu is not None:
-            view_menu.addAction(toggle)
+        install_dock(window, self, Qt.DockWidgetArea.BottomDockWidgetArea, "showChartsAction", "Live &Charts",
+                     "Arrivals, minimum clearance and conflicts over the run's simulated time")
         self.visibilityChanged.connect(self._on_visibility)
         self.simulation.stepped.connect(self.on_stepped)
         self.simulation.rebuilt.connect(self.reset)

@@ -20,6 +20,21 @@ SCENARIO_FILTER = "Scenarios (*.yaml *.yml);;All files (*)"
 MAX_AREA_ROBOTS = 1000
 
 
+def titled_form(dialog: QDialog, title: str, name: str) -> QFormLayout:
+    """The dialog's title and object name set, and its form layout (rows are added to it, OK/Cancel last)."""
+    dialog.setWindowTitle(title)
+    dialog.setObjectName(name)
+    return QFormLayout(dialog)
+
+
+def add_ok_cancel(dialog: QDialog, form: QFormLayout) -> None:
+    """The last row of a form dialog: OK accepts it, Cancel rejects it."""
+    buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+    buttons.accepted.connect(dialog.accept)
+    buttons.rejected.connect(dialog.reject)
+    form.addRow(buttons)
+
+
 class MessageBox:
     @classmethod
     def show_error(cls, parent, text: str):
@@ -59,9 +74,7 @@ class NewWorldDialog(QDialog):
 
     def __init__(self, parent, world):
         super().__init__(parent)
-        self.setWindowTitle("New scenario")
-        self.setObjectName("newWorldDialog")
-        form = QFormLayout(self)
+        form = titled_form(self, "New scenario", "newWorldDialog")
         self.width_box = QDoubleSpinBox(objectName="newWorldWidthSpin")
         self.height_box = QDoubleSpinBox(objectName="newWorldHeightSpin")
         for box, value, what in ((self.width_box, world.width, "Width"), (self.height_box, world.height, "Height")):
@@ -75,10 +88,7 @@ class NewWorldDialog(QDialog):
         form.addRow("World width", self.width_box)
         form.addRow("World height", self.height_box)
         form.addRow(self.walls)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        add_ok_cancel(self, form)
 
     def world(self):
         from robpath.model.params import World
@@ -124,9 +134,7 @@ class PlaceRobotsDialog(QDialog):
 
     def __init__(self, parent=None, count: int = 20):
         super().__init__(parent)
-        self.setWindowTitle("Place robots in area")
-        self.setObjectName("placeRobotsDialog")
-        form = QFormLayout(self)
+        form = titled_form(self, "Place robots in area", "placeRobotsDialog")
         self.count = QSpinBox(objectName="robotCountSpin")
         self.count.setRange(1, MAX_AREA_ROBOTS)
         self.count.setValue(count)
@@ -138,10 +146,7 @@ class PlaceRobotsDialog(QDialog):
         form.addRow("Number of robots", self.count)
         form.addRow("Layout", self.kind)
         form.addRow(self.as_group)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        add_ok_cancel(self, form)
 
     def placement(self) -> AreaPlacement:
         return AreaPlacement(self.count.value(), self.kind.currentData(), self.as_group.isChecked())
@@ -160,18 +165,13 @@ class AssignTargetDialog(QDialog):
 
     def __init__(self, parent, target_ids):
         super().__init__(parent)
-        self.setWindowTitle("Assign target")
-        self.setObjectName("assignTargetDialog")
-        form = QFormLayout(self)
+        form = titled_form(self, "Assign target", "assignTargetDialog")
         self.target = QComboBox(objectName="assignTargetCombo")
         self.target.addItem("Nearest at start", NEAREST)
         for target_id in target_ids:
             self.target.addItem(target_id, target_id)
         form.addRow("Target", self.target)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        add_ok_cancel(self, form)
 
     @classmethod
     def ask(cls, parent, target_ids) -> tuple[bool, str | None]:
@@ -199,10 +199,8 @@ class ParametersDialog(QDialog):
 
     def __init__(self, parent, field_params):
         super().__init__(parent)
-        self.setWindowTitle("Field parameters")
-        self.setObjectName("parametersDialog")
         self._params = field_params
-        form = QFormLayout(self)
+        form = titled_form(self, "Field parameters", "parametersDialog")
         self.boxes: dict[str, QDoubleSpinBox] = {}
         for name, label, low, high, decimals, suffix in FIELD_ROWS:
             box = QDoubleSpinBox(objectName=f"parameter_{name}Spin")
@@ -212,10 +210,7 @@ class ParametersDialog(QDialog):
             box.setValue(float(getattr(field_params, name)))
             self.boxes[name] = box
             form.addRow(label, box)
-        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
-        buttons.accepted.connect(self.accept)
-        buttons.rejected.connect(self.reject)
-        form.addRow(buttons)
+        add_ok_cancel(self, form)
 
     def params(self):
         names = {f.name for f in fields(self._params)}

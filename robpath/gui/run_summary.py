@@ -11,9 +11,10 @@ from __future__ import annotations
 import json
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QApplication, QDockWidget, QFormLayout, QLabel, QMenu, QPushButton, QWidget
+from PySide6.QtWidgets import QApplication, QDockWidget, QFormLayout, QLabel, QPushButton, QWidget
 
 from robpath.engine.report import metrics_dict
+from robpath.gui.docks import install_dock
 
 # (key, label) of the rows, in order; the values are written by ``_rows``
 ROWS = (("outcome", "Outcome"), ("arrived", "Arrived"), ("collisions", "Collisions"), ("time", "Simulated time"),
@@ -75,16 +76,9 @@ class RunSummaryDock(QDockWidget):
         self.copy_button.clicked.connect(self.copy_json)
         form.addRow(self.copy_button)
         self.setWidget(body)
-        window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self)
-        self.hide()
-        toggle = self.toggleViewAction()
-        toggle.setObjectName("showRunSummaryAction")
-        toggle.setText("Run &Summary")
-        toggle.setStatusTip("What the last run achieved: arrivals, collisions, time, path lengths, conflicts")
-        view_menu = window.findChild(QMenu, "viewMenu")
-        if view_menu is not None:
-            view_menu.addSeparator()                  # the run's panels, below the drawing options
-            view_menu.addAction(toggle)
+        install_dock(window, self, Qt.DockWidgetArea.RightDockWidgetArea, "showRunSummaryAction", "Run &Summary",
+                     "What the last run achieved: arrivals, collisions, time, path lengths, conflicts",
+                     separator=True)              # the run's panels, below the drawing options
         simulation = window.simulation
         simulation.finished.connect(self.on_finished)
         simulation.rebuilt.connect(self.clear)

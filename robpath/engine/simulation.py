@@ -652,6 +652,12 @@ class Simulation:
                            robot_pairs=sensed.pairs, robot_clearance=sensed.robot_clearance,
                            robot_unit=sensed.robot_unit)
 
+    def with_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
+        """Replace the targets live as ``set_targets`` does, and in ``scenario`` too (as ``with_field`` does for
+        the field), so that what reads the scenario sees the targets the robots steer to."""
+        self.set_targets(targets, robot_targets)
+        self.scenario = self.scenario.with_(targets=tuple(targets))
+
 
 @dataclass
 class _Sensed:

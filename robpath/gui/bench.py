@@ -59,18 +59,18 @@ def _measure(n_robots: int, frames: int, technique: str, trails: bool) -> dict:
     engine, paint = [], []
     for _ in range(frames):
         a = time.perf_counter()
-        ctl._advance(1)
+        ctl.advance(1)
         b = time.perf_counter()
-        ctl._frame()
+        ctl.redraw()
         viewport.repaint()
         c = time.perf_counter()
         engine.append(b - a)
         paint.append(c - b)
     paint_only = []
     for k in range(frames):      # the robots move (a shifted view of the arrays), no engine step
-        ctl.sim.pos = ctl.sim.pos + 0.01 * (1 if k % 2 else -1)
+        ctl.sim.observe(ctl.sim.pos + 0.01 * (1 if k % 2 else -1), ctl.sim.heading)
         a = time.perf_counter()
-        ctl._frame()
+        ctl.redraw()
         viewport.repaint()
         paint_only.append(time.perf_counter() - a)
     robots = robots_paint_times(window, frames)
@@ -80,9 +80,9 @@ def _measure(n_robots: int, frames: int, technique: str, trails: bool) -> dict:
             item.setVisible(False)
     no_targets = []
     for k in range(frames):
-        ctl.sim.pos = ctl.sim.pos + 0.01 * (1 if k % 2 else -1)
+        ctl.sim.observe(ctl.sim.pos + 0.01 * (1 if k % 2 else -1), ctl.sim.heading)
         a = time.perf_counter()
-        ctl._frame()
+        ctl.redraw()
         viewport.repaint()
         no_targets.append(time.perf_counter() - a)
     window.document.undo_stack.setClean()

@@ -1,6 +1,7 @@
 """Robot Behaviour: drive one robot by hand (keys or buttons, or "go to a point") while the others navigate.
 
-``ManualDriver`` holds the hand commands and turns a go-to point into (v, ω) before every engine step;
+``ManualDriver`` takes the hand commands into the live run and turns a go-to point into (v, ω) before every
+engine step;
 ``RobotBehaviourDialog`` is the non-modal window that sets them.
 """
 
@@ -40,26 +41,40 @@ def typing_in_text_field() -> bool:
 
 
 class ManualDriver:
-    """Hand commands of robots, applied to a Simulation with ``apply(sim)`` before each step."""
+    """Hand commands of the live run's robots: ``drive``, ``go_to`` and ``release`` (the Robot behaviour dialog's),
+    and ``apply(sim)`` before every step, which steers each go-to robot toward its point.
 
-    def __init__(self):
+    ``ManualDriver(run)``: ``run`` (the SimulationController) gives the Simulation with ``live_simulation()``
+    (built if needed, and shown on the canvas) and shows a new command at once with ``redraw()``.
+    """
+
+    def __init__(self, run):
+        self.run = run
         self.goals: dict[int, tuple[float, float]] = {}
 
     def clear(self):
         self.goals.clear()
 
-    def go_to(self, sim, robot: int, x: float, y: float):
-        self.goals[robot] = (float(x), float(y))
-        sim.drive(robot, 0.0, 0.0)
+    def go_to(self, robot: int, x: float, y: float):
+        sim = self.run.live_simulation()
+        if sim is not None:
+            self.goals[robot] = (float(x), float(y))
+            sim.drive(robot, 0.0, 0.0)
 
-    def drive(self, sim, robot: int, v: float, omega_deg: float):
-        self.goals.pop(robot, None)
-        sim.drive(robot, v, omega_deg)
+    def drive(self, robot: int, v: float, omega_deg: float):
+        sim = self.run.live_simulation()
+        if sim is not None:
+            self.goals.pop(robot, None)
+            sim.drive(robot, v, omega_deg)
+            self.run.redraw()
 
-    def release(self, sim, robot: int):
-        self.goals.pop(robot, None)
-        if 0 <= robot < sim.n_robots:
-            sim.release(robot)
+    def release(self, robot: int):
+        sim = self.run.sim
+        if sim is not None:
+            self.goals.pop(robot, None)
+            if 0 <= robot < sim.n_robots:
+                sim.release(robot)
+            self.run.redraw()
 
     def apply(self, sim):
         """Steer every go-to robot toward its point: turn toward it, slow down when facing away, stop on it."""
@@ -171,7 +186,7 @@ class RobotBehaviourDialog(QDialog):
         self.id_edit.setText(sim.ids[robot])
         self.goal_x.setValue(float(sim.pos[robot, 0]))
         self.goal_y.setValue(float(sim.pos[robot, 1]))
-        self.simulation.drive(self.robot, 0.0, 0.0)
+        self.simulation.manual.drive(self.robot, 0.0, 0.0)
         self.status.setText(f"Driving {sim.ids[robot]}: arrows or the buttons; Release hands it back")
         # From now on the arrows drive it wherever the focus is in the window or this dialog (but in a text
         # field): the id field gives the focus up, and the application's keys are watched.
@@ -206,7 +221,7 @@ class RobotBehaviourDialog(QDialog):
     # --- commands -------------------------------------------------------------------------------------------
     def _send(self):
         if self.robot >= 0:
-            self.simulation.drive(self.robot, self._v, self._omega)
+            self.simulation.manual.drive(self.robot, self._v, self._omega)
 
     def forward(self):
         self._v = self.speed.value()
@@ -230,12 +245,12 @@ class RobotBehaviourDialog(QDialog):
 
     def go(self):
         if self.robot >= 0:
-            self.simulation.go_to(self.robot, self.goal_x.value(), self.goal_y.value())
+            self.simulation.manual.go_to(self.robot, self.goal_x.value(), self.goal_y.value())
             self.status.setText(f"Going to ({self.goal_x.value():.2f}, {self.goal_y.value():.2f})")
 
     def release(self):
         if self.robot >= 0:
-            self.simulation.release(self.robot)
+            self.simulation.manual.release(self.robot)
             self.status.setText("Released: the technique drives it again")
         self.robot = -1
         self._stop_watching_keys()

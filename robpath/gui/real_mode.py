@@ -15,7 +15,7 @@ from PySide6.QtWidgets import QLabel
 
 from robpath.errors import HardwareError, RobpathError, ScenarioError
 from robpath.gui.dialogs import Confirm, MessageBox
-from robpath.gui.simulation_controller import SimulatedStepper
+from robpath.gui.stepper import SimulatedStepper
 from robpath.hardware.realmode import WAIT_FOR_ROBOTS, LinkState
 
 IDLE_POLL_MS = 250        # [ms] while paused, the link is still read this often (connection states stay current)
@@ -26,7 +26,7 @@ DROP_LABELS = (("dropped_malformed", "malformed"), ("dropped_oversized", "oversi
 
 
 class RealStepper:
-    """Advances the engine from real robots: ``advance(sim)`` is one ``RealRun.tick()``.
+    """The ``Stepper`` of real robots: ``advance(sim)`` is one ``RealRun.tick()``.
 
     As ``run_real`` does, the engine does not step until every robot has sent a pose, or until ``wait`` [s] have
     passed since Start and some robot is connected (the silent ones then start as lost): a fleet that is still
@@ -36,6 +36,7 @@ class RealStepper:
     """
 
     name = "real robots"
+    step_budget = False           # real robots run until they arrive (or Pause): no step budget
 
     def __init__(self, run, on_error=None, wait: float = WAIT_FOR_ROBOTS):
         self.run = run

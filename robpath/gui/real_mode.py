@@ -76,10 +76,25 @@ class RealStepper:
                     return []
             return self.run.tick()
         except HardwareError as err:
-            self.failed = err
-            if self.on_error is not None:
-                self.on_error(err)
+            self._fail(err)
             return []
+
+    def poll(self) -> bool:
+        """While paused: read the robots' poses without stepping, so that their connection states stay current.
+        False when the link failed (reported as in ``advance``)."""
+        if self.failed is not None:
+            return False
+        try:
+            self.run.read_poses()
+        except RobpathError as err:
+            self._fail(err)
+            return False
+        return True
+
+    def _fail(self, err):
+        self.failed = err
+        if self.on_error is not None:
+            self.on_error(err)
 
     def stop(self):
         self._started = None
@@ -267,12 +282,9 @@ class RealMode(QObject):
 
     def _poll_idle(self):
         """While paused, keep reading the link: the connection colours and counts stay current."""
-        if not self.active or self.run is None or self.simulation.running:
+        if not self.active or self.stepper is None or self.simulation.running:
             return
-        try:
-            self.run.read_poses()
-        except RobpathError as err:
-            self._on_link_error(err)
+        if not self.stepper.poll():
             return
         self.simulation.redraw()
         self.show_counts()

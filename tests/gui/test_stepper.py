@@ -109,3 +109,22 @@ def test_a_stepper_with_a_period_sets_the_tick_and_its_states_colour_the_robots(
     assert list(window.scene.robots_item.colour_index) == [1, 2]          # the stepper's connection states
     ctl.set_stepper(SimulatedStepper())
     assert ctl.timer.interval() == TICK_MS and ctl.timer.timerType() == Qt.TimerType.CoarseTimer
+
+
+def test_a_link_failure_while_paused_is_reported_once_and_no_step_follows():
+    from robpath.errors import HardwareError
+
+    class BrokenRun:
+        period, state, ticks = 0.05, np.zeros(2, np.int8), 0
+
+        def read_poses(self):
+            raise HardwareError("the socket closed")
+
+        def tick(self):
+            raise AssertionError("a failed link is not ticked")
+
+    errors = []
+    stepper = RealStepper(BrokenRun(), on_error=errors.append)
+    assert stepper.poll() is False and stepper.poll() is False
+    assert [str(e) for e in errors] == ["the socket closed"]
+    assert stepper.advance(None) == []

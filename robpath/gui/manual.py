@@ -219,29 +219,27 @@ class RobotBehaviourDialog(QDialog):
         self.choose_id(self.id_edit.text().strip())
 
     # --- commands -------------------------------------------------------------------------------------------
-    def _send(self):
+    def _send(self, v: float | None = None, omega: float | None = None):
+        """Change the speed [m/s] or the turn rate [deg/s] (None: keep it) and drive the chosen robot so."""
+        self._v = self._v if v is None else v
+        self._omega = self._omega if omega is None else omega
         if self.robot >= 0:
             self.simulation.manual.drive(self.robot, self._v, self._omega)
 
     def forward(self):
-        self._v = self.speed.value()
-        self._send()
+        self._send(v=self.speed.value())
 
     def back(self):
-        self._v = -self.speed.value()
-        self._send()
+        self._send(v=-self.speed.value())
 
     def left(self):
-        self._omega = self.turn.value()
-        self._send()
+        self._send(omega=self.turn.value())
 
     def right(self):
-        self._omega = -self.turn.value()
-        self._send()
+        self._send(omega=-self.turn.value())
 
     def stop(self):
-        self._v = self._omega = 0.0
-        self._send()
+        self._send(0.0, 0.0)
 
     def go(self):
         if self.robot >= 0:
@@ -267,8 +265,7 @@ class RobotBehaviourDialog(QDialog):
         if kind == QEvent.Type.KeyPress:
             self._press_arrow(event.key())
         elif not event.isAutoRepeat() and event.key() in (Qt.Key.Key_Left, Qt.Key.Key_Right):
-            self._omega = 0.0        # turning lasts while the key is held; speed stays until Stop
-            self._send()
+            self._send(omega=0.0)        # turning lasts while the key is held; speed stays until Stop
         return True
 
     def _press_arrow(self, key):

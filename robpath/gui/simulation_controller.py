@@ -224,7 +224,7 @@ class SimulationController(QObject):
         self.readouts.sample(sim.time)
         self.stepped.emit(sim.step_count)
 
-    # --- Manual Command menu, and the hand commands' way in ----------------------------------------------------------------------------------
+    # --- Manual Command menu, and the hand commands' way in -------------------------------------------------------
     def redraw(self):
         """One frame of the current state (colours included), without stepping."""
         if self.sim is None or not self.drawing.live:

@@ -15,7 +15,7 @@ from PySide6.QtWidgets import QLabel
 
 from robpath.errors import HardwareError, RobpathError, ScenarioError
 from robpath.gui.dialogs import Confirm, MessageBox
-from robpath.gui.simulation_controller import SimulatedStepper
+from robpath.gui.stepper import SimulatedStepper
 from robpath.hardware.realmode import WAIT_FOR_ROBOTS, LinkState
 
 IDLE_POLL_MS = 250        # [ms] while paused, the link is still read this often (connection states stay current)
@@ -26,7 +26,7 @@ DROP_LABELS = (("dropped_malformed", "malformed"), ("dropped_oversized", "oversi
 
 
 class RealStepper:
-    """Advances the engine from real robots: ``advance(sim)`` is one ``RealRun.tick()``.
+    """The ``Stepper`` of real robots: ``advance(sim)`` is one ``RealRun.tick()``.
 
     As ``run_real`` does, the engine does not step until every robot has sent a pose, or until ``wait`` [s] have
     passed since Start and some robot is connected (the silent ones then start as lost): a fleet that is still
@@ -36,6 +36,7 @@ class RealStepper:
     """
 
     name = "real robots"
+    step_budget = False           # real robots run until they arrive (or Pause): no step budget
 
     def __init__(self, run, on_error=None, wait: float = WAIT_FOR_ROBOTS):
         self.run = run
@@ -75,10 +76,25 @@ class RealStepper:
                     return []
             return self.run.tick()
         except HardwareError as err:
-            self.failed = err
-            if self.on_error is not None:
-                self.on_error(err)
+            self._fail(err)
             return []
+
+    def poll(self) -> bool:
+        """While paused: read the robots' poses without stepping, so that their connection states stay current.
+        False when the link failed (reported as in ``advance``)."""
+        if self.failed is not None:
+            return False
+        try:
+            self.run.read_poses()
+        except RobpathError as err:
+            self._fail(err)
+            return False
+        return True
+
+    def _fail(self, err):
+        self.failed = err
+        if self.on_error is not None:
+            self.on_error(err)
 
     def stop(self):
         self._started = None
@@ -266,12 +282,9 @@ class RealMode(QObject):
 
     def _poll_idle(self):
         """While paused, keep reading the link: the connection colours and counts stay current."""
-        if not self.active or self.run is None or self.simulation.running:
+        if not self.active or self.stepper is None or self.simulation.running:
             return
-        try:
-            self.run.read_poses()
-        except RobpathError as err:
-            self._on_link_error(err)
+        if not self.stepper.poll():
             return
         self.simulation.redraw()
         self.show_counts()

@@ -16,6 +16,7 @@ gradient points back into free space from a robot pressed against a wall.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -84,22 +85,58 @@ class NavigationFields:
         return np.column_stack([np.tile(x, self.ny), np.repeat(y, self.nx)])
 
     def _clearance(self, world, obstacles, radius, rho0, alpha) -> np.ndarray:
-        """(ny, nx) rim clearance of a robot of ``radius`` at each node [m], capped at ρ0 (≤ 0: blocked)."""
+        """(ny, nx) rim clearance of a robot of ``radius`` at each node [m], capped at ρ0 (≤ 0: blocked).
+
+        The nodes inside a polygon are found row by row (``_inside_polygons``) rather than by the index's inside
+        test, which takes every edge of a polygon for every node in its bounding box (a polygon as large as the
+        world cost tens of seconds); they are blocked whatever their depth, so only the distances outside are
+        measured."""
         geometry = build_geometry(tuple(obstacles), world, alpha)
         xy = self.node_xy()
         clear = np.full(len(xy), float(rho0))
         if geometry.n_obstacles:
-            index = obstacle_index(geometry, radius + rho0, radius + self.h)
+            inside = self._inside_polygons(geometry).ravel()
+            outline = replace(geometry, solid=np.zeros_like(geometry.solid))     # distances to the edges only
+            index = obstacle_index(outline, radius + rho0, radius + self.h)
             for lo in range(0, len(xy), CHUNK_POINTS):
                 pts = xy[lo:lo + CHUNK_POINTS]
                 pairs = index.pairs(pts, radius + rho0)
                 part = np.full(len(pts), float(rho0))
                 np.minimum.at(part, pairs.robot, pairs.distance - radius)
                 clear[lo:lo + CHUNK_POINTS] = part
+            clear[inside] = -radius
         if world.walls:
             edge = np.minimum.reduce([xy[:, 0], xy[:, 1], self.width - xy[:, 0], self.height - xy[:, 1]]) - radius
             clear = np.minimum(clear, edge)
         return clear.reshape(self.ny, self.nx)
+
+    def _inside_polygons(self, g) -> np.ndarray:
+        """(ny, nx) bool: the nodes whose centre lies inside a polygon obstacle, by the even-odd rule of the
+        engine's own inside test (an edge counts for a node when it straddles the node's y and crosses to the
+        right of it), evaluated along each row of nodes at once."""
+        x = (np.arange(self.nx) + 0.5) * self.h
+        y = (np.arange(self.ny) + 0.5) * self.h
+        inside = np.zeros((self.ny, self.nx), bool)
+        for k in np.flatnonzero(g.solid):
+            a, b = g.a[g.starts[k]:g.starts[k + 1]], g.b[g.starts[k]:g.starts[k + 1]]
+            if len(a) == 0:
+                continue
+            lo = max(int(np.searchsorted(y, min(a[:, 1].min(), b[:, 1].min()))) - 1, 0)
+            hi = min(int(np.searchsorted(y, max(a[:, 1].max(), b[:, 1].max()))) + 1, self.ny)
+            qy = y[lo:hi, None]
+            ay, by, ax, bx = a[None, :, 1], b[None, :, 1], a[None, :, 0], b[None, :, 0]
+            straddles = (ay > qy) != (by > qy)
+            dy = np.where(straddles, by - ay, 1.0)
+            x_cross = ax + (qy - ay) * (bx - ax) / dy
+            row, edge = np.nonzero(straddles)
+            # a node j is to the left of a crossing when x[j] < x_cross: the first node that is not
+            first_not = np.searchsorted(x, x_cross[row, edge], side="left")
+            right_of = np.zeros((hi - lo, self.nx + 1), np.int64)    # crossings at or left of each node
+            np.add.at(right_of, (row, first_not), 1)
+            crossings_left = np.cumsum(right_of, axis=1)[:, :self.nx]
+            crossings_right = straddles.sum(axis=1)[:, None] - crossings_left
+            inside[lo:hi] |= crossings_right % 2 == 1
+        return inside
 
     def _solve(self, indices: np.ndarray, clearance: np.ndarray) -> None:
         """The fields of the targets ``indices`` over the nodes whose ``clearance`` (ny, nx) [m] is above 0."""

@@ -155,3 +155,68 @@ def test_many_targets_coarsen_the_grid_to_the_budget():
     fields = NavigationFields(world, (), targets, radius=0.25, rho0=1.0)
     assert fields.fields.size <= MAX_VALUES * 1.01
     assert fields.h > 0.25 / 3.0                     # coarser than the radius alone would ask for
+
+
+def _clearance_by_the_index(fields, world, obstacles, radius, rho0):
+    """The slow reference: every node measured by the engine's obstacle index, its inside test included."""
+    from robpath.engine.geometry import build_geometry
+    from robpath.engine.raster import obstacle_index
+
+    index = obstacle_index(build_geometry(tuple(obstacles), world, 1.0), radius + rho0, radius + fields.h)
+    xy = fields.node_xy()
+    pairs = index.pairs(xy, radius + rho0)
+    clear = np.full(len(xy), rho0)
+    np.minimum.at(clear, pairs.robot, pairs.distance - radius)
+    if world.walls:
+        clear = np.minimum(clear, np.minimum.reduce([xy[:, 0], xy[:, 1], world.width - xy[:, 0],
+                                                     world.height - xy[:, 1]]) - radius)
+    return clear.reshape(fields.ny, fields.nx)
+
+
+def test_clearance_matches_the_obstacle_index_inside_and_out():
+    """Polygons' insides found row by row block exactly the nodes the index's inside test does, and every free
+    node keeps the index's clearance bit for bit: overlapping and rotated polygons, an L, letters, circles, an
+    ellipse, and vertices lying exactly on node rows."""
+    from robpath.model.obstacles import CircleObstacle, LObstacle, PolygonObstacle
+    from robpath.model.obstacles.ellipse import EllipseObstacle
+
+    world = World(width=30, height=20, walls=True)
+    obstacles = (RectObstacle(id="r", center=(8.0, 8.0), size=(6.0, 3.0), angle=30.0),
+                 RectObstacle(id="over", center=(10.0, 9.0), size=(4.0, 4.0)),
+                 PolygonObstacle(id="p", points=((15.0, 2.0), (22.0, 2.5), (18.0, 9.0), (17.0, 4.0))),
+                 PolygonObstacle(id="rows", points=((2.25, 12.25), (6.25, 12.25), (6.25, 16.25), (2.25, 16.25))),
+                 LObstacle(id="l", center=(23.0, 15.0), size=(6.0, 5.0), thickness=1.0, angle=15.0),
+                 CircleObstacle(id="c", center=(25.0, 5.0), radius=2.0),
+                 EllipseObstacle(id="e", center=(12.0, 16.0), semi_axes=(4.0, 1.5), angle=20.0))
+    fields = NavigationFields(world, obstacles, np.array([[1.0, 1.0]]), radius=0.3, rho0=1.0)
+    reference = _clearance_by_the_index(fields, world, obstacles, 0.3, 1.0)
+    assert (reference <= 0).sum() > 1000                       # the world is well blocked
+    assert np.array_equal(fields.clearance > 0, reference > 0)
+    free = reference > 0
+    assert np.array_equal(fields.clearance[free], reference[free])
+
+
+def test_a_polygon_as_large_as_the_world_is_not_tested_node_by_edge(monkeypatch):
+    """A defect found by the window's fuzzer: three large ellipses in a 50 × 1000 m world took 22-42 s to build
+    the fields, every node in a polygon's box tested against all of its edges by the index's inside test. Counted,
+    not timed: the fields no longer hand that test any (node, edge) row."""
+    from robpath.engine.geometry import ObstacleIndex
+    from robpath.model.obstacles.ellipse import EllipseObstacle
+
+    tested = []
+    original = ObstacleIndex._solid_containing
+
+    def counting(self, pos, candidates):
+        tested.append(len(candidates.edge_robot))
+        return original(self, pos, candidates)
+
+    monkeypatch.setattr(ObstacleIndex, "_solid_containing", counting)
+    world = World(width=50, height=1000, walls=True)
+    obstacles = (EllipseObstacle(id="a", center=(25.0, 300.0), semi_axes=(20.0, 250.0)),
+                 EllipseObstacle(id="b", center=(10.0, 700.0), semi_axes=(400.0, 30.0), angle=80.0))
+    fields = NavigationFields(world, obstacles, np.array([[5.0, 5.0]]), radius=0.25, rho0=1.0)
+    assert sum(tested) == 0
+    inside = fields.clearance <= 0
+    assert inside.mean() > 0.3                      # the ellipses still block what they cover
+    known = fields.sample(np.array([[25.0, 300.0], [2.0, 300.0]]), np.zeros(2, np.intp))[2]
+    assert known.tolist() == [False, True]

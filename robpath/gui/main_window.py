@@ -9,19 +9,19 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QLabel, QMainWindow
 
 from robpath.errors import RobpathError
-from robpath.gui import map_layer
 from robpath.gui.autosave import Autosave
-from robpath.gui.canvas import EditorScene, EditorView
-from robpath.gui.charts import ChartsDock
-from robpath.gui.controller import EditorController
 from robpath.gui.dialogs import Confirm, FileDialogs, MessageBox, NewWorldDialog, UnsavedChanges
-from robpath.gui.document import ScenarioDocument
+from robpath.gui.editor import map_layer
+from robpath.gui.editor.canvas import EditorScene, EditorView
+from robpath.gui.editor.controller import EditorController
+from robpath.gui.editor.document import ScenarioDocument
+from robpath.gui.editor.menus import EditorActions, tool_text
+from robpath.gui.editor.properties import PropertyPanel
 from robpath.gui.focus_keys import TogglesKeepSpace
-from robpath.gui.live_menus import LiveActions
-from robpath.gui.menus import EditorActions, tool_text
-from robpath.gui.properties import PropertyPanel
-from robpath.gui.run_summary import RunSummaryDock
-from robpath.gui.simulation_controller import SimulationController
+from robpath.gui.live.charts import ChartsDock
+from robpath.gui.live.live_menus import LiveActions
+from robpath.gui.live.run_summary import RunSummaryDock
+from robpath.gui.live.simulation_controller import SimulationController
 from robpath.gui.toolbar import MainToolBar
 from robpath.model.scenario import Scenario
 

@@ -53,7 +53,7 @@ CANVAS_KEYS: dict[str, str] = {
 
 def all_shortcuts() -> dict[str, str]:
     """The actions' keys and the registered canvas tools' (V, R, B, T, Ctrl+D, ...)."""
-    from robpath.gui.tools import registry  # the tools' registry reads this module's tables
+    from robpath.gui.editor.tools import registry  # the tools' registry reads this module's tables
 
     return {**ACTION_SHORTCUTS, **registry().shortcuts()}
 

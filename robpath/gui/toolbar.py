@@ -12,7 +12,7 @@ from PySide6.QtGui import QIcon, QKeySequence, QPainter, QPixmap
 from PySide6.QtSvg import QSvgRenderer
 from PySide6.QtWidgets import QLabel, QStyle, QToolBar
 
-from robpath.gui.menus import TOOLS_HERE
+from robpath.gui.editor.menus import TOOLS_HERE
 
 # action object name -> the style's standard icon
 STYLE_ICONS = {

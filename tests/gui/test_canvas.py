@@ -6,8 +6,8 @@ from PySide6.QtCore import QPoint, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QWheelEvent
 from PySide6.QtWidgets import QApplication
 
-from robpath.gui.canvas import EditorScene, grid_step_for
-from robpath.gui.robots_item import RobotsItem
+from robpath.gui.editor.canvas import EditorScene, grid_step_for
+from robpath.gui.editor.robots_item import RobotsItem
 
 
 def test_wheel_zooms_at_the_cursor(window):
@@ -152,7 +152,7 @@ class _Device:
 
 
 def test_on_device_keeps_every_disc_that_reaches_the_area():
-    from robpath.gui.robots_item import _on_device
+    from robpath.gui.editor.robots_item import _on_device
     dx = np.array([50.0, -3.0, -9.0, 104.0, 50.0, 50.0])
     dy = np.array([50.0, 50.0, 50.0, 50.0, -6.9, 120.0])
     r = np.full(6, 5.0)
@@ -163,7 +163,7 @@ def test_on_device_keeps_every_disc_that_reaches_the_area():
 
 @pytest.mark.parametrize("offset", [0, 1 << 16])          # 16-bit keys take the radix sort, larger ones not
 def test_sorted_runs_groups_equal_keys_in_a_stable_order(offset):
-    from robpath.gui.robots_item import sorted_runs
+    from robpath.gui.editor.robots_item import sorted_runs
     order, key, runs = sorted_runs(np.array([3, 1, 3, 0, 1]) + offset)
     assert order.tolist() == [3, 1, 4, 0, 2]
     assert (key - offset).tolist() == [0, 1, 1, 3, 3]

@@ -5,7 +5,7 @@ import time
 import numpy as np
 from PySide6.QtWidgets import QDockWidget
 
-from robpath.gui.charts import COLUMNS, RunHistory
+from robpath.gui.live.charts import COLUMNS, RunHistory
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
 from robpath.model.params import World

@@ -6,7 +6,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QLabel, QMenu, QToolBar, QToolButton
 
-from robpath.gui.properties import FIELDS, SCENARIO_FIELDS, UNIT_NAMES
+from robpath.gui.editor.properties import FIELDS, SCENARIO_FIELDS, UNIT_NAMES
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
 from robpath.model.params import World

@@ -10,7 +10,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QLabel, QMenu, QToolBar
 
-from robpath.gui import tools
+from robpath.gui.editor import tools
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "extending.md"
 

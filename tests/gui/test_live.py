@@ -12,8 +12,8 @@ from PySide6.QtWidgets import QApplication, QDialog, QLabel, QMenu, QPushButton
 
 from robpath.engine.simulation import Simulation
 from robpath.engine.techniques import technique_names
-from robpath.gui.live_layers import TrailsItem
-from robpath.gui.live_menus import technique_action_name
+from robpath.gui.live.live_layers import TrailsItem
+from robpath.gui.live.live_menus import technique_action_name
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
 from robpath.model.params import World
@@ -326,7 +326,7 @@ def test_adding_a_robot_mid_run_rebuilds(window, ui, qtbot):
 
 # --- View -------------------------------------------------------------------------------------------------------
 def test_potential_overlay_is_cached_until_obstacles_change(window, ui, monkeypatch):
-    from robpath.gui import overlay
+    from robpath.gui.live import overlay
 
     calls = []
     real = overlay.potential_image
@@ -390,7 +390,7 @@ def test_run_gui_writes_a_screenshot_offscreen(qtbot, tmp_path, monkeypatch):
 
 
 def test_live_patches_keep_moving_obstacles_where_they_are():
-    from robpath.gui import engine_sync
+    from robpath.gui.live import engine_sync
     from robpath.model.obstacles import VelocityMotion
 
     moving = CircleObstacle(id="cart", center=(10.0, 2.0), radius=0.5, motion=VelocityMotion(velocity=(0.0, 1.0)))

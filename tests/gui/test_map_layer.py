@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPointF
 
-from robpath.gui import map_layer
+from robpath.gui.editor import map_layer
 from robpath.model import MapObstacle
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "movingai"
@@ -100,7 +100,7 @@ def test_the_overlay_shows_the_wavefront_field(window, ui, monkeypatch, map_file
     assert window.simulation.overlay.isVisible()
     # the overlay's image comes from the wavefront technique's own fields
     assert window.simulation.overlay.boundingRect().width() == 32.0
-    from robpath.gui.overlay import potential_image
+    from robpath.gui.live.overlay import potential_image
     image, rect, u = potential_image(window.document.scenario, 0.3)
     assert not image.isNull() and rect.width() == 32.0
     assert np.nanmin(u) < 1.0 and np.nanmax(u) > 40         # a distance field: 0 at the target, ~45 m away

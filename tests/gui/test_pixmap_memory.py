@@ -8,7 +8,7 @@ from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
 from PySide6.QtWidgets import QApplication
 
-from robpath.gui import robots_item
+from robpath.gui.editor import robots_item
 from robpath.model.entities import RobotSpec
 from robpath.model.params import World
 from robpath.model.scenario import Scenario
@@ -44,7 +44,7 @@ def test_zoomed_in_on_a_turning_robot_the_sprites_stay_within_the_byte_budget(wi
 def test_the_trails_of_a_huge_world_stay_within_their_pixel_budget(qapp):
     """Found by the GUI fuzz test: a world typed 1,000,000 m wide took 480 MB of trail pixels at the minimum
     density; the pixel budget wins over the minimum density."""
-    from robpath.gui.live_layers import TRAIL_MAX_PIXELS, TrailsItem
+    from robpath.gui.live.live_layers import TRAIL_MAX_PIXELS, TrailsItem
 
     trails = TrailsItem()
     trails.set_density(20.0)

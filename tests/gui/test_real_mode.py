@@ -16,8 +16,8 @@ import pytest
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QLabel
 
-from robpath.gui.real_mode import RealStepper
-from robpath.gui.simulation_controller import TICK_MS, SimulatedStepper
+from robpath.gui.live.simulation_controller import TICK_MS, SimulatedStepper
+from robpath.gui.real.real_mode import RealStepper
 from robpath.hardware import wire
 from robpath.hardware.realmode import LinkState
 from robpath.io import save_scenario

@@ -3,7 +3,7 @@
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QMenu
 
-from robpath.gui.edit_tools import DRAWN_KINDS
+from robpath.gui.editor.edit_tools import DRAWN_KINDS
 from robpath.gui.shortcuts import CANVAS_KEYS, SHORTCUTS
 
 

@@ -9,9 +9,9 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 
-from robpath.gui.real_mode import RealStepper
-from robpath.gui.run_clock import TICK_MS
-from robpath.gui.stepper import SimulatedStepper, Stepper
+from robpath.gui.live.run_clock import TICK_MS
+from robpath.gui.live.stepper import SimulatedStepper, Stepper
+from robpath.gui.real.real_mode import RealStepper
 from robpath.model.entities import RobotSpec
 from robpath.model.params import SimParams, World
 from robpath.model.scenario import Scenario

@@ -353,7 +353,7 @@ def test_the_name_field_is_wide_enough_for_a_usual_name(window):
 
 
 def test_zoomed_in_trails_are_lines_not_blocks(window, ui, qtbot):
-    from robpath.gui.live_layers import TRAIL_ALPHA
+    from robpath.gui.live.live_layers import TRAIL_ALPHA
 
     ctl = opened(window)
     ctl.steps_per_tick = 8

@@ -7,7 +7,7 @@ from PySide6.QtGui import QImage, QPainter
 from PySide6.QtWidgets import QStyleOptionGraphicsItem
 from scipy import ndimage
 
-from robpath.gui.canvas import TARGET_LABEL_LIMIT
+from robpath.gui.editor.canvas import TARGET_LABEL_LIMIT
 from robpath.model.entities import Target
 from robpath.model.scenario import Scenario
 

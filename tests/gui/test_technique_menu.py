@@ -6,7 +6,7 @@ from __future__ import annotations
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMenu
 
-from robpath.gui.live_menus import technique_action_name
+from robpath.gui.live.live_menus import technique_action_name
 from robpath.model import CircleObstacle, RobotSpec, Scenario, Target, World
 
 

@@ -8,8 +8,8 @@ from PySide6.QtGui import QAction
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QLabel, QMenu, QToolBar
 
-from robpath.gui import tools
-from robpath.gui.edit_tools import DRAWN_KINDS, draw_action_name
+from robpath.gui.editor import tools
+from robpath.gui.editor.edit_tools import DRAWN_KINDS, draw_action_name
 from robpath.model.entities import RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle
 from robpath.model.params import World

@@ -8,10 +8,10 @@ import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from robpath.errors import RobpathError, ScenarioError
-from robpath.gui import edits
-from robpath.gui.canvas import EditorScene
 from robpath.gui.dialogs import AssignTargetDialog, MessageBox, PlaceRobotsDialog
-from robpath.gui.document import ScenarioDocument
+from robpath.gui.editor import edits
+from robpath.gui.editor.canvas import EditorScene
+from robpath.gui.editor.document import ScenarioDocument
 from robpath.model.entities import RobotGroup, RobotSpec
 from robpath.model.parking import rim_room_radius
 from robpath.model.placement import expand_robots

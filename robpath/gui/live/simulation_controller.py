@@ -18,12 +18,12 @@ import numpy as np
 from PySide6.QtCore import QObject, Signal
 
 from robpath.errors import RobpathError
-from robpath.gui.engine_sync import EngineFollower
-from robpath.gui.live_view import LiveView
-from robpath.gui.manual import ManualDriver
-from robpath.gui.run_clock import TICK_MS, RunClock  # noqa: F401  (TICK_MS: the normal tick, imported from here)
-from robpath.gui.run_readouts import RunReadouts
-from robpath.gui.stepper import SimulatedStepper, Stepper
+from robpath.gui.live.engine_sync import EngineFollower
+from robpath.gui.live.live_view import LiveView
+from robpath.gui.live.manual import ManualDriver
+from robpath.gui.live.run_clock import TICK_MS, RunClock  # noqa: F401  (TICK_MS: the normal tick, imported from here)
+from robpath.gui.live.run_readouts import RunReadouts
+from robpath.gui.live.stepper import SimulatedStepper, Stepper
 
 
 class SimulationController(QObject):

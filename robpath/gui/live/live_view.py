@@ -12,8 +12,8 @@ from PySide6.QtGui import QTransform
 from PySide6.QtWidgets import QGraphicsView
 
 from robpath.errors import RobpathError
-from robpath.gui.live_layers import Legend, OverlayItem, TrailsItem, colour_indices, live_palette
-from robpath.gui.robots_item import DEFAULT_PALETTE
+from robpath.gui.editor.robots_item import DEFAULT_PALETTE
+from robpath.gui.live.live_layers import Legend, OverlayItem, TrailsItem, colour_indices, live_palette
 
 COLOURINGS = ("state", "mode", "target", "connection")
 LEGEND_TITLES = {"state": "Petri-net state", "mode": "Escape mode", "target": "Target", "connection": "Connection"}
@@ -77,7 +77,7 @@ class LiveView:
         """The potential of the document's scenario under the robots, made again only when it changed."""
         if not self.overlay_on:
             return
-        from robpath.gui.overlay import overlay_key, potential_image
+        from robpath.gui.live.overlay import overlay_key, potential_image
 
         scenario = self.document.scenario
         radius = float(np.min(sim.radius)) if sim is not None and sim.n_robots else scenario.robot_defaults.radius

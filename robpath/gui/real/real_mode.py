@@ -15,7 +15,7 @@ from PySide6.QtWidgets import QLabel
 
 from robpath.errors import HardwareError, RobpathError, ScenarioError
 from robpath.gui.dialogs import Confirm, MessageBox
-from robpath.gui.stepper import SimulatedStepper
+from robpath.gui.live.stepper import SimulatedStepper
 from robpath.hardware.realmode import WAIT_FOR_ROBOTS, LinkState
 
 IDLE_POLL_MS = 250        # [ms] while paused, the link is still read this often (connection states stay current)
@@ -313,7 +313,7 @@ class RealMode(QObject):
     def show_counts(self):
         if not self.active or self.link is None:
             return
-        from robpath.gui.live_layers import CONNECTION_NAMES, CONNECTION_PALETTE
+        from robpath.gui.live.live_layers import CONNECTION_NAMES, CONNECTION_PALETTE
 
         c = self.counts()
         parts = [f"<span style='color:{colour}'>&#9679;</span>&nbsp;{c[key]} {name}" for colour, name, key in

@@ -16,8 +16,21 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem
 
-from robpath.gui.items import TARGET_FILL_ALPHA, TARGET_PEN_PIXELS, cosmetic_pen, target_label_colour, target_path
-from robpath.gui.robots_item import RADIUS_STEP, PixmapCache, device_xy, draw_fragments, fragment_rows, sorted_runs
+from robpath.gui.editor.items import (
+    TARGET_FILL_ALPHA,
+    TARGET_PEN_PIXELS,
+    cosmetic_pen,
+    target_label_colour,
+    target_path,
+)
+from robpath.gui.editor.robots_item import (
+    RADIUS_STEP,
+    PixmapCache,
+    device_xy,
+    draw_fragments,
+    fragment_rows,
+    sorted_runs,
+)
 
 SPRITE_MAX_RADIUS = 64.0    # [px] targets bigger on screen (few fit) are drawn as paths, not from pixmaps
 LABEL_MARGIN_PIXELS = 120.0  # room around the targets for their ids, which keep their size on screen

@@ -15,8 +15,8 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QPainterPath
 from PySide6.QtWidgets import QApplication, QGraphicsScene
 
-from robpath.gui.items import ObstacleItem, TargetItem, obstacle_path
-from robpath.gui.tools import SELECT, CanvasTool
+from robpath.gui.editor.items import ObstacleItem, TargetItem, obstacle_path
+from robpath.gui.editor.tools import SELECT, CanvasTool
 from robpath.model.obstacles import KINDS
 
 DRAWN_KINDS = {name: kind for name, kind in KINDS.items() if kind.TOOL is not None}

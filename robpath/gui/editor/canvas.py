@@ -3,7 +3,7 @@ the view that zooms, pans and grids it.
 
 As in Qt's diagramscene example the scene emits signals (an obstacle was drawn, a robot was requested, a drag
 ended) and never touches widgets or the document; the editor controller turns the signals into commands. The
-tools (``robpath.gui.tools``) emit those signals; the scene has one of every registered tool and dispatches each
+tools (``robpath.gui.editor.tools``) emit those signals; the scene has one of every registered tool and dispatches each
 event to the active one, whichever it is.
 """
 
@@ -16,11 +16,11 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPainterPath, QTransform
 from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, QGraphicsView
 
-from robpath.gui.edits import OBSTACLE, ROBOT, TARGET
-from robpath.gui.items import ObstacleItem, TargetItem, cosmetic_pen
-from robpath.gui.robots_item import DEFAULT_PALETTE, RobotsItem
-from robpath.gui.targets_item import TargetsItem
-from robpath.gui.tools import SELECT, CanvasTool, ToolContext, registry
+from robpath.gui.editor.edits import OBSTACLE, ROBOT, TARGET
+from robpath.gui.editor.items import ObstacleItem, TargetItem, cosmetic_pen
+from robpath.gui.editor.robots_item import DEFAULT_PALETTE, RobotsItem
+from robpath.gui.editor.targets_item import TargetsItem
+from robpath.gui.editor.tools import SELECT, CanvasTool, ToolContext, registry
 from robpath.model.params import World
 
 TARGET_LABEL_LIMIT = 100     # more targets than this are drawn without their ids (the tooltip still names them)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 
+from robpath.gui.editor.tools import SELECT
 from robpath.gui.shortcuts import ACTION_SHORTCUTS
-from robpath.gui.tools import SELECT
 
 TOOLS_HERE = "*tools"     # in a menu's list of entries: where the tools that name this menu go, in registry order
 

@@ -21,7 +21,7 @@ from robpath.gui.shortcuts import ACTION_SHORTCUTS, CANVAS_KEYS
 SELECT = "select"           # the tool the canvas starts with and goes back to (Esc, V)
 
 # The modules of the built-in tools, each listing its tool classes in ``TOOLS``, in menu and toolbar order.
-_BUILTIN_MODULES = ("robpath.gui.edit_tools", "robpath.gui.live_tools")
+_BUILTIN_MODULES = ("robpath.gui.editor.edit_tools", "robpath.gui.live.live_tools")
 
 
 @dataclass

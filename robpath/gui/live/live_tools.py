@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from PySide6.QtCore import QPointF, Qt
 
-from robpath.gui.edit_tools import beyond_drag_distance
-from robpath.gui.edits import OBSTACLE
-from robpath.gui.items import ObstacleItem
-from robpath.gui.tools import SELECT, CanvasTool
+from robpath.gui.editor.edit_tools import beyond_drag_distance
+from robpath.gui.editor.edits import OBSTACLE
+from robpath.gui.editor.items import ObstacleItem
+from robpath.gui.editor.tools import SELECT, CanvasTool
 
 PICK_ROBOT_PIXELS = 8.0        # a click this close to a robot's rim picks it
 

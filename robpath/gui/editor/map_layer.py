@@ -109,7 +109,7 @@ def import_into(window, path: str) -> bool:
 
 def install(window) -> MapLayer:
     """Add the map layer to the window's scene and File ▸ Import Map… after File ▸ Open."""
-    from robpath.gui.menus import make_action
+    from robpath.gui.editor.menus import make_action
 
     layer = MapLayer()
     window.scene.addItem(layer)

@@ -7,7 +7,7 @@ from pathlib import Path
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoStack
 
-from robpath.gui.commands import ScenarioCommand
+from robpath.gui.editor.commands import ScenarioCommand
 from robpath.model.scenario import Scenario
 
 

@@ -22,7 +22,7 @@ from PySide6.QtWidgets import (
 )
 
 from robpath.errors import ScenarioError
-from robpath.gui import edits
+from robpath.gui.editor import edits
 from robpath.model.entities import GROUP_KINDS, RobotGroup, RobotSpec, Target
 from robpath.model.obstacles import KINDS, translated
 from robpath.model.placement import expand_robots

@@ -10,9 +10,9 @@ from PySide6.QtWidgets import QMenu
 
 from robpath.errors import RobpathError
 from robpath.gui.dialogs import FileDialogs, MessageBox, ParametersDialog
-from robpath.gui.live_tools import PickRobotTool
-from robpath.gui.menus import TOOLS_HERE, make_action
-from robpath.gui.tools import SELECT
+from robpath.gui.editor.menus import TOOLS_HERE, make_action
+from robpath.gui.editor.tools import SELECT
+from robpath.gui.live.live_tools import PickRobotTool
 
 
 def technique_action_name(name: str) -> str:
@@ -34,7 +34,7 @@ class LiveActions:
         self._make_techniques_menu()
         self._make_manual_menu()
         self._extend_view_menu()
-        from robpath.gui.real_mode import RealMode
+        from robpath.gui.real.real_mode import RealMode
 
         self.real_mode = RealMode(window, self)
         self.simulation.stateChanged.connect(self._show_running)
@@ -123,7 +123,7 @@ class LiveActions:
             self.stop_recording()
 
     def start_recording(self, path) -> bool:
-        from robpath.gui.recorder import Recorder
+        from robpath.gui.live.recorder import Recorder
 
         try:
             self.recorder = Recorder(path)
@@ -201,7 +201,7 @@ class LiveActions:
         self.window.actions.fill_menu(menu, [TOOLS_HERE])          # Drag Obs, Obs Delete
 
     def show_manual_dialog(self):
-        from robpath.gui.manual import RobotBehaviourDialog
+        from robpath.gui.live.manual import RobotBehaviourDialog
 
         if self.manual_dialog is None:
             self.manual_dialog = RobotBehaviourDialog(self.simulation, self.window)

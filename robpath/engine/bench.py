@@ -11,6 +11,7 @@ from importlib.metadata import PackageNotFoundError, version
 import numpy as np
 
 from robpath.engine.benchworld import bench_scenario
+from robpath.engine.geometry import TINY
 from robpath.engine.simulation import Simulation
 
 WARMUP_STEPS = 3
@@ -123,7 +124,7 @@ def bench_orca(n_robots: int, steps: int, seed: int = 0) -> dict:
     def set_preferred(pos):
         to_goal = goal - pos
         dist = np.hypot(to_goal[:, 0], to_goal[:, 1])
-        scale = np.where(dist > 0, np.minimum(max_speed, dist / dt) / np.maximum(dist, 1e-12), 0.0)
+        scale = np.where(dist > 0, np.minimum(max_speed, dist / dt) / np.maximum(dist, TINY), 0.0)
         for i, v in enumerate((to_goal * scale[:, None]).tolist()):
             sim.set_agent_pref_velocity(i, v)
 

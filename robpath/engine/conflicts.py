@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from robpath.engine.constants import PROGRESS_WINDOW
+from robpath.engine.geometry import first_of_each
 from robpath.errors import ScenarioError
 from robpath.model.params import PRIORITY_RULES, ConflictParams
 
@@ -700,11 +701,8 @@ class ConflictNet:
         sel = wait[near.robot]
         robots, members = near.robot[sel], near.member[sel]
         d = np.concatenate((st.d_min[near.near_a], st.d_min[near.near_b]))[sel]
-        order = np.lexsort((members, d, robots))
-        robots, members = robots[order], members[order]
-        first = np.ones(len(robots), dtype=bool)
-        first[1:] = robots[1:] != robots[:-1]
-        robots, members = robots[first], members[first]
+        pick = first_of_each(robots, d, members)
+        robots, members = robots[pick], members[pick]
         self.waits_on[robots] = np.where(self.winner[members], members, self.partner[members])
         self.counters["waits"] += self._move(wait, _P6, Transition.T7_WAIT, st.step)
 

@@ -16,6 +16,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial import cKDTree
 
+from robpath.engine.geometry import TINY
+from robpath.engine.metrics import CONTACT_TOLERANCE
 from robpath.model import ConflictParams, RectObstacle, RobotSpec, Scenario, SimParams, Target, World
 from robpath.model.params import RobotDefaults
 
@@ -29,7 +31,6 @@ DT = 0.25
 TARGET_RADIUS = 0.5            # [m] home: the centre within this distance of the goal
 SPACING = 5.0                  # [m] between neighbouring robots at the start (a 2 m gap)
 BUDGET_FACTOR = 10.0           # a run stops at this many times the longest straight-line time
-CONTACT_TOLERANCE = 1e-9       # [m] overlap below this is round-off
 
 
 @dataclass(frozen=True)
@@ -261,7 +262,7 @@ def run_orca(scenario: Scenario, max_steps: int | None = None) -> dict:
         t = time.perf_counter()
         to_goal = goal - pos
         dist = np.hypot(to_goal[:, 0], to_goal[:, 1])
-        scale = np.where(dist > 0, np.minimum(max_speed, dist / dt) / np.maximum(dist, 1e-12), 0.0)
+        scale = np.where(dist > 0, np.minimum(max_speed, dist / dt) / np.maximum(dist, TINY), 0.0)
         for i, v in enumerate((to_goal * scale[:, None]).tolist()):
             sim.set_agent_pref_velocity(i, v)
         sim.do_step()

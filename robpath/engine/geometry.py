@@ -106,6 +106,33 @@ def unit_rows(v: np.ndarray, size: np.ndarray) -> np.ndarray:
     return out
 
 
+
+def first_of_each(group: np.ndarray, *by: np.ndarray) -> np.ndarray:
+    """The row that comes first in each group, ordered by the keys ``by`` (the first key decides, the next break
+    its ties, then the row order): the nearest obstacle of each robot, say.
+
+    Parameters
+    ----------
+    group : ndarray, shape (P,)
+        The group of each row (a robot index).
+    *by : ndarray, shape (P,)
+        The keys, the first the most significant.
+
+    Returns
+    -------
+    ndarray of intp
+        One row index per distinct group, in increasing group order.
+
+    Examples
+    --------
+    >>> first_of_each(np.array([2, 0, 2, 0]), np.array([0.5, 0.3, 0.1, 0.3])).tolist()
+    [1, 2]
+    """
+    order = np.lexsort(tuple(reversed(by)) + (group,))
+    first = np.ones(len(order), bool)
+    first[1:] = group[order][1:] != group[order][:-1]
+    return order[first]
+
 def max_moved(pos: np.ndarray, since: np.ndarray) -> float:
     """The largest distance any point moved from ``since`` to ``pos``.
 

@@ -19,7 +19,7 @@ from scipy.spatial import cKDTree
 from robpath.engine import fields
 from robpath.engine.budget import check_robot_pairs
 from robpath.engine.constants import PROGRESS_WINDOW
-from robpath.engine.geometry import DTYPE, ObstaclePairs, build_geometry, length, max_moved, unit_rows
+from robpath.engine.geometry import DTYPE, ObstaclePairs, build_geometry, first_of_each, length, max_moved, unit_rows
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
 from robpath.engine.raster import obstacle_index
@@ -722,10 +722,7 @@ class Simulation:
         seen = sensed.obstacle_clearance <= self.sensor_range[obs.robot]
         if seen.any():
             rows = np.flatnonzero(seen)
-            order = rows[np.lexsort((sensed.obstacle_clearance[rows], obs.robot[rows]))]
-            first = np.ones(len(order), bool)
-            first[1:] = obs.robot[order][1:] != obs.robot[order][:-1]
-            pick = order[first]
+            pick = rows[first_of_each(obs.robot[rows], sensed.obstacle_clearance[rows])]
             r = obs.robot[pick]
             nearest[r] = obs.obstacle[pick]
             near_clear[r] = sensed.obstacle_clearance[pick]

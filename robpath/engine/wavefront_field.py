@@ -20,7 +20,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from robpath.engine.geometry import DTYPE, build_geometry, length
+from robpath.engine.geometry import DTYPE, TINY, build_geometry, length
 from robpath.engine.raster import obstacle_index
 
 MAX_NODES = 250_000            # nodes of one grid at most (the cell grows to fit): a rebuild stays a few seconds
@@ -220,6 +220,6 @@ class NavigationFields:
             grad[:, 1] += w * np.where(np.isfinite(gy), gy, 0.0)
         size = length(grad[:, 0], grad[:, 1])
         direction = np.zeros((n, 2))
-        ok = known & (size > 1e-12)
+        ok = known & (size > TINY)
         direction[ok] = -grad[ok] / size[ok, None]
         return dist, direction, ok

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robpath.engine.constants import PROGRESS_WINDOW
-from robpath.engine.geometry import TINY, length, unit_rows
+from robpath.engine.geometry import TINY, first_of_each, length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
     MODE_DESCENDING,
@@ -345,11 +345,8 @@ class ModifiedEscape(Technique):
         a, b, clearance, dist = a[seen], b[seen], clearance[seen], dist[seen]
         if len(a) == 0:
             return
-        unit = (ctx.pos[a] - ctx.pos[b]) / np.maximum(dist, 1e-12)[:, None]
-        order = np.lexsort((clearance, a))
-        first = np.ones(len(order), bool)
-        first[1:] = a[order][1:] != a[order][:-1]
-        pick = order[first]
+        unit = (ctx.pos[a] - ctx.pos[b]) / np.maximum(dist, TINY)[:, None]
+        pick = first_of_each(a, clearance)
         nearer = clearance[pick] < self._wall_clearance[a[pick]]
         rows, pick = a[pick][nearer], pick[nearer]
         self._wall_normal[rows] = unit[pick]

@@ -440,12 +440,15 @@ class Simulation:
         self.turn_rate = plan.omega
         return self._finish_step(step, plan.held, plan.pinned, list(plan.events))
 
-    def observe(self, pos: np.ndarray, heading: np.ndarray, lost: np.ndarray | None = None) -> list[Event]:
+    def observe(self, pos: np.ndarray, heading: np.ndarray, lost: np.ndarray | None = None,
+                found: np.ndarray | None = None) -> list[Event]:
         """Real-robot mode: take measured poses instead of integrating, then arrivals and metrics.
 
         pos (N, 2) [m]; heading (N,) [rad]; lost (N,) bool: robots whose pose is stale. A lost robot takes no
-        command and stays where it was last seen, a static obstacle to the others. The poses are the outcome of
-        the last plan's commands, so the net's holds of that plan go into the stuck detector.
+        command and stays where it was last seen, a static obstacle to the others. found (N,) bool: robots whose
+        pose is their first, which replaces the scenario's start (the way there is no path and no speed). The
+        poses are the outcome of the last plan's commands, so the net's holds of that plan go into the stuck
+        detector.
         """
         pos = np.asarray(pos, DTYPE)
         if lost is not None:
@@ -453,6 +456,8 @@ class Simulation:
             pos = np.where(self.enabled[:, None], pos, self.pos)
             heading = np.where(self.enabled, heading, self.heading)
         moved = pos - self.pos
+        if found is not None:
+            moved[np.asarray(found, bool)] = 0.0
         self.vel = moved / self.dt
         self.speed = length(self.vel[:, 0], self.vel[:, 1])
         self.pos[:] = pos

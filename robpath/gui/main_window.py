@@ -28,6 +28,7 @@ from robpath.model.scenario import Scenario
 RECENT_KEY = "recentFiles"
 RECENT_LIMIT = 10
 APP_NAME = "RobPath"
+STATUS_BAR_SLACK = 48     # [px] the size grip and the gaps between the status bar's readouts
 
 
 def plural(count: int, word: str) -> str:
@@ -99,7 +100,7 @@ class MainWindow(QMainWindow):
         self._counts_label = self._status_label("countsLabel")
         self._cursor_label = self._status_label("cursorLabel")
         self._cursor_label.setMinimumWidth(150)
-        self.statusBar().messageChanged.connect(self._make_room_for_message)
+        self.statusBar().messageChanged.connect(self._fit_readouts)
         self._warning_label = QLabel()           # the scenario's warnings (robpath validate's), when it has any
         self._warning_label.setObjectName("warningLabel")
         self._warning_label.setStyleSheet("QLabel { color: #9a5b00; padding: 0 6px; }")
@@ -249,10 +250,25 @@ class MainWindow(QMainWindow):
     def set_snap(self, enabled: bool):
         self.scene.snap_enabled = bool(enabled)
 
-    def _make_room_for_message(self, text: str):
-        """While a message shows, the counts and the cursor readouts step aside so that it can be read whole."""
-        for label in (self._counts_label, self._cursor_label):
-            label.setVisible(not text)
+    def _fit_readouts(self, *_):
+        """The readouts that would not fit step aside rather than be cut short, the least needed first: the cursor,
+        then the counts (a run's status, the tool and real-robot mode's connections stay). While a message shows,
+        both step aside so that it can be read whole."""
+        bar = self.statusBar()
+        message = bool(bar.currentMessage())
+        optional = (self._cursor_label, self._counts_label)
+        kept = [w for w in bar.findChildren(QLabel) if w.parent() is bar and w not in optional and not w.isHidden()]
+        used = sum(max(w.sizeHint().width(), w.minimumWidth()) for w in kept)
+        room = bar.width() - STATUS_BAR_SLACK
+        for label in reversed(optional):             # the counts claim their room before the cursor
+            width = max(label.sizeHint().width(), label.minimumWidth())
+            fits = not message and used + width <= room
+            label.setVisible(fits)
+            used += width if fits else 0
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        self._fit_readouts()
 
     def _show_refusal(self, text: str):
         """An edit the file format refuses was not made: say why, in the loader's words."""
@@ -276,9 +292,11 @@ class MainWindow(QMainWindow):
         robots = len(self.scene.robots_item.pos_xy)
         self._counts_label.setText(f"{plural(len(s.obstacles), 'obstacle')} · {plural(robots, 'robot')} · "
                                    f"{plural(len(s.targets), 'target')}")
+        self._fit_readouts()
 
     def _show_simulation(self):
         self._sim_label.setText(self.simulation.status_text())
+        self._fit_readouts()
 
     def _show_warnings(self):
         from robpath.io.advice import scenario_warnings
@@ -290,10 +308,12 @@ class MainWindow(QMainWindow):
         if warnings and warnings != self._warnings:
             self.show_status(warnings[0])         # a new warning is said once; the label keeps it in view
         self._warnings = warnings
+        self._fit_readouts()
 
     def _show_tool(self, *_):
         """The tool in use, always in view: its toolbar button is checked, its name and hint are here."""
         self._mode_label.setText(tool_text(self.scene.tool))
+        self._fit_readouts()
 
     def show_properties(self):
         """View ▸ Properties: bring the panel back (also after it was closed or floated away)."""

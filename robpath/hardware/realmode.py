@@ -78,6 +78,7 @@ class RealRun:
         self.rejected: dict[str, str] = {}
         # the last believed pose of each robot: x, y [m], stamp [s] (NaN before the first)
         self._believed = np.full((sim.n_robots, 3), np.nan)
+        self._placed = np.zeros(sim.n_robots, bool)          # robots whose first pose the engine has taken
         world = sim.scenario.world
         margin = WORLD_MARGIN + WORLD_MARGIN_FRACTION * max(world.width, world.height)
         self._bounds = (-margin, -margin, world.width + margin, world.height + margin)
@@ -162,7 +163,9 @@ class RealRun:
         pos, heading = self.read_poses()
         now = self.clock()
         pos, heading = self.predict(pos, heading, now)
-        events = sim.observe(pos, heading, self.lost)
+        found = ~self._placed & (self.state == LinkState.CONNECTED)     # first poses: where the robots begin
+        self._placed |= found
+        events = sim.observe(pos, heading, self.lost, found)
         plan = sim.plan()
         speed, omega = plan.speed, plan.omega
         moving = ~self.lost & ~sim.arrived

@@ -386,3 +386,26 @@ def test_a_click_with_drag_obs_does_not_move_the_obstacle(window, ui):
     assert window.document.scenario.obstacles[0].center == (30.0, 20.0) and window.undo_stack.count() == 0
     press_nudge_release(ui, (30.0, 21.0), QApplication.startDragDistance() + 20)
     assert window.document.scenario.obstacles[0].center[0] > 30.0 and window.undo_stack.count() == 1
+
+
+# --- a narrow window cut the run's readout short ----------------------------------------------------------------
+def test_a_narrow_window_never_cuts_the_run_readout_short(window, qtbot):
+    """At 1280 px in real-robot mode the status bar's readouts were squeezed until the run's read "arrived 0/!":
+    now the cursor, then the counts, step aside, and come back when there is room again."""
+    opened(window)
+    window.resize(760, 600)
+    qtbot.waitUntil(lambda: window.statusBar().width() <= 760)
+    canvas = window.view.viewport()
+    QTest.mouseMove(canvas, canvas.rect().center())
+    QTest.keyClick(canvas, Qt.Key.Key_Space)                   # a run, so that its readout is long
+    qtbot.waitUntil(lambda: window.simulation.sim is not None and window.simulation.sim.step_count >= 5,
+                    timeout=WAIT_MS)
+    QTest.keyClick(canvas, Qt.Key.Key_Space)
+    sim_label = window.findChild(QLabel, "simulationLabel")
+    mode_label = window.findChild(QLabel, "modeLabel")
+    for label in (sim_label, mode_label):
+        qtbot.waitUntil(lambda label=label: label.width() >= label.sizeHint().width())
+    assert window.findChild(QLabel, "cursorLabel").isHidden()
+    window.resize(1600, 760)
+    qtbot.waitUntil(lambda: not window.findChild(QLabel, "cursorLabel").isHidden())
+    assert not window.findChild(QLabel, "countsLabel").isHidden()

@@ -126,3 +126,20 @@ def test_hardware_modules_import_without_qt_or_roslibpy():
             "bad = [m for m in sys.modules if m.startswith(('PySide6', 'shiboken', 'roslibpy', 'twisted'))]\n"
             "assert not bad, bad\n")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=REPO, timeout=120)
+
+
+def test_a_robot_first_seen_away_from_its_scenario_start_has_not_moved_there():
+    """A real robot stands where it stands: its first pose replaces the scenario's start, so the jump there is
+    neither path nor speed (a run whose robots were already home read 4.8 m of path in 6 steps of 0.05 s)."""
+    run, link, sim = make_run()
+    start = sim.pos.copy()
+    link.pose_table = {rid: Pose(float(x) + 2.0, float(y), 0.0, link.now) for rid, (x, y) in zip(sim.ids, start)}
+    del link.pose_table["r5"]                                  # seen only a tick later, 1 m from its start
+    run.tick()
+    assert sim.path_length[:4].tolist() == [0.0] * 4 and np.all(sim.speed[:4] == 0.0)
+    link.now += sim.dt
+    link.pose_table = {rid: Pose(float(x) + 2.1, float(y), 0.0, link.now) for rid, (x, y) in zip(sim.ids, start)}
+    link.pose_table["r5"] = Pose(float(start[4, 0]) + 1.0, float(start[4, 1]), 0.0, link.now)
+    run.tick()
+    assert sim.path_length[:4] == pytest.approx([0.1] * 4)     # the moves after the first pose count
+    assert sim.path_length[4] == 0.0 and sim.speed[4] == 0.0

@@ -4,11 +4,13 @@ against the same robots among a handful of shapes, measured in one run.
     python benchmarks/bench_map_scale.py [--size 4000] [--robots 1000] [--steps 40] [--repeats 3]
 
 The map is the SLAM-like office of ``tools/make_slam_map.py`` tiled to the size (0.05 m cells, 200 m square).
-Loading = reading the YAML and PGM, the grid, and SciPy's Euclidean distance transform with indices. The two
-worlds hold the same robots (2 m lattice points clear of both the map and the shapes) with the same targets;
-both step with ``modified-escape`` and the Petri net, one step of each in turn. Prints per repeat the medians
-and the ratio map / shapes by the wall clock and by CPU time, and the map world's obstacle look-ups (the map's
-query and the speed cap's contacts) in CPU time.
+Loading = reading the YAML and PGM, the grid, and SciPy's Euclidean distance transform with indices. Three
+worlds hold the same robots (2 m lattice points clear of both the map and the shapes) with the same targets: the
+office map, the five rectangles as shapes, and the same five rectangles drawn into a map of the same size (what
+the map itself costs, with the robots' surroundings unchanged); all step with ``modified-escape`` and the Petri
+net, one step of each in turn. Prints per repeat the medians and the ratios to the shapes world by the wall
+clock and by CPU time, and the office map's obstacle look-ups (the map's query and the speed cap's contacts) in
+CPU time.
 """
 
 from __future__ import annotations
@@ -24,18 +26,40 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
 
 
-def write_big_map(folder: str, size: int) -> str:
-    from make_slam_map import CELL, slam_image
+SHAPES = [((20.0 + 35 * k, 100.0), (6.0, 40.0)) for k in range(5)]     # the handful of shapes: centre, size [m]
 
-    from robpath.io.occupancy import write_pgm
+
+def write_big_map(folder: str, size: int) -> str:
+    from make_slam_map import slam_image
 
     tile = slam_image(1)
     reps = (size // tile.shape[0] + 1, size // tile.shape[1] + 1)
-    image = np.tile(tile, reps)[:size, :size]
-    write_pgm(os.path.join(folder, "big.pgm"), image)
-    path = os.path.join(folder, "big.yaml")
+    return _write_map(folder, "big", np.tile(tile, reps)[:size, :size])
+
+
+def write_shapes_map(folder: str, size: int) -> str:
+    """The five rectangles of the shapes world drawn into a map of ``size`` cells a side, free elsewhere."""
+    from make_slam_map import CELL, FREE, OCCUPIED
+
+    image = np.full((size, size), FREE, np.uint8)
+    y = size * CELL - (np.arange(size) + 0.5) * CELL          # the top row first
+    x = (np.arange(size) + 0.5) * CELL
+    for (cx, cy), (w, h) in SHAPES:
+        rows = (np.abs(y - cy) <= h / 2)[:, None]
+        cols = (np.abs(x - cx) <= w / 2)[None, :]
+        image[rows & cols] = OCCUPIED
+    return _write_map(folder, "shapes", image)
+
+
+def _write_map(folder: str, name: str, image: np.ndarray) -> str:
+    from make_slam_map import CELL
+
+    from robpath.io.occupancy import write_pgm
+
+    write_pgm(os.path.join(folder, f"{name}.pgm"), image)
+    path = os.path.join(folder, f"{name}.yaml")
     with open(path, "w") as handle:
-        handle.write(f"image: big.pgm\nresolution: {CELL}\norigin: [0, 0, 0]\nnegate: 0\n"
+        handle.write(f"image: {name}.pgm\nresolution: {CELL}\norigin: [0, 0, 0]\nnegate: 0\n"
                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
     return path
 
@@ -51,7 +75,8 @@ def time_load(path: str) -> float:
     return time.perf_counter() - start
 
 
-def worlds(path: str, n_robots: int):
+def worlds(path: str, shapes_path: str, n_robots: int) -> dict:
+    """{"map", "shapes", "shapes as a map"}: Scenarios with the same robots and targets."""
     from robpath.io.maps import clear_of_maps
     from robpath.io.occupancy import load_map
     from robpath.model import MapObstacle, RectObstacle, RobotSpec, Scenario, Target, World
@@ -60,8 +85,9 @@ def worlds(path: str, n_robots: int):
     grid = load_map(path)
     w, h = grid.size
     world = World(width=w, height=h)
-    shapes = tuple(RectObstacle(id=f"s{k}", center=(20.0 + 35 * k, 100.0), size=(6.0, 40.0)) for k in range(5))
+    shapes = tuple(RectObstacle(id=f"s{k}", center=c, size=size) for k, (c, size) in enumerate(SHAPES))
     mapped = Scenario(world=world, obstacles=(MapObstacle(id="map", file=path, grid=grid),))
+    drawn = Scenario(world=world, obstacles=(MapObstacle(id="map", file=shapes_path, grid=load_map(shapes_path)),))
     xs, ys = np.meshgrid(np.arange(1.0, w - 1, 2.0), np.arange(1.0, h - 1, 2.0))
     xy = np.column_stack([xs.ravel(), ys.ravel()])
     radius = 0.25
@@ -73,18 +99,20 @@ def worlds(path: str, n_robots: int):
     robots = tuple(RobotSpec(id=f"r{k}", position=tuple(p), target=f"t{k}", radius=radius)
                    for k, p in enumerate(starts))
     targets = tuple(Target(id=f"t{k}", position=tuple(p), radius=0.5) for k, p in enumerate(goals))
-    return (mapped.with_(robots=robots, targets=targets),
-            Scenario(world=world, obstacles=shapes, robots=robots, targets=targets))
+    return {"map": mapped.with_(robots=robots, targets=targets),
+            "shapes": Scenario(world=world, obstacles=shapes, robots=robots, targets=targets),
+            "shapes as a map": drawn.with_(robots=robots, targets=targets)}
 
 
-def time_steps(mapped, shaped, steps: int) -> dict:
-    """One step of the map world and one of the shapes world in turn (the shared machine's load then weighs on
-    both alike). Returns the median ms per step of each, by the wall clock and by the process's own CPU time
-    (which a busy machine's other processes do not lengthen), and of the map world's obstacle look-ups (its
-    index's pairs and the speed cap's contacts: the map's own query, with the border walls')."""
+def time_steps(scenarios: dict, steps: int) -> dict:
+    """One step of each world in turn (the shared machine's load then weighs on all alike). Returns for each
+    world the median ms per step by the wall clock and by the process's own CPU time (which a busy machine's
+    other processes do not lengthen), and the median CPU ms of the "map" world's obstacle look-ups (its index's
+    pairs and the speed cap's contacts: the map's own query, with the border walls')."""
     from robpath.engine.simulation import Simulation
 
-    sims = [Simulation(scenario, technique="modified-escape") for scenario in (mapped, shaped)]
+    names = list(scenarios)
+    sims = [Simulation(scenarios[name], technique="modified-escape") for name in names]
     lookups = [0.0]
     index = sims[0].index
     for name in ("pairs", "cap_contacts"):
@@ -99,7 +127,7 @@ def time_steps(mapped, shaped, steps: int) -> dict:
     for _ in range(5):
         for sim in sims:
             sim.step()
-    wall, cpu, look = ([], []), ([], []), []
+    wall, cpu, look = [[] for _ in sims], [[] for _ in sims], []
     for _ in range(steps):
         lookups[0] = 0.0
         for k, sim in enumerate(sims):
@@ -109,7 +137,7 @@ def time_steps(mapped, shaped, steps: int) -> dict:
             wall[k].append(time.perf_counter() - t)
         look.append(lookups[0])
     assert all(sim.metrics.robot_obstacle == 0 for sim in sims)
-    return {"map": _ms(wall[0]), "shapes": _ms(wall[1]), "map_cpu": _ms(cpu[0]), "shapes_cpu": _ms(cpu[1]),
+    return {"wall": {n: _ms(w) for n, w in zip(names, wall)}, "cpu": {n: _ms(c) for n, c in zip(names, cpu)},
             "lookups_cpu": _ms(look)}
 
 
@@ -130,18 +158,18 @@ def main(argv=None) -> int:
         loads = [time_load(path) for _ in range(args.repeats)]
         print(f"load {args.size} × {args.size} with its distance transform: median {np.median(loads):.2f} s "
               f"[{min(loads):.2f}–{max(loads):.2f}]")
-        mapped, shaped = worlds(path, args.robots)
-        rows = []
+        scenarios = worlds(path, write_shapes_map(folder, args.size), args.robots)
+        ratios = {(name, clock): [] for name in ("map", "shapes as a map") for clock in ("wall", "cpu")}
         for _ in range(args.repeats):
-            t = time_steps(mapped, shaped, args.steps)
-            rows.append((t["map"] / t["shapes"], t["map_cpu"] / t["shapes_cpu"]))
-            print(f"{args.robots} robots: wall clock map {t['map']:.2f} ms/step, shapes {t['shapes']:.2f}, ratio "
-                  f"{rows[-1][0]:.2f}; CPU time map {t['map_cpu']:.2f} (its obstacle look-ups {t['lookups_cpu']:.2f}), "
-                  f"shapes {t['shapes_cpu']:.2f}, ratio {rows[-1][1]:.2f}", flush=True)
-        for k, clock in enumerate(("wall clock", "CPU time")):
-            ratios = [r[k] for r in rows]
-            print(f"ratio map / shapes ({clock}): median {np.median(ratios):.2f} "
-                  f"[{min(ratios):.2f}–{max(ratios):.2f}] over {len(ratios)} repeats")
+            t = time_steps(scenarios, args.steps)
+            for name, clock in ratios:
+                ratios[name, clock].append(t[clock][name] / t[clock]["shapes"])
+            ms = ", ".join(f"{name} {t['wall'][name]:.2f} ms ({t['cpu'][name]:.2f} CPU)" for name in scenarios)
+            print(f"{args.robots} robots, per step: {ms}; the office map's obstacle look-ups "
+                  f"{t['lookups_cpu']:.2f} ms CPU", flush=True)
+        for (name, clock), values in ratios.items():
+            print(f"ratio {name} / shapes ({'CPU time' if clock == 'cpu' else 'wall clock'}): median "
+                  f"{np.median(values):.2f} [{min(values):.2f}–{max(values):.2f}] over {len(values)} repeats")
     return 0
 
 

@@ -128,3 +128,36 @@ def test_a_link_failure_while_paused_is_reported_once_and_no_step_follows():
     assert stepper.poll() is False and stepper.poll() is False
     assert [str(e) for e in errors] == ["the socket closed"]
     assert stepper.advance(None) == []
+
+
+class SlowStepper(SlidingStepper):
+    """Each step takes 0.1 s of the run clock's time (a clock of the test's own, so nothing sleeps)."""
+
+    def __init__(self, n_robots: int):
+        super().__init__(n_robots)
+        self.now = 0.0
+
+    def clock(self) -> float:
+        return self.now
+
+    def advance(self, sim):
+        self.now += 0.1
+        return super().advance(sim)
+
+
+def test_a_frame_of_heavy_steps_stops_at_its_budget_so_the_window_answers(window, qtbot):
+    """At 512 steps a frame, a world whose steps take 5 ms froze the window for 2.6 s a frame (a fuzzer's world
+    with the wavefront replanning): a tick now stops once its steps have taken the frame budget."""
+    from robpath.gui.live.run_clock import FRAME_BUDGET_S, MAX_STEPS_PER_TICK
+
+    stepper = SlowStepper(2)
+    ctl = opened(window, two_robots(), stepper)
+    ctl.clock.now = stepper.clock
+    for _ in range(12):
+        QTest.keyClick(window.view, Qt.Key.Key_BracketRight)      # Faster, to the most steps a frame
+    assert ctl.clock.steps_per_tick == MAX_STEPS_PER_TICK
+    space(window)
+    qtbot.waitUntil(lambda: ctl.tick_count >= 2)
+    space(window)
+    per_tick = int(FRAME_BUDGET_S / 0.1) + 1                       # the step that crosses the budget is the last
+    assert stepper.steps == per_tick * ctl.tick_count

@@ -208,11 +208,15 @@ class SimulationController(QObject):
         self.finished.emit()
 
     def advance(self, steps: int):
-        """``steps`` steps of the stepper (fewer if the run ends), stamping the trails; no frame is drawn."""
+        """``steps`` steps of the stepper (fewer if the run ends, or once they have taken the clock's frame budget),
+        stamping the trails; no frame is drawn."""
         sim = self.sim
         drawing = self.drawing
         colours = drawing.colours(sim, self.stepper.state)
-        for _ in range(steps):
+        deadline = self.clock.frame_deadline()
+        for done in range(steps):
+            if done and self.clock.now() > deadline:
+                break
             if self.manual.goals:
                 self.manual.apply(sim)
             self.stepper.advance(sim)

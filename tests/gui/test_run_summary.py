@@ -56,6 +56,8 @@ def test_every_robot_arrived_pauses_says_so_and_the_summary_equals_robpath_run(w
     assert dock.isVisible()
     assert without_timing(dock.report) == without_timing(expected)
     assert window.findChild(QLabel, "summary_arrivedLabel").text() == "2 of 2"
+    # the last frame shows both parked (Task 1), the robot that arrived in the last step too
+    assert window.scene.robots_item.colour_index.tolist() == [0, 0]
     k = expected["conflicts"]
     assert window.findChild(QLabel, "summary_conflictsLabel").text() == \
         f"{k['detected']} detected · {k['negotiated']} negotiated · {k['waits']} waits"

@@ -65,7 +65,8 @@ def colour_indices(sim, colouring: str, n_colours: int, target_colours=None, con
             return np.zeros(sim.n_robots, np.intp)
         return np.asarray(connection, np.intp)
     if colouring == "state":
-        index = sim.place.astype(np.intp)
+        # an arrived robot is parked (Task 1) at once: the net moves its token there only at its next update
+        index = np.where(sim.arrived, int(Place.TASK1_WAIT_START), sim.place.astype(np.intp))
     elif colouring == "mode":
         index = np.asarray(sim.mode, np.intp)
     else:

@@ -26,6 +26,7 @@ from robpath.engine.raster import obstacle_index
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, Surroundings, make_technique
 from robpath.model.obstacles import translated
+from robpath.model.parking import spaced_targets
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
 from robpath.model.shapes import bounding_box
@@ -96,6 +97,7 @@ class Simulation:
         self.target_radius = np.array([t.radius for t in scenario.targets], DTYPE)
         index_of = {tid: k for k, tid in enumerate(self.target_ids)}
         self.target_index = np.array([index_of.get(r.target, -1) for r in robots], np.intp)
+        self._spaced: np.ndarray | None = None        # spaced_targets(), found again when the targets change
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         self.step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, self.step_reach)
@@ -232,6 +234,7 @@ class Simulation:
         new_index = np.array([index_of.get(t, -1) if t is not None else -1 for t in robot_targets], np.intp)
         changed = new_index != self.target_index
         self.target_index = new_index
+        self._spaced = None
         has = new_index >= 0
         rho = np.full(self.n_robots, np.inf)
         rho[has] = np.hypot(*(self.target_pos[new_index[has]] - self.pos[has]).T)
@@ -694,14 +697,34 @@ class Simulation:
         this, the factor (ρ_g/L_g)^n of a 9 m target magnifies the push of the robots parked on its rim about
         eighty-fold, and the robots still coming cannot slip into the gaps between them. Safety does not rest
         on the repulsion: the directional cap keeps every gap above the contact floor.
+
+        A robot parked on another, spaced target (``_spaced_targets``) is a post in a gate the robot must pass.
+        Its push uses how much farther from the goal the robot is than the post, max(ρ_g − d, L_g) with d the
+        post's distance from the robot's goal, so beside it the push is about the paper's, not (ρ_g/L_g)^n
+        times it: that magnification made shallow minima in the gates of a parked lattice (``docs/crowds.md``
+        §8). Among packed targets the parked robots form a wall with no gate to pass, and the stiff push stays.
         """
         rho = rho_g.take(robot)
         k = self.target_index.take(robot)
-        own = self.arrived.take(other) & (k >= 0) & (self.target_index.take(other) == k)
-        if not own.any() or len(self.target_radius) == 0:
+        parked = self.arrived.take(other) & (k >= 0)
+        if not parked.any() or len(self.target_radius) == 0:
             return rho
+        k_other = self.target_index.take(other)
+        own = parked & (k_other == k)
         past = np.maximum(rho - self.target_radius.take(np.maximum(k, 0)), 0.0)
-        return np.where(own, past, rho)
+        post = parked & (k_other != k) & (k_other >= 0) & self._spaced_targets().take(np.maximum(k_other, 0))
+        d = self.pos.take(other, axis=0) - self.target_pos.take(np.maximum(k, 0), axis=0)
+        beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), self.scenario.field.length_scale)
+        return np.where(own, past, np.where(post, np.minimum(rho, beyond), rho))
+
+    def _spaced_targets(self) -> np.ndarray:
+        """(T,) bool: ``parking.spaced_targets`` of this run's targets, found once and again when they change."""
+        if self._spaced is None:
+            per_target = np.bincount(self.target_index.compress(self.target_index >= 0),
+                                     minlength=len(self.target_pos))
+            self._spaced = spaced_targets(self.target_pos, self.target_radius, per_target,
+                                          float(self.radius.max(initial=0.0)))
+        return self._spaced
 
     def _surroundings(self) -> Surroundings:
         """What a technique may read of the run at any moment (``Surroundings``)."""

@@ -117,3 +117,60 @@ def test_crowd_variants_are_other_worlds_of_the_same_kinds():
     assert len(starts) == 8 and tuple(r.position for r in base.robots) not in starts
     door_walls = {w.scenario.obstacles[4].size for w in variants if w.name.startswith("doorway-24-")}
     assert door_walls == {(1.0, 15.5), (1.0, 14.5)}          # 40 m room: (40 − 9)/2 and (40 − 11)/2
+
+
+def test_spaced_targets_leave_room_for_a_robot_between_their_parked_robots():
+    """Hand-worked, robots of 1.5 m on targets of 0.5 m: two robots parked on targets 5 m apart leave at least
+    5 − 1 − 3 = 1 m between them, too little for a 3 m robot (packed); 8 m apart they leave 4 m (spaced). A target
+    that two robots share fills from its rim and is never spaced."""
+    from robpath.model.parking import spaced_targets
+
+    positions = np.array([[0.0, 0.0], [5.0, 0.0], [0.0, 20.0], [8.0, 20.0], [40.0, 40.0]])
+    spaced = spaced_targets(positions, np.full(5, 0.5), np.array([1, 1, 1, 1, 2]), robot_radius=1.5)
+    assert spaced.tolist() == [False, False, True, True, False]
+    assert spaced_targets(positions[:1], np.full(1, 0.5), np.ones(1, int), 1.5).tolist() == [True]
+
+
+def _robot_beside_a_post(post_gap: float) -> Simulation:
+    """A robot 30 m from its goal with a robot parked on another target 2 m to its side, and one more target
+    ``post_gap`` [m] from the post's: the crowd benchmark's robots and targets."""
+    from robpath.engine.crowdbench import CRUISE, DT, RADIUS, SENSOR, TARGET_RADIUS, TURN_RATE
+    from robpath.model import ConflictParams, RobotSpec, Scenario, SimParams, Target, World
+    from robpath.model.params import RobotDefaults
+
+    robots = (RobotSpec("m", (40.0, 20.0), heading=180.0, target="tm"),
+              RobotSpec("post", (40.0, 25.0), target="tp"), RobotSpec("far", (70.0, 70.0), target="tq"))
+    targets = (Target("tm", (10.0, 20.0), TARGET_RADIUS), Target("tp", (40.0, 25.0), TARGET_RADIUS),
+               Target("tq", (40.0 + post_gap, 25.0), TARGET_RADIUS))
+    return Simulation(Scenario(world=World(80.0, 80.0, walls=False), sim=SimParams(dt=DT),
+                               conflicts=ConflictParams(enabled=True), robot_defaults=RobotDefaults(
+                                   radius=RADIUS, max_speed=CRUISE, max_turn_rate=TURN_RATE, sensor_range=SENSOR),
+                               robots=robots, targets=targets))
+
+
+def test_a_robot_parked_on_a_spaced_target_pushes_as_a_post_in_a_gate():
+    """The modified repulsion of a robot parked on another target is scaled by how much farther from the goal
+    the passing robot is than the parked one (at least L_g), not by its whole goal distance: beside the post,
+    30 m from its goal, the factor is 1 instead of 900. Among packed targets (the next one 5 m away) the parked
+    robots are a wall, and the push keeps the whole factor."""
+    for post_gap, expected in ((20.0, 1.0), (5.0, 30.0)):
+        sim = _robot_beside_a_post(post_gap)
+        assert sim.arrived.tolist() == [False, True, False]
+        to_goal, rho_g, _ = sim._goal_frame()
+        scaled = sim._goal_distance_past(np.array([0]), np.array([1]), rho_g)
+        assert scaled[0] == pytest.approx(expected, abs=0.05)
+
+
+def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly():
+    """The random swaps of the crowd benchmark: the last robot home at 313 s when the robots parked on the
+    lattice pushed with the full factor (ρ_g/L_g)², which is hundreds of times the paper's push in the gates
+    between them; scaled as posts, every robot is home by about 93 s, without a contact."""
+    from robpath.engine.crowdbench import random_swap_world
+
+    sim = Simulation(random_swap_world(100).scenario)
+    for _ in range(sim.scenario.sim.max_steps):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived and sim.time <= 120.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -322,6 +322,8 @@ def compose_fast(text: str) -> Any:
     """
     if "*" in text:
         raise NeedsFullRead("aliases")     # every alias starts with '*'; without one, no value is shared
+    if "&" in text:
+        raise NeedsFullRead("anchors")     # an anchor given twice is an error the composer alone reports
     try:
         loader = _LOADER(text)           # the pure-Python reader checks the characters here already
         try:

@@ -132,7 +132,6 @@ def test_scalar_spellings_read_the_same_both_ways():
 @pytest.mark.parametrize("text", [
     "a: ! 5\nb: ! [1, x]\nc: ! {d: '1'}\n",                   # '!' resolves like no tag
     "a: !!seq [1]\nb: !!map {c: 2}\nc: !!str\n",
-    "a: &x [1, 2]\nb: &y {c: 3}\n",                             # anchors without aliases share nothing
     "a:\nb: ''\nc: []\nd: {}\ne: [~, null, '']\n",
     "? complex\n: value\n'quoted key': 1\n\"double\": \"x\"\n",
     "--- \na: 1\n...\n", "---\n", "~\n", "- 1\n- [2, {b: 3}]\n", "plain text\n",
@@ -257,3 +256,11 @@ def test_the_first_target_with_a_problem_is_reported(positions, ids, path, words
     with pytest.raises(ScenarioError) as caught:
         check_scenario(scenario)
     assert caught.value.path.startswith(path) and words in str(caught.value)
+
+
+@pytest.mark.parametrize("text", ["a: &x 1\nb: &x 2\n", "a: &x 1\nb: {c: &x 2}\n", "a: &x [1, 2]\nb: &y {c: 3}\n"])
+def test_anchors_go_to_the_line_keeping_reading(text):
+    """A defect the fuzz test above found: the fast reading took an anchor given twice, which the composer
+    refuses ("found duplicate anchor"), so the same file loaded one way and was refused the other."""
+    with pytest.raises(NeedsFullRead):
+        compose_fast(text)

@@ -274,6 +274,12 @@ class Simulation:
             self.arrived[robot] = False
             self._arrive(self.events)
 
+    def unpark(self, rows: np.ndarray) -> None:
+        """Parked robots ``rows`` leave their targets (a technique sends them to make way): they navigate again,
+        and park again once the technique lets them (``Technique.may_arrive``)."""
+        self.arrived[rows] = False
+        self.arrival_step[rows] = -1
+
     def with_field(self, **changes) -> None:
         """Change field parameters live (δ, α, ρ0, n, ...)."""
         self.scenario = self.scenario.with_(field=replace(self.scenario.field, **changes))
@@ -533,6 +539,10 @@ class Simulation:
         within = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= self.target_radius.take(k) ** 2
         new = ~self.arrived & ~self.manual & has & within
         if new.any():
+            allowed = self.technique.may_arrive(self._surroundings())     # asked only when a robot is in reach
+            if allowed is not None:
+                new &= allowed
+        if new.any():
             self.arrived |= new
             self.arrival_step[new] = self.step_count
             self.speed[new] = 0.0
@@ -738,7 +748,8 @@ class Simulation:
                            nearest_normal=near_normal, nearest_point=near_point, clearance=sensed.clearance,
                            stuck_steps=self.stuck_steps(), active=active, held=held,
                            robot_pairs=sensed.pairs, robot_clearance=sensed.robot_clearance,
-                           robot_unit=sensed.robot_unit, rng_for=self.rng_for, robots_within=self.robots_within)
+                           robot_unit=sensed.robot_unit, rng_for=self.rng_for, robots_within=self.robots_within,
+                           unpark=self.unpark)
 
     def with_targets(self, targets, robot_targets: list[str | None] | None = None) -> None:
         """Replace the targets live as ``set_targets`` does, and in ``scenario`` too (as ``with_field`` does for

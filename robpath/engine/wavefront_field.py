@@ -32,6 +32,7 @@ CLEARANCE_WEIGHT = 2.0         # an edge touching the free space's rim costs thi
 FILL_ROUNDS = 4                # rings of blocked nodes around free space that get a distance (and a gradient)
 CHUNK_POINTS = 65536           # nodes per obstacle query
 DIJKSTRA_BATCH = 16            # targets per Dijkstra call (each gives one (nodes,) row of float64)
+DISC_BATCH = 256               # discs measured against their windows at a time (bounded memory)
 
 
 class NavigationFields:
@@ -54,28 +55,55 @@ class NavigationFields:
         self.targets, self.radius, self.rho0 = targets, float(radius), float(rho0)
         self.clearance = self._clearance(world, obstacles, radius, rho0, alpha)
         self.fields = np.empty((len(targets), self.ny, self.nx), np.float32)
+        self._static: np.ndarray | None = None     # the fields as first solved, kept once a replan changes them
         if len(targets):
             self._solve(np.arange(len(targets)), self.clearance)
 
-    def replan(self, indices: np.ndarray, discs: np.ndarray, disc_radius: np.ndarray) -> None:
-        """Solve the fields of targets ``indices`` again with discs (D, 2) [m] of radii (D,) as more obstacles
-        (parked robots, which block a passage as a wall does)."""
-        clearance = self.clearance.copy()
+    def replan(self, indices: np.ndarray, discs: np.ndarray, disc_radius: np.ndarray, detour: float) -> None:
+        """Solve the fields of targets ``indices`` again with discs (D, 2) [m] of radii (D,) as soft obstacles
+        (robots parked or standing in a jam). A node a robot cannot stand on for a disc stays in the graph, but
+        crossing a disc costs about ``detour`` [m] more: a way round that is shorter than that is taken where the
+        world has one, and the field still reaches every node the static obstacles let it reach, so a robot whose
+        only way is past standing robots keeps its way (and waits, or asks them to make way)."""
+        if self._static is None:
+            self._static = self.fields.copy()          # before the first replan the fields are the static ones
+        clearance, surcharge = self.clearance, None
         if len(discs):
-            # the nodes of a square window around each disc, as far as its clearance reaches
-            reach = float(np.max(disc_radius)) + self.radius + self.rho0
-            half = int(np.ceil(reach / self.h)) + 1
-            offsets = np.arange(-half, half + 1)
-            j = np.floor(discs[:, 0] / self.h).astype(np.intp)[:, None, None] + offsets[None, None, :]
-            i = np.floor(discs[:, 1] / self.h).astype(np.intp)[:, None, None] + offsets[None, :, None]
-            i, j = np.broadcast_arrays(i, j)
-            disc = np.broadcast_to(np.arange(len(discs))[:, None, None], i.shape)
-            inside = (i >= 0) & (i < self.ny) & (j >= 0) & (j < self.nx)
-            i, j, disc = i[inside], j[inside], disc[inside]
-            gap = length((j + 0.5) * self.h - discs[disc, 0], (i + 0.5) * self.h - discs[disc, 1]) \
-                - disc_radius[disc] - self.radius
-            np.minimum.at(clearance, (i, j), gap)
-        self._solve(np.asarray(indices, np.intp), clearance)
+            gap = self._disc_gap(discs, disc_radius)
+            covered = (gap <= 0) & (self.clearance > 0)
+            # off a disc the clearance cost sees the disc; on one the node keeps a sliver of clearance, so it stays
+            # in the graph
+            clearance = np.where(self.clearance > 0, np.maximum(np.minimum(self.clearance, gap), 1e-6),
+                                 self.clearance)
+            # the way across a disc is about 2·(its radius + the robot's): a surcharge per metre that adds
+            # ``detour`` over that chord
+            chord = 2.0 * (float(np.max(disc_radius)) + self.radius)
+            surcharge = np.where(covered, detour / max(chord, self.h), 0.0)
+        self._solve(np.asarray(indices, np.intp), clearance, surcharge)
+
+    @property
+    def static(self) -> np.ndarray:
+        """(K, ny, nx) the fields round the static obstacles alone (what robots standing in the way change)."""
+        return self.fields if self._static is None else self._static
+
+    def _disc_gap(self, discs: np.ndarray, disc_radius: np.ndarray) -> np.ndarray:
+        """(ny, nx) [m] the rim clearance of a robot of the largest radius to the nearest of the discs, over the
+        nodes within the clearance cost's reach of one (ρ0 elsewhere)."""
+        gap_all = np.full((self.ny, self.nx), float(self.rho0))
+        # the nodes of a square window around each disc, as far as its clearance reaches
+        reach = float(np.max(disc_radius)) + self.radius + self.rho0
+        half = int(np.ceil(reach / self.h)) + 1
+        offsets = np.arange(-half, half + 1)
+        j = np.floor(discs[:, 0] / self.h).astype(np.intp)[:, None, None] + offsets[None, None, :]
+        i = np.floor(discs[:, 1] / self.h).astype(np.intp)[:, None, None] + offsets[None, :, None]
+        i, j = np.broadcast_arrays(i, j)
+        disc = np.broadcast_to(np.arange(len(discs))[:, None, None], i.shape)
+        inside = (i >= 0) & (i < self.ny) & (j >= 0) & (j < self.nx)
+        i, j, disc = i[inside], j[inside], disc[inside]
+        gap = length((j + 0.5) * self.h - discs[disc, 0], (i + 0.5) * self.h - discs[disc, 1]) \
+            - disc_radius[disc] - self.radius
+        np.minimum.at(gap_all, (i, j), gap)
+        return gap_all
 
     # ------------------------------------------------------------------ building
     def node_xy(self) -> np.ndarray:
@@ -138,8 +166,9 @@ class NavigationFields:
             inside[lo:hi] |= crossings_right % 2 == 1
         return inside
 
-    def _solve(self, indices: np.ndarray, clearance: np.ndarray) -> None:
-        """The fields of the targets ``indices`` over the nodes whose ``clearance`` (ny, nx) [m] is above 0."""
+    def _solve(self, indices: np.ndarray, clearance: np.ndarray, surcharge: np.ndarray | None = None) -> None:
+        """The fields of the targets ``indices`` over the nodes whose ``clearance`` (ny, nx) [m] is above 0; an
+        edge costs ``surcharge`` (ny, nx) times its length more at nodes that have one (soft obstacles)."""
         from scipy.ndimage import grey_erosion
         from scipy.sparse import coo_matrix
         from scipy.sparse.csgraph import dijkstra
@@ -150,6 +179,8 @@ class NavigationFields:
         g = ny * nx
         node = np.arange(g).reshape(ny, nx)
         penalty = CLEARANCE_WEIGHT * np.clip(1.0 - clearance / max(rho0, 1e-9), 0.0, 1.0) ** 2
+        if surcharge is not None:
+            penalty = penalty + surcharge
         rows, cols, weights = [], [], []
         for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
             a = node[:ny - dy, max(0, -dx):nx - max(0, dx)].ravel()
@@ -190,6 +221,72 @@ class NavigationFields:
                     grown = grey_erosion(np.where(np.isfinite(d), d, np.inf), size=(3, 3), mode="nearest") + h
                     d = np.where(np.isfinite(d), d, grown)
                 self.fields[k] = d.astype(np.float32)
+
+    # ------------------------------------------------------------------ passages
+    def lowest_reachable(self, targets: np.ndarray, starts: np.ndarray, centres: np.ndarray, half: float,
+                         disc_of: np.ndarray, disc_xy: np.ndarray, disc_radius: np.ndarray) -> np.ndarray:
+        """(M,) [m] the lowest static distance to target ``targets[m]`` that a robot of the largest radius standing
+        at ``starts[m]`` reaches within the square window of half-width ``half`` [m] round ``centres[m]``, with
+        the discs whose ``disc_of`` is m (centres ``disc_xy`` (E, 2), radii (E,)) as hard obstacles (inf: it
+        cannot move at all). Whether standing robots leave a way past them, asked of all windows at once: one
+        labelling of the (M, W, W) stack, each window its own plane."""
+        from scipy.ndimage import label, minimum
+
+        m = len(targets)
+        if m == 0:
+            return np.zeros(0)
+        k = int(np.ceil(half / self.h))
+        ci, cj = self._node_of(centres)
+        offsets = np.arange(-k, k + 1)
+        i = ci[:, None, None] + offsets[None, :, None]          # (M, W, 1) rows, (M, 1, W) columns
+        j = cj[:, None, None] + offsets[None, None, :]
+        inside = (i >= 0) & (i < self.ny) & (j >= 0) & (j < self.nx)
+        ii, jj = np.clip(i, 0, self.ny - 1), np.clip(j, 0, self.nx - 1)
+        free = inside & (self.clearance[ii, jj] > 0) & ~self._covered(ii, jj, disc_of, disc_xy, disc_radius, m)
+        structure = np.zeros((3, 3, 3), bool)
+        structure[1] = True                 # 8-neighbours within a window, none across windows
+        labels, _ = label(free, structure=structure)
+        si, sj = self._node_of(starts)
+        own = labels[np.arange(m), np.clip(si - ci + k, 0, 2 * k), np.clip(sj - cj + k, 0, 2 * k)]
+        values = self.static[np.asarray(targets)[:, None, None], ii, jj].astype(DTYPE)
+        out = np.full(m, np.inf)
+        ok = own > 0
+        if ok.any():
+            out[ok] = minimum(np.where(np.isfinite(values), values, np.inf), labels, index=own[ok])
+        return out
+
+    def _covered(self, ii: np.ndarray, jj: np.ndarray, disc_of: np.ndarray, disc_xy: np.ndarray,
+                 disc_radius: np.ndarray, m: int) -> np.ndarray:
+        """(M, W, W) bool: the window nodes (rows ``ii`` (M, W, 1), columns ``jj`` (M, 1, W)) on which a robot of the
+        largest radius would overlap one of its window's discs."""
+        covered = np.zeros((m, ii.shape[1], jj.shape[2]), bool)
+        x = (jj + 0.5) * self.h
+        y = (ii + 0.5) * self.h
+        for lo in range(0, len(disc_of), DISC_BATCH):        # bounded memory: (DISC_BATCH, W, W) at a time
+            e = slice(lo, lo + DISC_BATCH)
+            q = disc_of[e]
+            gap = length(x[q] - disc_xy[e, 0, None, None], y[q] - disc_xy[e, 1, None, None]) \
+                - disc_radius[e, None, None] - self.radius
+            np.logical_or.at(covered, q, gap <= 0)
+        return covered
+
+    def static_at(self, pos: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """(N,) [m] the static field (round the obstacles alone) of targets ``target`` at the nodes of ``pos``."""
+        i, j = self._node_of(pos)
+        return self.static[target, i, j].astype(DTYPE)
+
+    def clearance_at(self, pos: np.ndarray) -> np.ndarray:
+        """(N,) [m] the rim clearance of a robot of the largest radius to the static obstacles at the nodes of
+        ``pos`` (≤ 0 outside free space, −inf outside the world)."""
+        i, j = self._node_of(pos)
+        outside = (pos[:, 0] < 0) | (pos[:, 1] < 0) | (pos[:, 0] > self.width) | (pos[:, 1] > self.height)
+        return np.where(outside, -np.inf, self.clearance[i, j])
+
+    def _node_of(self, pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(row (N,), column (N,)) of the cell that holds each point of ``pos`` (N, 2), clipped to the grid."""
+        i = np.clip(np.floor(pos[:, 1] / self.h).astype(np.intp), 0, self.ny - 1)
+        j = np.clip(np.floor(pos[:, 0] / self.h).astype(np.intp), 0, self.nx - 1)
+        return i, j
 
     # ------------------------------------------------------------------ sampling
     def sample(self, pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

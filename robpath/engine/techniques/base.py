@@ -73,6 +73,8 @@ class StepContext(Surroundings):
     rng_for(rows) : the random stream that draws for the robots ``rows`` (ascending), one draw each, in row order
     robots_within(rows, reach) : every pair (a, b) of a robot a in ``rows`` and a robot b ≠ a with centres within
     ``reach`` [m], as arrays (a, b, distance), from the engine's neighbour tree
+    unpark(rows) : parked robots ``rows`` leave their targets and navigate again (a technique sends them to make
+    way); they park again when next inside their targets, unless ``Technique.may_arrive`` holds them back
     """
 
     heading_unit: tuple[np.ndarray, np.ndarray]
@@ -95,6 +97,7 @@ class StepContext(Surroundings):
     robot_unit: np.ndarray
     rng_for: Callable[[np.ndarray], np.random.Generator]
     robots_within: Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarray]]
+    unpark: Callable[[np.ndarray], None]
 
 
 class Technique:
@@ -130,6 +133,12 @@ class Technique:
         """(to_goal (N, 2), ρ_g (N,), n_RG (N, 2)) the attraction and the modified repulsion use: the straight line
         to the target by default; a technique may put a distance through free space in its place (wavefront)."""
         return to_goal, rho_g, goal_unit
+
+    def may_arrive(self, around: Surroundings) -> np.ndarray | None:
+        """(N,) bool: the robots that may park on reaching their targets now (None: all). Asked only in a step in
+        which some robot is inside its target: a technique that sends parked robots off their targets to make way
+        keeps them from parking again on their way out."""
+        return None
 
     def obstacles_changed(self, around: Surroundings) -> None:
         """Obstacles were moved, added or removed (a drag in the editor, a moving obstacle's new position)."""

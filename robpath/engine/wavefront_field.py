@@ -82,6 +82,11 @@ class NavigationFields:
         self._solve(np.asarray(indices, np.intp), clearance, surcharge)
 
     @property
+    def replanned(self) -> bool:
+        """Whether some field has been solved again round discs since it was built."""
+        return self._static is not None
+
+    @property
     def static(self) -> np.ndarray:
         """(K, ny, nx) the fields round the static obstacles alone (what robots standing in the way change)."""
         return self.fields if self._static is None else self._static
@@ -289,17 +294,18 @@ class NavigationFields:
         return i, j
 
     # ------------------------------------------------------------------ sampling
-    def sample(self, pos: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample(self, pos: np.ndarray, target: np.ndarray, static: bool = False
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """At points pos (N, 2) toward targets target (N,) (indices into the targets given):
         (distance (N,) [m], unit direction of steepest descent (N, 2), known (N,) bool: the field reaches the
-        point)."""
+        point), of the fields as they are now or, with ``static``, as first solved (round the obstacles alone)."""
         n = len(pos)
         h = self.h
         fx = np.clip(pos[:, 0] / h - 0.5, 0.0, self.nx - 1.000001)
         fy = np.clip(pos[:, 1] / h - 0.5, 0.0, self.ny - 1.000001)
         j0, i0 = np.floor(fx).astype(np.intp), np.floor(fy).astype(np.intp)
         tx, ty = fx - j0, fy - i0
-        f = self.fields
+        f = self.static if static else self.fields
         dist = np.zeros(n)
         grad = np.zeros((n, 2))
         known = np.ones(n, bool)

@@ -220,3 +220,94 @@ def test_a_polygon_as_large_as_the_world_is_not_tested_node_by_edge(monkeypatch)
     assert inside.mean() > 0.3                      # the ellipses still block what they cover
     known = fields.sample(np.array([[25.0, 300.0], [2.0, 300.0]]), np.zeros(2, np.intp))[2]
     assert known.tolist() == [False, True]
+
+
+# ---------------------------------------------------------------------- making way
+def test_lowest_reachable_and_static_at_on_a_hand_worked_grid(monkeypatch):
+    """A 4 m × 2 m open world with cells of 0.5 m (8 × 4 nodes) and the target at the centre of node (0, 0): the
+    field is the octile distance, 0.5·(max(i, j) + (√2 − 1)·min(i, j)) at node (row i, column j). Two discs of
+    radius 0.3 at (2, 0.5) and (2, 1.5) cover columns 3 and 4 for a robot of radius 0.3 (centres 0.354 m away,
+    columns 2 and 5 are 0.79 m away), a wall between the two halves."""
+    from robpath.engine import wavefront_field
+
+    monkeypatch.setattr(wavefront_field, "CELLS_PER_RADIUS", 0.6)        # h = 0.3 / 0.6 = 0.5 m
+    fields = NavigationFields(World(width=4, height=2, walls=False), (), np.array([[0.25, 0.25]]), radius=0.3,
+                              rho0=0.5)
+    assert (fields.h, fields.nx, fields.ny) == (0.5, 8, 4)
+    octile = math.sqrt(2) - 1
+    pts = np.array([[3.3, 1.2], [0.8, 1.8], [0.25, 0.25]])        # nodes (2, 6), (3, 1), (0, 0)
+    assert fields.static_at(pts, np.zeros(3, np.intp)) == pytest.approx(
+        [0.5 * (6 + 2 * octile), 0.5 * (3 + octile), 0.0], abs=1e-6)
+
+    wall = np.array([[2.0, 0.5], [2.0, 1.5]])
+    starts = np.array([[3.3, 1.2], [3.3, 1.2], [0.8, 1.8], [2.0, 0.5]])   # right, right, left, inside a disc
+    disc_of = np.array([0, 0, 2, 2, 3, 3])                  # window 1 has no discs
+    lowest = fields.lowest_reachable(np.zeros(4, np.intp), starts, np.tile([2.0, 1.0], (4, 1)), 2.0, disc_of,
+                                     np.vstack([wall, wall, wall]), np.full(6, 0.3))
+    # right of the wall the lowest node is (0, 5); without the wall, or from the left, the target's own node
+    assert lowest == pytest.approx([2.5, 0.0, 0.0, np.inf], abs=1e-6)
+    # a window of half-width 0.5 round node (2, 6) holds rows 1-3 and columns 5-7: its lowest node is (1, 5)
+    small = fields.lowest_reachable(np.zeros(1, np.intp), pts[:1], pts[:1], 0.5, np.zeros(0, np.intp),
+                                    np.zeros((0, 2)), np.zeros(0))
+    assert small == pytest.approx([0.5 * (5 + octile)], abs=1e-6)
+
+    # a field solved again round a disc changes; the static field it is asked about does not
+    before = fields.fields.copy()
+    fields.replan(np.array([0]), np.array([[2.0, 1.0]]), np.array([0.3]), detour=10.0)
+    assert fields.fields[0, 2, 6] > before[0, 2, 6] + 1.0
+    assert np.array_equal(fields.static, before)
+    assert fields.static_at(pts[:1], np.zeros(1, np.intp)) == pytest.approx([0.5 * (6 + 2 * octile)], abs=1e-6)
+
+
+def pocket_world():
+    """A one-lane corridor (y 2.5..3.5, too narrow for two robots side by side) from x = 3 to x = 9, with a pocket
+    above it at x 5.4..6.6 (up to y 4.5) just wide enough for one robot. b is parked on its target under the
+    pocket; a's target is beyond it, and the only way there is through the corridor."""
+    walls = (RectObstacle(id="low", center=(6.0, 1.25), size=(6.0, 2.5)),
+             RectObstacle(id="high-left", center=(4.2, 4.75), size=(2.4, 2.5)),
+             RectObstacle(id="high-right", center=(7.8, 4.75), size=(2.4, 2.5)),
+             RectObstacle(id="pocket-top", center=(6.0, 5.25), size=(1.2, 1.5)))
+    robots = (RobotSpec(id="a", position=(1.0, 3.0), radius=0.3, target="ta"),
+              RobotSpec(id="b", position=(6.0, 3.0), radius=0.3, target="tb"))
+    targets = (Target(id="ta", position=(11.0, 3.0), radius=0.3), Target(id="tb", position=(6.0, 3.0), radius=0.5))
+    return Scenario(world=World(width=12, height=6), obstacles=walls, technique="wavefront", robots=robots,
+                    targets=targets, field=FieldParams(rho0=0.5, length_scale=14.0))
+
+
+def _run_pocket(steps: int = 3000):
+    """The pocket world run to the end: (sim, the steps b stood aside, the steps b stood aside inside its target
+    region, the steps b was parked while standing aside, b's highest y while standing aside)."""
+    sim = Simulation(pocket_world())
+    away = inside = parked_while_away = 0
+    highest = 0.0
+    for _ in range(steps):
+        sim.step()
+        if sim.technique.away[1]:
+            away += 1
+            inside += math.dist(sim.pos[1], sim.target_pos[1]) <= 0.5
+            parked_while_away += bool(sim.arrived[1])
+            highest = max(highest, sim.pos[1, 1])
+        if sim.all_arrived:
+            break
+    return sim, away, inside, parked_while_away, highest
+
+
+def test_a_parked_robot_steps_aside_into_the_pocket_and_the_waiting_robot_gets_home():
+    """b leaves no way past it in the corridor; asked, it steps up into the pocket, a passes, and b goes back and
+    parks again; nobody touches anything."""
+    sim, away, _, _, highest = _run_pocket()
+    assert sim.all_arrived
+    assert away > 0 and highest > 3.6                    # b stood aside, up in the pocket
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+    assert math.dist(sim.pos[1], sim.target_pos[1]) <= 0.5      # b is home again
+
+
+def test_a_robot_making_way_does_not_park_on_its_way_out():
+    """b starts its step aside inside its own target region (radius 0.5 m): it is not parked again there, where
+    it would stop and block a for good, but only once it has turned back."""
+    sim, away, inside, parked_while_away, _ = _run_pocket()
+    assert inside > 0                       # the check has something to catch
+    assert parked_while_away == 0
+    assert sim.arrived[1] and sim.arrival_step[1] > 0       # parked again after making way
+    arrivals = [e for e in sim.events if e.kind == "arrived" and e.robot == 1]
+    assert len(arrivals) == 2               # at the start, and back from the pocket

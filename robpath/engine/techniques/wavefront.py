@@ -34,7 +34,7 @@ import numpy as np
 
 from robpath.engine.geometry import length
 from robpath.engine.techniques import register
-from robpath.engine.techniques.base import StepContext, Surroundings
+from robpath.engine.techniques.base import MODE_DESCENDING, StepContext, Surroundings
 from robpath.engine.techniques.escape import GAIN_MARGIN, ModifiedEscape
 
 CLOSE_CELLS = 1.5
@@ -50,6 +50,8 @@ WINDOW_HALF = 2.5      # [m] half-width of the square round a parked robot in wh
 SPOT_STEPS = (0.25, 0.5, 0.75, 1.0, 1.25)  # [m] how far a parked robot may step aside, the shortest tried first
 SPOT_DIRECTIONS = 12   # directions tried for each step
 SPOT_CLEARANCE = 0.05  # [m] the least rim clearance to walls and robots at the spot a parked robot steps to
+SPOT_AHEAD = 0.0       # [m] a spot may be at most this much nearer the asking robot's target (static field) than
+                       # the parked robot stands
 STEP_SAMPLES = (0.25, 0.5, 0.75)  # shares of the straight step to a spot that must lie in free space
 HOLD_REACH = 1.0       # [m] rim to rim: a robot stays aside while a moving robot is this near its target ...
 AWAY_MIN_STEPS = 40    # ... and for at least this many steps (the robot it made way for gets going) ...
@@ -104,6 +106,7 @@ class Wavefront(ModifiedEscape):
         """Per-robot state of making way: no robot stands aside."""
         self.away = np.zeros(n, bool)                 # off its target, making way
         self.away_spot = np.zeros((n, 2))             # [m] where it stands aside
+        self.away_from = np.zeros((n, 2))             # [m] where it was parked (the place it keeps clear)
         self.away_since = np.zeros(n, np.int64)       # step it left its target
         self._best_rho = np.full(n, np.inf)           # [m] the nearest to its target a robot has come ...
         self._since_gain = np.zeros(n, np.int64)      # ... and the steps since, waiting in the net included
@@ -145,7 +148,8 @@ class Wavefront(ModifiedEscape):
         self._since_gain = np.where(fresh, 0, self._since_gain + 1)
         waited = navigating & (self._since_gain >= WAIT_WINDOW)
         self._since_gain[waited] = 0
-        return waited
+        # a robot escaping (following a wall, walking at random) is on its way round: asking would stop that
+        return waited & (self.mode == MODE_DESCENDING)
 
     def _replan_parked(self, ctx: StepContext, targets: np.ndarray) -> None:
         """The fields of ``targets`` solved again with the robots parked now as soft obstacles."""
@@ -231,13 +235,15 @@ class Wavefront(ModifiedEscape):
         it and ahead of it toward a's target k, the nearest MAX_REQUESTS pairs."""
         empty = np.empty(0, np.intp)
         rows = np.flatnonzero(asking & (ctx.target_index >= 0))
-        standing = ctx.arrived | self.away
+        standing = ctx.arrived | self.away      # parked, or standing aside for another robot already
         if len(rows) == 0 or not standing.any():
             return empty, empty, empty
         r_max = float(np.max(ctx.radius))
         a, b, dist = ctx.robots_within(rows, 2 * r_max + MAKE_WAY_REACH)
-        # a robot driven by hand or out of reach of commands cannot be sent anywhere
-        keep = standing[b] & (ctx.target_index[b] >= 0) & ctx.enabled[b] & ~ctx.manual[b]
+        # a robot driven by hand or out of reach of commands cannot be sent anywhere; robots parked on the asking
+        # robot's own target are its goal region, which it enters between them (the escape layer's HOME_PULL)
+        keep = standing[b] & (ctx.target_index[b] >= 0) & ctx.enabled[b] & ~ctx.manual[b] \
+            & (ctx.target_index[b] != ctx.target_index[a])
         a, b, dist = a[keep], b[keep], dist[keep]
         k = ctx.target_index[a]
         ahead = self.fields.static_at(ctx.pos[b], k) < self.fields.static_at(ctx.pos[a], k)
@@ -282,7 +288,10 @@ class Wavefront(ModifiedEscape):
         field at once. The way is open when a reaches a node of the static field lower than b's own by more than
         the two robots' radii and PASS_MARGIN (past b, not merely beside it)."""
         q, c = free.shape
-        cand_q, cand_c = np.nonzero(free)
+        # aside or back, not ahead: a spot nearer a's target than b stands would be in a's way again further on
+        ahead = self.fields.static_at(spots.reshape(-1, 2), np.repeat(k, c)).reshape(q, c) \
+            < self.fields.static_at(ctx.pos[b], k)[:, None] - SPOT_AHEAD
+        cand_q, cand_c = np.nonzero(free & ~ahead)
         win_q = np.concatenate([np.arange(q), cand_q])
         mover_at = np.concatenate([ctx.pos[b], spots[cand_q, cand_c]])
         disc_of, disc_xy, disc_r = self._window_discs(ctx, b, win_q, mover_at)
@@ -332,6 +341,7 @@ class Wavefront(ModifiedEscape):
         """Robots ``movers`` leave their targets for ``spots`` (M, 2) [m] and stand there (``away``)."""
         self.away[movers] = True
         self.away_spot[movers] = spots
+        self.away_from[movers] = np.where(ctx.arrived[movers, None], ctx.pos[movers], self.away_from[movers])
         self.away_since[movers] = ctx.step_count
         ctx.unpark(movers)
         moving = np.zeros(ctx.n_robots, bool)
@@ -350,13 +360,13 @@ class Wavefront(ModifiedEscape):
             self._detour_until[targets] = -1
 
     def _release(self, ctx: StepContext) -> None:
-        """Robots standing aside go home once no moving robot is near their targets (and they have stood aside
-        AWAY_MIN_STEPS), or after AWAY_MAX_STEPS whatever the traffic."""
+        """Robots standing aside go home once no moving robot is near the place they were parked at (and they
+        have stood aside AWAY_MIN_STEPS), or after AWAY_MAX_STEPS whatever the traffic. The place, not the target's
+        centre: a robot parked on the rim of a large target left its way clear there."""
         rows = np.flatnonzero(self.away)
         if len(rows) == 0:
             return
-        home = ctx.target_pos[ctx.target_index[rows]]
-        traffic = self._traffic_near(ctx, rows, home, 2 * float(np.max(ctx.radius)) + HOLD_REACH)
+        traffic = self._traffic_near(ctx, rows, self.away_from[rows], 2 * float(np.max(ctx.radius)) + HOLD_REACH)
         since = ctx.step_count - self.away_since[rows]
         back = ((since >= AWAY_MIN_STEPS) & ~traffic) | (since >= AWAY_MAX_STEPS)
         self.away[rows[back]] = False
@@ -386,7 +396,14 @@ class Wavefront(ModifiedEscape):
         has = np.flatnonzero((around.target_index >= 0) & (rho_g > CLOSE_CELLS * fields.h))
         if len(has) == 0 or len(fields.fields) == 0:
             return to_goal, rho_g, goal_unit
-        dist, direction, known = fields.sample(around.pos.take(has, axis=0), around.target_index.take(has))
+        pos, target = around.pos.take(has, axis=0), around.target_index.take(has)
+        dist, direction, known = fields.sample(pos, target)
+        if fields.replanned:
+            # ρ_g is the way round the obstacles alone: a field replanned round standing robots gives the
+            # direction, but its surcharges are no distance (they would rank the robot last in the Petri net and
+            # magnify the modified repulsion's (ρ_g / L_g)^n)
+            static, _, static_known = fields.sample(pos, target, static=True)
+            dist = np.where(static_known, static, dist)
         rows = has[known]
         rho = np.maximum(dist[known], rho_g[rows])          # never nearer than the straight line
         rho_g, goal_unit, to_goal = rho_g.copy(), goal_unit.copy(), to_goal.copy()

@@ -135,9 +135,9 @@ class Technique:
         return to_goal, rho_g, goal_unit
 
     def may_arrive(self, around: Surroundings) -> np.ndarray | None:
-        """(N,) bool: the robots that may park on reaching their targets now (None: all). Asked only in a step in
-        which some robot is inside its target: a technique that sends parked robots off their targets to make way
-        keeps them from parking again on their way out."""
+        """(N,) bool: the robots that may park on reaching their targets now (None: all). Asked only when some robot
+        not yet parked is inside its target: a technique that sends parked robots off their targets to make way
+        (``StepContext.unpark``) keeps them from parking again on their way out."""
         return None
 
     def obstacles_changed(self, around: Surroundings) -> None:

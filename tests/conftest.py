@@ -20,8 +20,10 @@ class StraightLine(Technique):
     name = "straight-line"
     summary = "steers by the attraction alone (a plug-in)"
     repulsion = "classic"
+    modes = (("far", "#123456"), ("near", "#abcdef"))     # modes of its own: within 5 m of the target or not
 
     def steer_force(self, sim, ctx):
+        self.mode[:] = ctx.rho_g < 5.0
         return ctx.attractive
 '''
 

@@ -115,6 +115,9 @@ class Technique:
     name: ClassVar[str] = ""
     summary: ClassVar[str] = ""
     repulsion: ClassVar[str] = "modified"     # "classic" or "modified"
+    #: the modes the values of ``mode`` name, in value order: (name, colour of the view's Colour by Escape Mode)
+    #: each; a technique with modes of its own lists them here, and the window's legend and colours follow
+    modes: ClassVar[tuple[tuple[str, str], ...]] = (("descending", "#1f77b4"),)
     #: whether the robot–robot repulsion gets the scenario's rotational term (``field.robot_vortex``); a technique
     #: whose own steering already decides the side robots pass on turns it off
     robot_vortex: ClassVar[bool] = True

@@ -31,6 +31,7 @@ from robpath.engine.geometry import TINY, first_of_each, length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import (
     MODE_DESCENDING,
+    MODE_NAMES,
     MODE_RANDOM_WALK,
     MODE_WALL_FOLLOWING,
     StepContext,
@@ -76,6 +77,7 @@ class ModifiedEscape(Technique):
     summary = ("the paper's modified repulsion plus dead-end escape: stuck detection, wall following with a "
                "Bug2-like leave rule, random walk after repeated failures")
     repulsion = "modified"
+    modes = tuple(zip(MODE_NAMES, ("#1f77b4", "#ff7f0e", "#d62728")))     # indexed by MODE_* value
 
     def __init__(self) -> None:
         super().__init__()

@@ -15,7 +15,6 @@ from PySide6.QtGui import QColor, QImage, QPainter, QPixmap, QRegion
 from PySide6.QtWidgets import QGraphicsItem, QLabel, QWidget
 
 from robpath.engine.conflicts import Place
-from robpath.engine.techniques.base import MODE_NAMES
 
 TRAIL_MAX_PIXELS = 4_000_000     # trail image area (16 MB); zoomed in further, the image is drawn scaled
 TRAIL_MIN_DENSITY = 2.0          # [px / m]
@@ -28,19 +27,18 @@ MAX_STAMPS = 64                  # pixels stamped between two positions at most 
 STATE_PALETTE = ("#8a8f98", "#2ca02c", "#ff7f0e", "#d62728", "#17becf", "#9467bd")      # indexed by Place
 STATE_NAMES = ("Task1 wait / parked", "Task2 moving", "Task3 conflict", "Task4 negotiating",
                "Task5 checking", "Task6 waiting")
-MODE_PALETTE = ("#1f77b4", "#ff7f0e", "#d62728")                                         # indexed by mode
 CONNECTION_PALETTE = ("#b8bcc4", "#2ca02c", "#d62728")         # indexed by realmode.LinkState
 CONNECTION_NAMES = ("never seen", "connected", "lost")
 ARRIVED_COLOUR = "#8a8f98"
 MANUAL_COLOUR = "#e377c2"
 OVERLAY_ALPHA = 170
 
-assert len(STATE_PALETTE) == len(Place) and len(MODE_PALETTE) == len(MODE_NAMES)
+assert len(STATE_PALETTE) == len(Place)
 
 
-def live_palette(colouring: str, target_palette) -> tuple[list[str], list[str]]:
-    """(colours, legend names) of a colouring: "state" (Petri-net place), "mode" (escape mode), "target" or
-    "connection" (real robots: never seen, connected, lost).
+def live_palette(colouring: str, target_palette, modes=()) -> tuple[list[str], list[str]]:
+    """(colours, legend names) of a colouring: "state" (Petri-net place), "mode" (the technique's ``modes``:
+    (name, colour) pairs), "target" or "connection" (real robots: never seen, connected, lost).
 
     The last two entries are always "arrived" and "driven by hand" (see ``colour_indices``); the state colouring
     shows arrived robots as Task1 (parked), so its legend leaves "arrived" out; the connection colouring shows
@@ -51,7 +49,7 @@ def live_palette(colouring: str, target_palette) -> tuple[list[str], list[str]]:
     elif colouring == "connection":
         colours, names = list(CONNECTION_PALETTE), list(CONNECTION_NAMES)
     elif colouring == "mode":
-        colours, names = list(MODE_PALETTE), list(MODE_NAMES)
+        colours, names = [colour for _, colour in modes], [name for name, _ in modes]
     else:
         colours, names = list(target_palette), ["no target"] + [f"target {k}" for k in range(1, len(target_palette))]
     return colours + [ARRIVED_COLOUR, MANUAL_COLOUR], names + ["arrived", "driven by hand"]
@@ -68,7 +66,7 @@ def colour_indices(sim, colouring: str, n_colours: int, target_colours=None, con
         # an arrived robot is parked (Task 1) at once: the net moves its token there only at its next update
         index = np.where(sim.arrived, int(Place.TASK1_WAIT_START), sim.place.astype(np.intp))
     elif colouring == "mode":
-        index = np.asarray(sim.mode, np.intp)
+        index = np.clip(np.asarray(sim.mode, np.intp), 0, max(n_colours - 3, 0))   # a value past the modes: the last
     else:
         index = np.asarray(target_colours, np.intp) if target_colours is not None else np.zeros(sim.n_robots,
                                                                                                  np.intp)

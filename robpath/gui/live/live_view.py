@@ -11,6 +11,7 @@ import numpy as np
 from PySide6.QtGui import QTransform
 from PySide6.QtWidgets import QGraphicsView
 
+from robpath.engine.techniques.base import Technique
 from robpath.errors import RobpathError
 from robpath.gui.editor.robots_item import DEFAULT_PALETTE
 from robpath.gui.live.live_layers import Legend, OverlayItem, TrailsItem, colour_indices, live_palette
@@ -35,6 +36,7 @@ class LiveView:
         self.say = say
         self.live = False
         self.colouring = "state"
+        self.modes = Technique.modes           # the running technique's (name, colour) modes
         self.trails_on = True
         self.legend_on = True
         self.overlay_on = False
@@ -116,7 +118,7 @@ class LiveView:
             self.view.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
 
     def apply_palette(self):
-        colours, names = live_palette(self.colouring, DEFAULT_PALETTE)
+        colours, names = live_palette(self.colouring, DEFAULT_PALETTE, self.modes)
         self._palette_size = len(colours)
         self.trails.set_palette(colours)
         if self.live:
@@ -137,6 +139,9 @@ class LiveView:
     def colours(self, sim, connection=None) -> np.ndarray:
         """(N,) palette index of every robot in the current colouring; ``connection`` : real robots' states."""
         target_colours = None
+        if self.colouring == "mode" and sim.technique.modes != self.modes:     # a technique switched live
+            self.modes = sim.technique.modes
+            self.apply_palette()
         if self.colouring == "target":
             target_colours = np.where(sim.target_index >= 0, 1 + sim.target_index % (len(DEFAULT_PALETTE) - 1), 0)
         return colour_indices(sim, self.colouring, self._palette_size, target_colours, connection)

@@ -4,7 +4,7 @@ import json
 import re
 from pathlib import Path
 
-from PySide6.QtWidgets import QDockWidget, QLabel
+from PySide6.QtWidgets import QApplication, QDockWidget, QLabel
 
 from robpath.cli import main as cli_main
 from robpath.gui import dialogs
@@ -95,3 +95,21 @@ def test_the_summary_can_be_shown_and_hidden_from_the_view_menu(window, ui):
     assert dock.isVisible()
     ui.trigger("showRunSummaryAction")
     assert not dock.isVisible()
+
+
+def test_the_canvas_keeps_its_width_when_the_summary_fills_in(window, ui, qtbot, monkeypatch):
+    """The summary's long rows ("857 detected · 325 negotiated · 82 waits") widened the right dock area when a run
+    ended, and the canvas shrank under the user's eyes: the panel now has room for them from the start."""
+    window.resize(1280, 800)
+    open_through_the_menu(window, ui, monkeypatch, SCENARIOS / "dead_ends.yaml")      # long rows: 857 detected · ...
+    ui.trigger("showRunSummaryAction")
+    qtbot.waitUntil(lambda: window.findChild(QDockWidget, "runSummaryDock").isVisible())
+    QApplication.processEvents()
+    canvas_width = window.view.width()
+    dock = window.findChild(QDockWidget, "runSummaryDock")
+    room = dock.minimumSizeHint().width()
+    run_to_the_end(window, ui, qtbot, faster=7)
+    qtbot.waitUntil(lambda: window.findChild(QLabel, "summary_arrivedLabel").text() == "15 of 15")
+    QApplication.processEvents()
+    assert window.view.width() == canvas_width
+    assert dock.minimumSizeHint().width() <= room          # the filled rows ask for no more room than the dashes

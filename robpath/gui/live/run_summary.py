@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QFontMetrics
 from PySide6.QtWidgets import QApplication, QDockWidget, QFormLayout, QLabel, QPushButton, QWidget
 
 from robpath.engine.report import metrics_dict
@@ -50,6 +51,13 @@ def summary_rows(report: dict) -> dict[str, str]:
     }
 
 
+# a report with the widest values the rows show in practice (five-digit counts, negative clearances)
+_WIDEST = {"all_arrived": False, "arrived": 88888, "robots": 88888, "per_robot": [], "sim_time": 88888.88,
+           "steps": 888888, "collisions": {"robot_obstacle": 8888, "robot_robot": 8888},
+           "path_length": {"mean": 8888.88, "max": 8888.88}, "min_clearance": {"obstacle": -0.888, "robot": -0.888},
+           "conflicts": {"detected": 88888, "negotiated": 88888, "waits": 8888}}
+
+
 class RunSummaryDock(QDockWidget):
     """``RunSummaryDock(window)``: docks itself on ``window`` (a MainWindow), hidden until a run ends.
 
@@ -70,6 +78,11 @@ class RunSummaryDock(QDockWidget):
             label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
             self._labels[key] = label
             form.addRow(text, label)
+        # room for the widest values from the start: the panel filling in at the end of a run would otherwise
+        # widen the dock area, and the canvas would shrink under the user's eyes
+        widest = max(QFontMetrics(label.font()).horizontalAdvance(text) for text in summary_rows(_WIDEST).values())
+        for label in self._labels.values():
+            label.setMinimumWidth(widest)
         self.copy_button = QPushButton("Copy as JSON", objectName="copySummaryButton")
         self.copy_button.setToolTip("The same metrics object as robpath run --json, to the clipboard")
         self.copy_button.setEnabled(False)

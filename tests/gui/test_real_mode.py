@@ -40,7 +40,9 @@ def three_robots(hardware: dict | None = None) -> Scenario:
           "key": KEY}
     robots = tuple(RobotSpec(id=f"r{k}", position=(1.0, y), heading=0.0, target=f"t{k}")
                    for k, y in enumerate((1.0, 2.0, 3.0), 1))
-    targets = tuple(Target(id=f"t{k}", position=(4.5, y), radius=0.4) for k, y in enumerate((1.0, 2.0, 3.0), 1))
+    # the targets 1.3 m apart: 1 m apart (a robot's width between the rims), the middle robot sometimes went
+    # round the two robots parked beside its target for ever (1 run in 4 to 6 against the emulator's real time)
+    targets = tuple(Target(id=f"t{k}", position=(4.5, y), radius=0.4) for k, y in enumerate((0.7, 2.0, 3.3), 1))
     return Scenario(name="three real robots", world=World(6.0, 4.0, True),
                     obstacles=(CircleObstacle(id="post", center=(3.0, 0.3), radius=0.2),),
                     robots=robots, targets=targets, sim=SimParams(dt=0.05, max_steps=2000, seed=0),

@@ -3,7 +3,8 @@
 One step is ``advance(plan())`` once the moving obstacles have moved, and ``plan`` reads top to bottom: the goal
 frame → sense (obstacles and robots within each robot's reach) → record contacts → forces → the Petri net
 decides who must stand still → the technique's steering vector, from its context → heading-angle steering with
-the speed law → the half-gap cap on the motion toward each contact. ``advance`` integrates the plan, then
+the speed law → the half-gap cap on the motion toward each contact (a robot bound for a spaced target that the cap
+would hold back steers again, along the contacts it presses into). ``advance`` integrates the plan, then
 arrivals and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
 """
@@ -36,6 +37,10 @@ SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each oth
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt is no progress (W = PROGRESS_WINDOW)
+HELD_SHARE = 0.1          # a robot bound for a spaced target that the cap would slow below this share of its
+                          # planned speed steers again, along its tight contacts (docs/crowds.md §9) ...
+SLIDE_SHARE = 0.25        # ... those whose cap allows it less than this share of its top speed toward them (a
+                          # gap under half a step at top speed)
 
 
 @dataclass(frozen=True)
@@ -327,7 +332,12 @@ class Simulation:
         ctx = self._context(sensed, force, attractive, to_goal, rho_g, active, held)
         steer_by = self.technique.steer_force(self, ctx)
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
-        speed = self._directional_cap(speed, new_cos, new_sin, sensed, give_way)
+        capped = self._directional_cap(speed, new_cos, new_sin, sensed, give_way)
+        slid = self._slide_along_contacts(steer_by, sensed, give_way, active & (capped < HELD_SHARE * speed))
+        if slid is not steer_by:
+            speed, omega, (new_cos, new_sin) = self._steer(slid, rho_g, active)
+            capped = self._directional_cap(speed, new_cos, new_sin, sensed, give_way)
+        speed = capped
         plan = StepPlan(speed, omega, (new_cos, new_sin), ctx, held, pinned, tuple(events))
         self.last_plan = plan
         return plan
@@ -387,6 +397,20 @@ class Simulation:
         all. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
         and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
         """
+        robot, normal, allow = self._cap_contacts(sensed, give_way)
+        # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
+        closing = -speed.take(robot) * (cos_h.take(robot) * normal[:, 0] + sin_h.take(robot) * normal[:, 1])
+        over = np.flatnonzero(closing > allow)
+        if len(over) == 0:
+            return speed
+        factor = np.ones(self.n_robots)
+        np.minimum.at(factor, robot.take(over), allow.take(over) / closing.take(over))
+        return speed * factor
+
+    def _cap_contacts(self, sensed: "_Sensed", give_way: np.ndarray | None):
+        """Every contact the directional cap holds a robot to: (robot (C,), unit normal away from the obstacle or
+        robot (C, 2), closing speed allowed (C,) [m/s], at least 0). The sensed obstacles and robot pairs (half the
+        gap less the floor in a step), and the edges of giving way (``give_way`` (2, E) or None), which allow none."""
         o_robot, o_normal, o_allow = self._obstacle_contacts(sensed)
         i, j = sensed.pairs
         r_allow = SAFETY_FRACTION * (sensed.robot_clearance - CONTACT_FLOOR) / self.dt
@@ -400,14 +424,39 @@ class Simulation:
             robot = np.concatenate([robot, src])
             normal = np.concatenate([normal, unit_rows(d, length(d[:, 0], d[:, 1]))])
             allow = np.concatenate([allow, np.zeros(len(src))])
-        # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
-        closing = -speed.take(robot) * (cos_h.take(robot) * normal[:, 0] + sin_h.take(robot) * normal[:, 1])
-        over = np.flatnonzero(closing > allow)
-        if len(over) == 0:
-            return speed
-        factor = np.ones(self.n_robots)
-        np.minimum.at(factor, robot.take(over), allow.take(over) / closing.take(over))
-        return speed * factor
+        return robot, normal, allow
+
+    def _slide_along_contacts(self, steer_by: np.ndarray, sensed: "_Sensed", give_way: np.ndarray | None,
+                              held_back: np.ndarray) -> np.ndarray:
+        """(N, 2) the steering vectors with the part that presses into a tight contact taken out, for the robots
+        ``held_back`` (N,) bool (those the cap would all but stop) that are bound for spaced targets
+        (``docs/crowds.md`` §9); ``steer_by`` itself when there are none.
+
+        The cap scales a robot's whole speed by its tightest contact, so a robot whose steering points even a
+        little into a contact at the floor (a neighbour, a post, the winner it gives way to) stands still, for
+        as long as its field keeps pointing there: robots stood pressed together for 20 s at a time in the
+        random swaps. A contact is tight when the cap allows less than SLIDE_SHARE of the top speed toward it;
+        the component of the steering vector along its inward normal is removed, so the robot turns along it
+        and slides. Safety does not rest on this: the cap still acts on the heading the robot turns to.
+        Among packed targets the order in which robots park decides which targets stay reachable, and sliding
+        changed it (doorway robots lost), so robots bound for packed targets steer as before.
+        """
+        if len(self.target_pos) == 0 or not held_back.any():
+            return steer_by
+        k = self.target_index
+        bound = held_back & (k >= 0) & self._spaced_targets().take(np.maximum(k, 0))
+        if not bound.any():
+            return steer_by
+        robot, normal, allow = self._cap_contacts(sensed, give_way)
+        s = steer_by.take(robot, axis=0)
+        into = s[:, 0] * normal[:, 0] + s[:, 1] * normal[:, 1]
+        tight = np.flatnonzero((into < 0) & (allow < SLIDE_SHARE * self.max_speed.take(robot)) & bound.take(robot))
+        if len(tight) == 0:
+            return steer_by
+        out = steer_by.copy()
+        # all of a robot's tight contacts at once: a part pressed into two is taken out of each
+        np.subtract.at(out, robot.take(tight), into.take(tight)[:, None] * normal.take(tight, axis=0))
+        return out
 
     def _obstacle_contacts(self, sensed: "_Sensed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The obstacle contacts the cap holds each robot to: (robot (C,), unit normal away from the obstacle
@@ -713,16 +762,30 @@ class Simulation:
         post's distance from the robot's goal, so beside it the push is about the paper's, not (ρ_g/L_g)^n
         times it: that magnification made shallow minima in the gates of a parked lattice (``docs/crowds.md``
         §8). Among packed targets the parked robots form a wall with no gate to pass, and the stiff push stays.
+
+        The push of a robot not parked on a robot bound for a spaced target uses ρ_g no larger than the centre
+        distance within which robots push at all, ρ0,r + r_i + r_j, so its factor is at most that of a post
+        ((ρ0,r + 2r)/L_g)^n, 16 in the crowd benchmark, instead of hundreds far from the goal, where robots
+        passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9). Robots bound for
+        packed targets keep the whole factor: softer traffic there changed which targets filled first.
+        ``field.robot_bounded_push: false`` gives the paper's factor.
         """
         rho = rho_g.take(robot)
         k = self.target_index.take(robot)
+        if len(self.target_radius) == 0:
+            return rho
         parked = self.arrived.take(other) & (k >= 0)
-        if not parked.any() or len(self.target_radius) == 0:
+        spaced = self._spaced_targets()
+        bound = (k >= 0) & spaced.take(np.maximum(k, 0)) & ~self.arrived.take(other)
+        if self.scenario.field.robot_bounded_push and bound.any():
+            reach = self.scenario.field.robot_rho0 + self.radius.take(robot) + self.radius.take(other)
+            rho = np.where(bound, np.minimum(rho, reach), rho)
+        if not parked.any():
             return rho
         k_other = self.target_index.take(other)
         own = parked & (k_other == k)
         past = np.maximum(rho - self.target_radius.take(np.maximum(k, 0)), 0.0)
-        post = parked & (k_other != k) & (k_other >= 0) & self._spaced_targets().take(np.maximum(k_other, 0))
+        post = parked & (k_other != k) & (k_other >= 0) & spaced.take(np.maximum(k_other, 0))
         d = self.pos.take(other, axis=0) - self.target_pos.take(np.maximum(k, 0), axis=0)
         beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), self.scenario.field.length_scale)
         return np.where(own, past, np.where(post, np.minimum(rho, beyond), rho))

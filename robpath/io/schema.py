@@ -510,6 +510,7 @@ FIELD_KEYS = (
     Key("robot_alpha", NON_NEGATIVE),
     Key("robot_rho0", POSITIVE),
     Key("robot_vortex", NON_NEGATIVE),
+    Key("robot_bounded_push", BOOLEAN),
 )
 SIM_KEYS = (
     Key("dt", POSITIVE),

@@ -174,3 +174,72 @@ def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly():
             break
     assert sim.all_arrived and sim.time <= 120.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+
+
+def _two_robots_passing(packed: bool) -> Simulation:
+    """A robot 30 m from its goal and a moving robot 3.5 m beside it (0.5 m rim to rim), bound for a target
+    far away: the crowd benchmark's robots. With ``packed``, a third robot's target lies 5 m from the first
+    robot's, too close for a robot to pass between robots parked on the two, so the first robot's target is
+    packed."""
+    from robpath.engine.crowdbench import CRUISE, DT, RADIUS, SENSOR, TARGET_RADIUS, TURN_RATE
+    from robpath.model import ConflictParams, RobotSpec, Scenario, SimParams, Target, World
+    from robpath.model.params import RobotDefaults
+
+    robots = [RobotSpec("m", (40.0, 20.0), heading=180.0, target="tm"),
+              RobotSpec("o", (40.0, 23.5), heading=0.0, target="to")]
+    targets = [Target("tm", (10.0, 20.0), TARGET_RADIUS), Target("to", (70.0, 70.0), TARGET_RADIUS)]
+    if packed:
+        robots.append(RobotSpec("q", (70.0, 10.0), target="tq"))
+        targets.append(Target("tq", (10.0, 25.0), TARGET_RADIUS))
+    return Simulation(Scenario(world=World(80.0, 80.0, walls=False), sim=SimParams(dt=DT),
+                               conflicts=ConflictParams(enabled=True), robot_defaults=RobotDefaults(
+                                   radius=RADIUS, max_speed=CRUISE, max_turn_rate=TURN_RATE, sensor_range=SENSOR),
+                               robots=tuple(robots), targets=tuple(targets)))
+
+
+def test_a_moving_robot_pushes_one_bound_for_a_spaced_target_with_a_bounded_factor():
+    """The goal distance in the modified push of a moving robot is at most the centre distance within which
+    robots push at all, ρ0,r + r_i + r_j = 1 + 1.5 + 1.5 = 4 m: 30 m from its goal, the factor is 4² = 16
+    instead of 30² = 900. A robot bound for a packed target keeps the whole factor."""
+    for packed, expected in ((False, 4.0), (True, 30.0)):
+        sim = _two_robots_passing(packed)
+        assert not sim.arrived.any()
+        assert bool(sim._spaced_targets()[0]) is not packed
+        _, rho_g, _ = sim._goal_frame()
+        assert rho_g[0] == pytest.approx(30.0)
+        scaled = sim._goal_distance_past(np.array([0]), np.array([1]), rho_g)
+        assert scaled[0] == pytest.approx(expected)
+
+
+def test_a_robot_the_cap_holds_slides_along_a_tight_contact():
+    """Robot m pressed against robot o (0.1 mm rim to rim, o due north of it) and steering by (1, 1): the cap
+    would allow it only ½·(0.1 mm − 1 µm)/0.25 s ≈ 0.2 mm/s toward o, below a quarter of its top speed, so the
+    part of the vector into o, (0, 1), is taken out and (1, 0) is left: it slides east along o. A robot not
+    held back, or bound for a packed target, keeps its vector."""
+    for packed in (False, True):
+        sim = _two_robots_passing(packed)
+        sim.pos[1] = (40.0, 20.0 + 3.0 + 1e-4)
+        sensed = sim._sense()
+        steer_by = np.zeros((sim.n_robots, 2))
+        steer_by[0] = (1.0, 1.0)
+        held = np.zeros(sim.n_robots, bool)
+        held[0] = True
+        slid = sim._slide_along_contacts(steer_by, sensed, None, held)
+        assert slid[0].tolist() == ([1.0, 1.0] if packed else pytest.approx([1.0, 0.0], abs=1e-12))
+        assert sim._slide_along_contacts(steer_by, sensed, None, np.zeros(sim.n_robots, bool)) is steer_by
+
+
+def test_random_swaps_at_another_seed_do_not_jam_in_the_gates():
+    """The random swaps at seed 2: every robot was home by 211 s when robots bound for spaced targets pushed
+    each other with the whole factor (ρ_g/L_g)² and the cap held robots pressed into a contact still; with the
+    factor bounded and such robots sliding along the contact, every robot is home by about 88 s, without a
+    contact."""
+    from robpath.engine.crowdbench import random_swap_world
+
+    sim = Simulation(random_swap_world(100, seed=2).scenario)
+    for _ in range(sim.scenario.sim.max_steps):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived and sim.time <= 120.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -119,7 +119,7 @@ def test_hand_two_robots_head_on():
     # classic: robot 0 is pushed along (−1, 0) by α k/ρ² = 0.5; goals (4, 0) and (−2.5, 0):
     # F_0 = (4, 0) + (−0.5, 0) = (3.5, 0); F_1 = (−4, 0) + (0.5, 0) = (−3.5, 0)
     sc = scene([(0.0, 0.0, 0.25), (1.5, 0.0, 0.25)], [(4.0, 0.0), (-2.5, 0.0)], technique="classic",
-               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=0.0)
+               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=0.0, robot_bounded_push=False)
     total = engine_forces(sc)
     assert total == pytest.approx(np.array([[3.5, 0.0], [-3.5, 0.0]]), abs=HAND)
     # modified, n = 2: ρ_g = 4 for robot 0: F1 = 0.5·16 = 8, F2 = 1·0.25·4 = 1
@@ -145,7 +145,7 @@ def test_hand_head_on_first_step():
     # classic, as in the head-on case: both face their force, so Δθ* = 0 (robot 1 faces 180°)
     # speed = min(v_max = 1, |F| = 3.5, ρ_g/Δt = 4/0.05, ½ c_min/Δt = 0.5·1/0.05 = 10) = 1; Δt = 0.05
     sc = scene([(0.0, 0.0, 0.25), (1.5, 0.0, 0.25)], [(4.0, 0.0), (-2.5, 0.0)], technique="classic",
-               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=0.0)
+               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=0.0, robot_bounded_push=False)
     sc = sc.with_(robots=(sc.robots[0], RobotSpec("r1", (1.5, 0.0), heading=180.0, target="t1", radius=0.25,
                                                   sensor_range=50.0)))
     sim = Simulation(sc)
@@ -279,7 +279,7 @@ def test_robot_robot_force_is_minus_gradient(technique, n):
         assert 0.1 * fld.robot_rho0 < ref.robot_clearance(qi, ri, qj, rj) < 0.9 * fld.robot_rho0
         f = engine_forces(scene([(qi[0], qi[1], ri), (qj[0], qj[1], rj)], [goal, (10.0, 10.0)], technique=technique,
                                 delta=0.0, robot_alpha=fld.robot_alpha, robot_rho0=fld.robot_rho0, n=n,
-                                length_scale=fld.length_scale, robot_vortex=0.0))[0]
+                                length_scale=fld.length_scale, robot_vortex=0.0, robot_bounded_push=False))[0]
         grad = fd_gradient(lambda p: ref.robot_potential(p, ri, goal, qj, rj, fld), qi, 1e-6)
         assert np.hypot(*f) > 1e-2
         assert f == pytest.approx(-grad, rel=1e-6, abs=1e-7)

@@ -1,6 +1,6 @@
 """Maps in the MovingAI format: wavefront against modified-escape and ORCA on the same agents.
 
-    python benchmarks/bench_maps.py [--agents 10,25,50] [--steps 4000] [--out DIR] [--json FILE]
+    python benchmarks/bench_maps.py [--agents 10,25,50] [--steps 12000] [--variant K] [--out DIR] [--json FILE]
 
 Writes its own maps (32 × 32 cells: 10 % and 20 % random blocks, a room map, a maze) and scenario files with
 each agent's optimal length (an octile Dijkstra on the cells, diagonals only between two free orthogonal
@@ -9,7 +9,9 @@ runs every technique on every (map, agents) pair in one process. ORCA (RVO2 thro
 straight at its goal with the blocked cells as polygons (cells merged into rectangles).
 
 Columns: arrived, last arrival [s], collisions (robot–obstacle + robot–robot contact episodes), path ratio (the
-median over arrived agents of path length / optimal length), ms per step (median).
+median over arrived agents of path length / optimal length), ms per step (median). A run stops when every agent
+is home or after ``--steps`` (600 s: four times the longest optimal time in the maze). ``--variant K`` draws every
+map and its agents with seeds K higher: neighbours of the same kinds, to see how far one draw's result carries.
 """
 
 from __future__ import annotations
@@ -138,11 +140,11 @@ def make_agents(blocked: np.ndarray, count: int, seed: int):
     return agents
 
 
-def write_world(folder: str, name: str, blocked: np.ndarray, counts) -> dict[int, str]:
+def write_world(folder: str, name: str, blocked: np.ndarray, counts, variant: int = 0) -> dict[int, str]:
     """The map and one .scen per agent count (the largest count's agents, the first K of them)."""
     map_path = os.path.join(folder, f"{name}.map")
     write_movingai_map(map_path, blocked)
-    agents = make_agents(blocked, max(counts), seed=len(name))
+    agents = make_agents(blocked, max(counts), seed=len(name) + variant)
     scen = os.path.join(folder, f"{name}.scen")
     write_movingai_scen(scen, f"{name}.map", (SIZE, SIZE), agents)
     return {"map": map_path, "scen": scen}
@@ -269,16 +271,18 @@ def run_orca(scenario, steps: int, optimal: np.ndarray) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agents", default="10,25,50")
-    parser.add_argument("--steps", type=int, default=4000)
+    parser.add_argument("--steps", type=int, default=12000)
     parser.add_argument("--maps", default="random-10,random-20,rooms,maze")
     parser.add_argument("--techniques", default=",".join(TECHNIQUES))
+    parser.add_argument("--variant", type=int, default=0, help="draw the maps and agents with seeds this much higher")
     parser.add_argument("--out", default=None, help="keep the maps and scenario files here")
     parser.add_argument("--json", default=None, help="write the rows as JSON here")
     args = parser.parse_args(argv)
     counts = [int(x) for x in args.agents.split(",")]
     techniques = args.techniques.split(",")
-    makers = {"random-10": lambda: random_map(0.10, 10), "random-20": lambda: random_map(0.20, 20),
-              "rooms": lambda: room_map(3), "maze": lambda: maze_map(4)}
+    v = args.variant
+    makers = {"random-10": lambda: random_map(0.10, 10 + v), "random-20": lambda: random_map(0.20, 20 + v),
+              "rooms": lambda: room_map(3 + v), "maze": lambda: maze_map(4 + v)}
     from robpath.io import load_scenario, save_scenario
     from robpath.io.map_import import import_map
 
@@ -288,7 +292,7 @@ def main(argv=None) -> int:
     print(f"{'map':<10} {'agents':>6} {'technique':<16} {'arrived':>8} {'last [s]':>9} {'collisions':>10} "
           f"{'path ratio':>10} {'ms/step':>8}")
     for name in args.maps.split(","):
-        files = write_world(folder, name, makers[name](), counts)
+        files = write_world(folder, name, makers[name](), counts, v)
         for k in counts:
             out = os.path.join(folder, f"{name}-{k}.yaml")
             save_scenario(import_map(files["map"], out, scen=files["scen"], agents=k, cell_size=CELL,

@@ -229,12 +229,15 @@ class NavigationFields:
 
     # ------------------------------------------------------------------ passages
     def lowest_reachable(self, targets: np.ndarray, starts: np.ndarray, centres: np.ndarray, half: float,
-                         disc_of: np.ndarray, disc_xy: np.ndarray, disc_radius: np.ndarray) -> np.ndarray:
+                         disc_of: np.ndarray, disc_xy: np.ndarray, disc_radius: np.ndarray,
+                         start_slack: float = 0.0) -> np.ndarray:
         """(M,) [m] the lowest static distance to target ``targets[m]`` that a robot of the largest radius standing
         at ``starts[m]`` reaches within the square window of half-width ``half`` [m] round ``centres[m]``, with
         the discs whose ``disc_of`` is m (centres ``disc_xy`` (E, 2), radii (E,)) as hard obstacles (inf: it
-        cannot move at all). Whether standing robots leave a way past them, asked of all windows at once: one
-        labelling of the (M, W, W) stack, each window its own plane."""
+        cannot move at all). The robot starts from its own node and from every node within ``start_slack`` [m]
+        of it: discs made larger than the robots for the question may cover the node of a robot standing close to
+        one, which would leave it no way at all. Whether standing robots leave a way past them, asked of all
+        windows at once: one labelling of the (M, W, W) stack, each window its own plane."""
         from scipy.ndimage import label, minimum
 
         m = len(targets)
@@ -250,15 +253,29 @@ class NavigationFields:
         free = inside & (self.clearance[ii, jj] > 0) & ~self._covered(ii, jj, disc_of, disc_xy, disc_radius, m)
         structure = np.zeros((3, 3, 3), bool)
         structure[1] = True                 # 8-neighbours within a window, none across windows
-        labels, _ = label(free, structure=structure)
-        si, sj = self._node_of(starts)
-        own = labels[np.arange(m), np.clip(si - ci + k, 0, 2 * k), np.clip(sj - cj + k, 0, 2 * k)]
+        labels, count = label(free, structure=structure)
+        if count == 0:
+            return np.full(m, np.inf)
         values = self.static[np.asarray(targets)[:, None, None], ii, jj].astype(DTYPE)
-        out = np.full(m, np.inf)
-        ok = own > 0
-        if ok.any():
-            out[ok] = minimum(np.where(np.isfinite(values), values, np.inf), labels, index=own[ok])
-        return out
+        lowest = minimum(np.where(np.isfinite(values), values, np.inf), labels, index=np.arange(1, count + 1))
+        lowest = np.concatenate([[np.inf], np.asarray(lowest, DTYPE)])     # label 0: covered, no way from there
+        return lowest[self._start_labels(labels, starts, ci, cj, k, start_slack)].min(axis=1)
+
+    def _start_labels(self, labels: np.ndarray, starts: np.ndarray, ci: np.ndarray, cj: np.ndarray, k: int,
+                      slack: float) -> np.ndarray:
+        """(M, S) the labels of each window's start nodes: the node of starts[m] and the nodes whose centres lie
+        within ``slack`` [m] of it (0 outside the window)."""
+        s = int(np.ceil(slack / self.h)) if slack > 0 else 0
+        d = np.arange(-s, s + 1)
+        di, dj = (a.ravel() for a in np.meshgrid(d, d, indexing="ij"))
+        si, sj = self._node_of(starts)
+        ni, nj = si[:, None] + di[None, :], sj[:, None] + dj[None, :]          # (M, S) candidate nodes
+        gap = length((nj + 0.5) * self.h - starts[:, :1], (ni + 0.5) * self.h - starts[:, 1:])
+        near = ((di == 0) & (dj == 0))[None, :] | (gap <= slack)
+        wi, wj = ni - ci[:, None] + k, nj - cj[:, None] + k
+        inside = near & (wi >= 0) & (wi <= 2 * k) & (wj >= 0) & (wj <= 2 * k)
+        rows = np.broadcast_to(np.arange(len(starts))[:, None], wi.shape)
+        return np.where(inside, labels[rows, np.clip(wi, 0, 2 * k), np.clip(wj, 0, 2 * k)], 0)
 
     def _covered(self, ii: np.ndarray, jj: np.ndarray, disc_of: np.ndarray, disc_xy: np.ndarray,
                  disc_radius: np.ndarray, m: int) -> np.ndarray:

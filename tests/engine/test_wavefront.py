@@ -259,6 +259,42 @@ def test_lowest_reachable_and_static_at_on_a_hand_worked_grid(monkeypatch):
     assert fields.static_at(pts[:1], np.zeros(1, np.intp)) == pytest.approx([0.5 * (6 + 2 * octile)], abs=1e-6)
 
 
+def test_lowest_reachable_starts_from_the_nodes_within_its_slack(monkeypatch):
+    """The hand-worked grid above (cells of 0.5 m, discs of radius 0.3 at (2, 0.5) and (2, 1.5) covering columns 3
+    and 4): a robot at (2.45, 1.0) stands on node (2, 4), which the discs cover, so it reaches nothing; the nearest
+    free nodes, (1, 5) and (2, 5) with centres (2.75, 0.75) and (2.75, 1.25), are 0.39 m away, so a slack of
+    0.4 m lets it start there and reach the right half's lowest node, (0, 5) at 2.5 m, and 0.3 m does not."""
+    from robpath.engine import wavefront_field
+
+    monkeypatch.setattr(wavefront_field, "CELLS_PER_RADIUS", 0.6)
+    fields = NavigationFields(World(width=4, height=2, walls=False), (), np.array([[0.25, 0.25]]), radius=0.3,
+                              rho0=0.5)
+    wall = np.array([[2.0, 0.5], [2.0, 1.5]])
+
+    def lowest(slack):
+        return fields.lowest_reachable(np.zeros(1, np.intp), np.array([[2.45, 1.0]]), np.array([[2.0, 1.0]]), 2.0,
+                                       np.zeros(2, np.intp), wall, np.full(2, 0.3), start_slack=slack)[0]
+
+    assert lowest(0.0) == np.inf
+    assert lowest(0.3) == np.inf
+    assert lowest(0.4) == pytest.approx(2.5, abs=1e-6)
+
+
+def test_a_robot_cornered_in_a_pocket_of_the_maze_gets_out_and_home():
+    """Five agents of the maze benchmark as they stood when a5 was cornered (``maze-pocket.yaml``): a31 heads for
+    the goal a5 stands on, and the only way out leads between two robots parked on the goals beside it, with
+    0.18 m to spare on either side, where their repulsion holds a5 still. Geometrically passable is not enough:
+    asked with the parked robots 0.25 m larger, one steps aside; a robot kept waiting in the net escapes when
+    nobody makes way for it. Before, a5 was still in the maze after 6,000 steps (300 s)."""
+    sim = Simulation(load_scenario(DATA / "maze-pocket.yaml"))
+    for _ in range(3000):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+
+
 def pocket_world():
     """A one-lane corridor (y 2.5..3.5, too narrow for two robots side by side) from x = 3 to x = 9, with a pocket
     above it at x 5.4..6.6 (up to y 4.5) just wide enough for one robot. b is parked on its target under the

@@ -17,11 +17,12 @@ Those replanned fields treat standing robots as soft obstacles: crossing one cos
 more, so the field goes round where the world has another way and still leads past them where it has none. Then
 the standing robots must move: a robot that is stuck, or has not come GAIN_MARGIN nearer its target for
 WAIT_WINDOW steps, asks the parked robots just ahead of it (nearer its target along the static field) whether
-they leave it no way past. One that does (with every standing robot as a hard disc, the asking robot reaches
-nothing past it within WINDOW_HALF) steps aside: to the nearest spot within SPOT_STEPS that clears the walls and
-the robots and opens the way, off its target (``away``: it does not park there on its way out, ``may_arrive``),
-and back home once no moving robot is near its target. The robots waiting round it get fields that no longer
-know it as parked.
+they leave it no way past. One that does (with every standing robot as a hard disc PASS_MARGIN larger, the asking
+robot reaches nothing past it within WINDOW_HALF) steps aside: to the nearest spot within SPOT_STEPS that clears
+the walls and the robots and opens the way, off its target (``away``: it does not park there on its way out,
+``may_arrive``), and back home once no moving robot is near its target. The robots waiting round it get fields
+that no longer know it as parked. A robot that waited and for which nobody steps aside counts as stuck: its field
+is replanned, then it escapes.
 
 The fields are built when the technique is bound and again when the obstacles change, except for moving
 obstacles, which are left to the repulsion (a field rebuilt every step would cost more than the step). Close to
@@ -45,7 +46,8 @@ KEEP_RIGHT = np.radians(30.0)    # the descent direction turned this far clockwi
                                  # keep to their right, so two streams pass instead of jamming head-on
 # making way
 MAKE_WAY_REACH = 1.0   # [m] rim to rim: a parked robot this near a robot asking, and ahead of it, may stand in its way
-PASS_MARGIN = 0.15     # [m] standing robots are this much larger when asking whether a robot gets past them
+PASS_MARGIN = 0.25     # [m] standing robots are this much larger when asking whether a robot gets past them: a gap
+                       # that leaves 0.18 m on either side is too narrow, their repulsion holds a robot still in it
 WINDOW_HALF = 2.5      # [m] half-width of the square round a parked robot in which the way past it is looked for
 SPOT_STEPS = (0.25, 0.5, 0.75, 1.0, 1.25)  # [m] how far a parked robot may step aside, the shortest tried first
 SPOT_DIRECTIONS = 12   # directions tried for each step
@@ -129,13 +131,15 @@ class Wavefront(ModifiedEscape):
 
     def _ask_for_way(self, ctx: StepContext, stuck: np.ndarray) -> np.ndarray:
         """(N,) bool: the stuck robots left once robots standing aside are taken out and the robots helped by a
-        parked robot that steps aside for them descend again."""
+        parked robot that steps aside for them descend again, with the robots that waited WAIT_WINDOW steps and
+        were helped by nobody: the net's waits restart the stuck detector, so they would wait for ever."""
         self._release(ctx)
         self._descend(self.away)                 # stepping aside or holding there is not being stuck
         stuck = stuck & ~self.away
-        helped = self._make_way(ctx, stuck | self._waited(ctx))
+        waited = self._waited(ctx)
+        helped = self._make_way(ctx, stuck | waited)
         self._descend(helped)
-        return stuck & ~helped
+        return (stuck | waited) & ~helped
 
     def _waited(self, ctx: StepContext) -> np.ndarray:
         """(N,) bool: navigating robots that have not come GAIN_MARGIN nearer their targets for WAIT_WINDOW steps,
@@ -295,8 +299,9 @@ class Wavefront(ModifiedEscape):
         win_q = np.concatenate([np.arange(q), cand_q])
         mover_at = np.concatenate([ctx.pos[b], spots[cand_q, cand_c]])
         disc_of, disc_xy, disc_r = self._window_discs(ctx, b, win_q, mover_at)
+        # a robot close to a disc made PASS_MARGIN larger would start covered: it starts from the nodes near it
         lowest = self.fields.lowest_reachable(k[win_q], ctx.pos[a[win_q]], ctx.pos[b[win_q]], WINDOW_HALF,
-                                              disc_of, disc_xy, disc_r)
+                                              disc_of, disc_xy, disc_r, start_slack=PASS_MARGIN + self.fields.h)
         past = self.fields.static_at(ctx.pos[b], k) - ctx.radius[b] - ctx.radius[a] - PASS_MARGIN
         blocked = lowest[:q] >= past
         opens = np.zeros((q, c), bool)

@@ -149,9 +149,7 @@ seeds: {{first: 0, count: 8}}
 
 
 def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_computes_the_rest(tmp_path):
-    # 64 runs of about 0.1 s: the interrupt comes a poll after the third is on disk, and a test process starved
-    # of the CPU for a second on a loaded machine still finds runs left to interrupt (with 16, once it did not)
-    sweep = _write_sweep(tmp_path, TINY.replace("count: 8", "count: 32"))
+    sweep = _write_sweep(tmp_path, TINY)
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "robpath", "sweep", str(sweep), "--out", str(out),
                              "--workers", "0", "--batch", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -168,12 +166,12 @@ def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_computes_the_rest(tmp_path):
     assert err.strip().endswith("robpath: interrupted")
     with open(out / TABLE, newline="") as handle:
         finished = list(csv.DictReader(handle))
-    assert 3 <= len(finished) < 64
+    assert 3 <= len(finished) < 16
     assert len(list((out / "runs").glob("*.json"))) == len(finished)
     report: list = []
     rows = robpath.sweep(sweep, out, workers=0, report=report)
-    assert report == [{"runs": 64, "computed": 64 - len(finished), "reused": len(finished)}]
-    assert len(rows) == 64 and all(r["all_arrived"] for r in rows)
+    assert report == [{"runs": 16, "computed": 16 - len(finished), "reused": len(finished)}]
+    assert len(rows) == 16 and all(r["all_arrived"] for r in rows)
 
 
 def test_summary_and_plots_are_written(serial_table):

@@ -151,9 +151,11 @@ seeds: {{first: 0, count: 8}}
 def test_ctrl_c_keeps_the_finished_rows_and_a_rerun_computes_the_rest(tmp_path):
     sweep = _write_sweep(tmp_path, TINY)
     out = tmp_path / "out"
+    # Ctrl-C as a terminal sends it: a shell that starts the tests in the background (``pytest &``) ignores
+    # SIGINT in them, which the sweep would inherit and rightly keep, and it would then finish every run
     proc = subprocess.Popen([sys.executable, "-m", "robpath", "sweep", str(sweep), "--out", str(out),
                              "--workers", "0", "--batch", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_until(lambda: len(list((out / "runs").glob("*.json"))) >= 3 or proc.poll() is not None,
                     "the first runs on disk")

@@ -332,11 +332,13 @@ class Simulation:
         ctx = self._context(sensed, force, attractive, to_goal, rho_g, active, held)
         steer_by = self.technique.steer_force(self, ctx)
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
-        capped = self._directional_cap(speed, new_cos, new_sin, sensed, give_way)
-        slid = self._slide_along_contacts(steer_by, sensed, give_way, active & (capped < HELD_SHARE * speed))
-        if slid is not steer_by:
-            speed, omega, (new_cos, new_sin) = self._steer(slid, rho_g, active)
-            capped = self._directional_cap(speed, new_cos, new_sin, sensed, give_way)
+        contacts = self._cap_contacts(sensed, give_way)
+        capped = self._directional_cap(speed, new_cos, new_sin, contacts)
+        rows, slid = self._slide_along_contacts(steer_by, contacts, active & (capped < HELD_SHARE * speed))
+        if len(rows):
+            # steering is row by row: only the robots that slide steer again, the others' commands stand
+            speed[rows], omega[rows], (new_cos[rows], new_sin[rows]) = self._heading_steer(slid, rho_g, rows)
+            capped = self._directional_cap(speed, new_cos, new_sin, contacts)
         speed = capped
         plan = StepPlan(speed, omega, (new_cos, new_sin), ctx, held, pinned, tuple(events))
         self.last_plan = plan
@@ -367,11 +369,8 @@ class Simulation:
     def _steer(self, steer_by: np.ndarray, rho_g: np.ndarray, active: np.ndarray):
         """Heading-angle steering toward ``steer_by`` (N, 2) with the speed law, for the robots that navigate, and
         the commands of the hand-driven ones: (speed (N,) [m/s], omega (N,) [rad/s], (cos, sin) after the turn)."""
-        speed_cap = np.minimum(self.max_speed, SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
-        speed_cap = np.minimum(speed_cap, rho_g / self.dt)
+        speed, omega, (new_cos, new_sin) = self._heading_steer(steer_by, rho_g, slice(None))
         cos_h, sin_h = self.heading_unit
-        speed, omega, (new_cos, new_sin) = steer(cos_h, sin_h, steer_by, self.max_turn_rate, self.dt, speed_cap,
-                                                 limit_unit=self._turn_limit_unit)
         speed = np.where(active, speed, 0.0)
         omega = np.where(active, omega, 0.0)
         new_cos = np.where(active, new_cos, cos_h)      # what does not steer does not turn
@@ -385,19 +384,28 @@ class Simulation:
             new_cos[m], new_sin[m] = np.cos(turned), np.sin(turned)
         return speed, omega, (new_cos, new_sin)
 
-    def _directional_cap(self, speed: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray,
-                         sensed: "_Sensed", give_way: np.ndarray | None = None) -> np.ndarray:
+    def _heading_steer(self, steer_by: np.ndarray, rho_g: np.ndarray, rows):
+        """Heading-angle steering with the speed law of the robots ``rows`` (an index array, or slice(None) for
+        all) toward ``steer_by`` (R, 2): (speed, omega, (cos, sin) after the turn), each (R,)."""
+        speed_cap = np.minimum(self.max_speed[rows], SPEED_GAIN * length(steer_by[:, 0], steer_by[:, 1]))
+        speed_cap = np.minimum(speed_cap, rho_g[rows] / self.dt)
+        cos_h, sin_h = self.heading_unit
+        limit_cos, limit_sin = self._turn_limit_unit
+        return steer(cos_h[rows], sin_h[rows], steer_by, self.max_turn_rate[rows], self.dt, speed_cap,
+                     limit_unit=(limit_cos[rows], limit_sin[rows]))
+
+    def _directional_cap(self, speed: np.ndarray, cos_h: np.ndarray, sin_h: np.ndarray, contacts) -> np.ndarray:
         """The hard safety cap, per contact and along the motion: for every sensed obstacle and robot, with n the
         unit normal pointing away from it and c the gap, the closing speed v·(−n) ≤ ½·(c − floor)/Δt (less what
         a moving obstacle closes itself). Motion along or away from a contact is never held back, so a robot at
         the floor can still leave it, and one touching a neighbour is still capped toward all the others.
 
         speed (N,) [m/s] signed (a hand-driven robot may reverse); cos_h, sin_h (N,) the heading it will move
-        along; give_way (2, E) or None: the edges (robot, robot it waits for) along which a robot may not close at
-        all. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
+        along; contacts: ``_cap_contacts``, the giving-way edges (robot, robot it waits for) among them, along which
+        a robot may not close at all. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
         and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
         """
-        robot, normal, allow = self._cap_contacts(sensed, give_way)
+        robot, normal, allow = contacts
         # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
         closing = -speed.take(robot) * (cos_h.take(robot) * normal[:, 0] + sin_h.take(robot) * normal[:, 1])
         over = np.flatnonzero(closing > allow)
@@ -426,11 +434,11 @@ class Simulation:
             allow = np.concatenate([allow, np.zeros(len(src))])
         return robot, normal, allow
 
-    def _slide_along_contacts(self, steer_by: np.ndarray, sensed: "_Sensed", give_way: np.ndarray | None,
-                              held_back: np.ndarray) -> np.ndarray:
-        """(N, 2) the steering vectors with the part that presses into a tight contact taken out, for the robots
+    def _slide_along_contacts(self, steer_by: np.ndarray, contacts, held_back: np.ndarray):
+        """(rows (R,), vectors (R, 2)): the robots that slide and their steering vectors with the part that
+        presses into a tight contact (of ``contacts``, ``_cap_contacts``) taken out, among the robots
         ``held_back`` (N,) bool (those the cap would all but stop) that are bound for spaced targets
-        (``docs/crowds.md`` §9); ``steer_by`` itself when there are none.
+        (``docs/crowds.md`` §9).
 
         The cap scales a robot's whole speed by its tightest contact, so a robot whose steering points even a
         little into a contact at the floor (a neighbour, a post, the winner it gives way to) stands still, for
@@ -441,22 +449,25 @@ class Simulation:
         Among packed targets the order in which robots park decides which targets stay reachable, and sliding
         changed it (doorway robots lost), so robots bound for packed targets steer as before.
         """
+        none = np.empty(0, np.intp), steer_by[:0]
         if len(self.target_pos) == 0 or not held_back.any():
-            return steer_by
+            return none
         k = self.target_index
         bound = held_back & (k >= 0) & self._spaced_targets().take(np.maximum(k, 0))
         if not bound.any():
-            return steer_by
-        robot, normal, allow = self._cap_contacts(sensed, give_way)
+            return none
+        robot, normal, allow = contacts
         s = steer_by.take(robot, axis=0)
         into = s[:, 0] * normal[:, 0] + s[:, 1] * normal[:, 1]
         tight = np.flatnonzero((into < 0) & (allow < SLIDE_SHARE * self.max_speed.take(robot)) & bound.take(robot))
         if len(tight) == 0:
-            return steer_by
-        out = steer_by.copy()
+            return none
+        who = robot.take(tight)
+        rows = np.unique(who)
+        out = steer_by.take(rows, axis=0)
         # all of a robot's tight contacts at once: a part pressed into two is taken out of each
-        np.subtract.at(out, robot.take(tight), into.take(tight)[:, None] * normal.take(tight, axis=0))
-        return out
+        np.subtract.at(out, np.searchsorted(rows, who), into.take(tight)[:, None] * normal.take(tight, axis=0))
+        return rows, out
 
     def _obstacle_contacts(self, sensed: "_Sensed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The obstacle contacts the cap holds each robot to: (robot (C,), unit normal away from the obstacle

@@ -224,9 +224,14 @@ def test_a_robot_the_cap_holds_slides_along_a_tight_contact():
         steer_by[0] = (1.0, 1.0)
         held = np.zeros(sim.n_robots, bool)
         held[0] = True
-        slid = sim._slide_along_contacts(steer_by, sensed, None, held)
-        assert slid[0].tolist() == ([1.0, 1.0] if packed else pytest.approx([1.0, 0.0], abs=1e-12))
-        assert sim._slide_along_contacts(steer_by, sensed, None, np.zeros(sim.n_robots, bool)) is steer_by
+        contacts = sim._cap_contacts(sensed, None)
+        rows, slid = sim._slide_along_contacts(steer_by, contacts, held)
+        if packed:
+            assert len(rows) == 0
+        else:
+            assert rows.tolist() == [0] and slid[0].tolist() == pytest.approx([1.0, 0.0], abs=1e-12)
+        rows, _ = sim._slide_along_contacts(steer_by, contacts, np.zeros(sim.n_robots, bool))
+        assert len(rows) == 0
 
 
 def test_random_swaps_at_another_seed_do_not_jam_in_the_gates():

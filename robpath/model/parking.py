@@ -23,7 +23,10 @@ RIM_PER_ROBOT = 3.4          # rim length a parked robot takes, in robot radii
 
 
 def rim_room_radius(robot_radii: Sequence[float]) -> float:
-    """[m] the smallest target radius whose rim has room for robots of these radii (0 for none)."""
+    """[m] the smallest target radius whose rim has room for robots of these radii (0 for none, and for one: a
+    lone robot arrives as its centre enters the circle, from any side, so any radius takes it)."""
+    if len(robot_radii) <= 1:
+        return 0.0
     return RIM_PER_ROBOT * float(sum(robot_radii)) / (2 * math.pi)
 
 

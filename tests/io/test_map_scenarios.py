@@ -117,6 +117,19 @@ def test_import_writes_a_scenario_that_runs(tmp_path, capsys):
     assert '"collisions"' in capsys.readouterr().out
 
 
+def test_an_imported_map_scenario_validates_without_warnings(tmp_path, capsys):
+    """MovingAI goals are cells: one agent each, with a goal radius of 0.1 m, less than the robot's 0.3 m. A lone
+    robot arrives as its centre enters the circle, so such a target needs no rim; ``validate`` used to warn for
+    every agent that its target had "room for about 0 robots"."""
+    out = tmp_path / "loop.yaml"
+    assert main(["import", str(DATA / "loop.map"), "--scen", str(DATA / "loop.scen"), "--agents", "2",
+                 "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["validate", str(out)]) == 0
+    printed = capsys.readouterr()
+    assert "warning" not in printed.out + printed.err
+
+
 def test_import_with_cell_size_and_radius(tmp_path):
     out = tmp_path / "r.yaml"
     assert main(["import", str(DATA / "random-32-32-20.map"), "--cell-size", "0.5", "--robot-radius", "0.1",

@@ -161,13 +161,17 @@ def test_a_robot_parked_on_a_spaced_target_pushes_as_a_post_in_a_gate():
         assert scaled[0] == pytest.approx(expected, abs=0.05)
 
 
-def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly():
-    """The random swaps of the crowd benchmark: the last robot home at 313 s when the robots parked on the
-    lattice pushed with the full factor (ρ_g/L_g)², which is hundreds of times the paper's push in the gates
-    between them; scaled as posts, every robot is home by about 93 s, without a contact."""
+@pytest.mark.parametrize("seed", [1, 2])
+def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly(seed):
+    """The random swaps of the crowd benchmark, every robot home by 120 s without a contact. At seed 1 the last
+    robot was home at 313 s when the robots parked on the lattice pushed with the full factor (ρ_g/L_g)², hundreds
+    of times the paper's push in the gates between them; scaled as posts (§8), by about 93 s. At seed 2 it was
+    home at 211 s with the posts alone, when robots bound for spaced targets still pushed each other with the
+    whole factor and the cap held robots pressed into a contact still; with the factor bounded and such robots
+    sliding along the contact (§9), by about 88 s."""
     from robpath.engine.crowdbench import random_swap_world
 
-    sim = Simulation(random_swap_world(100).scenario)
+    sim = Simulation(random_swap_world(100, seed=seed).scenario)
     for _ in range(sim.scenario.sim.max_steps):
         sim.step()
         if sim.all_arrived:
@@ -232,19 +236,3 @@ def test_a_robot_the_cap_holds_slides_along_a_tight_contact():
             assert rows.tolist() == [0] and slid[0].tolist() == pytest.approx([1.0, 0.0], abs=1e-12)
         rows, _ = sim._slide_along_contacts(steer_by, contacts, np.zeros(sim.n_robots, bool))
         assert len(rows) == 0
-
-
-def test_random_swaps_at_another_seed_do_not_jam_in_the_gates():
-    """The random swaps at seed 2: every robot was home by 211 s when robots bound for spaced targets pushed
-    each other with the whole factor (ρ_g/L_g)² and the cap held robots pressed into a contact still; with the
-    factor bounded and such robots sliding along the contact, every robot is home by about 88 s, without a
-    contact."""
-    from robpath.engine.crowdbench import random_swap_world
-
-    sim = Simulation(random_swap_world(100, seed=2).scenario)
-    for _ in range(sim.scenario.sim.max_steps):
-        sim.step()
-        if sim.all_arrived:
-            break
-    assert sim.all_arrived and sim.time <= 120.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
-    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

@@ -401,9 +401,10 @@ class Simulation:
         the floor can still leave it, and one touching a neighbour is still capped toward all the others.
 
         speed (N,) [m/s] signed (a hand-driven robot may reverse); cos_h, sin_h (N,) the heading it will move
-        along; contacts: ``_cap_contacts``, the giving-way edges (robot, robot it waits for) among them, along which
-        a robot may not close at all. Returns the capped speeds. Two robots closing on each other each cover at most half their gap,
-        and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the tangential motion.
+        along; contacts: ``_cap_contacts``, the giving-way edges (robot, robot it waits for) among them, along
+        which a robot may not close at all. Returns the capped speeds. Two robots closing on each other each cover
+        at most half their gap, and |q + δ| ≥ |q| + δ·q̂ makes that a bound on the new distance whatever the
+        tangential motion.
         """
         robot, normal, allow = contacts
         # closing speed of each contact at the planned speed: v·(−n) = −s (h·n)
@@ -452,8 +453,7 @@ class Simulation:
         none = np.empty(0, np.intp), steer_by[:0]
         if len(self.target_pos) == 0 or not held_back.any():
             return none
-        k = self.target_index
-        bound = held_back & (k >= 0) & self._spaced_targets().take(np.maximum(k, 0))
+        bound = held_back & self._bound_for_spaced(self.target_index)
         if not bound.any():
             return none
         robot, normal, allow = contacts
@@ -774,11 +774,11 @@ class Simulation:
         times it: that magnification made shallow minima in the gates of a parked lattice (``docs/crowds.md``
         §8). Among packed targets the parked robots form a wall with no gate to pass, and the stiff push stays.
 
-        The push of a robot not parked on a robot bound for a spaced target uses ρ_g no larger than the centre
-        distance within which robots push at all, ρ0,r + r_i + r_j, so its factor is at most that of a post
-        ((ρ0,r + 2r)/L_g)^n, 16 in the crowd benchmark, instead of hundreds far from the goal, where robots
-        passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9). Robots bound for
-        packed targets keep the whole factor: softer traffic there changed which targets filled first.
+        The push of a robot that is not parked, on a robot bound for a spaced target, uses ρ_g no larger than
+        the centre distance within which robots push at all, ρ0,r + r_i + r_j, so its factor is at most that of a
+        post ((ρ0,r + 2r)/L_g)^n, 16 in the crowd benchmark, instead of hundreds far from the goal, where robots
+        passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9). Robots bound for packed
+        targets keep the whole factor: softer traffic there changed which targets filled first.
         ``field.robot_bounded_push: false`` gives the paper's factor.
         """
         rho = rho_g.take(robot)
@@ -786,8 +786,7 @@ class Simulation:
         if len(self.target_radius) == 0:
             return rho
         parked = self.arrived.take(other) & (k >= 0)
-        spaced = self._spaced_targets()
-        bound = (k >= 0) & spaced.take(np.maximum(k, 0)) & ~self.arrived.take(other)
+        bound = self._bound_for_spaced(k) & ~self.arrived.take(other)
         if self.scenario.field.robot_bounded_push and bound.any():
             reach = self.scenario.field.robot_rho0 + self.radius.take(robot) + self.radius.take(other)
             rho = np.where(bound, np.minimum(rho, reach), rho)
@@ -796,7 +795,7 @@ class Simulation:
         k_other = self.target_index.take(other)
         own = parked & (k_other == k)
         past = np.maximum(rho - self.target_radius.take(np.maximum(k, 0)), 0.0)
-        post = parked & (k_other != k) & (k_other >= 0) & spaced.take(np.maximum(k_other, 0))
+        post = parked & (k_other != k) & self._bound_for_spaced(k_other)
         d = self.pos.take(other, axis=0) - self.target_pos.take(np.maximum(k, 0), axis=0)
         beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), self.scenario.field.length_scale)
         return np.where(own, past, np.where(post, np.minimum(rho, beyond), rho))
@@ -809,6 +808,10 @@ class Simulation:
             self._spaced = spaced_targets(self.target_pos, self.target_radius, per_target,
                                           float(self.radius.max(initial=0.0)))
         return self._spaced
+
+    def _bound_for_spaced(self, target_index: np.ndarray) -> np.ndarray:
+        """(len(target_index),) bool: the entries that name a spaced target (−1, no target, is not spaced)."""
+        return (target_index >= 0) & self._spaced_targets().take(np.maximum(target_index, 0))
 
     def _surroundings(self) -> Surroundings:
         """What a technique may read of the run at any moment (``Surroundings``)."""

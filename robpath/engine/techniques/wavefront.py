@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robpath.engine.geometry import length
+from robpath.engine.geometry import length, unit_rows
 from robpath.engine.techniques import register
 from robpath.engine.techniques.base import MODE_DESCENDING, StepContext, Surroundings
 from robpath.engine.techniques.escape import GAIN_MARGIN, ModifiedEscape
@@ -239,7 +239,7 @@ class Wavefront(ModifiedEscape):
         it and ahead of it toward a's target k, the nearest MAX_REQUESTS pairs."""
         empty = np.empty(0, np.intp)
         rows = np.flatnonzero(asking & (ctx.target_index >= 0))
-        standing = ctx.arrived | self.away      # parked, or standing aside for another robot already
+        standing = self._standing(ctx)
         if len(rows) == 0 or not standing.any():
             return empty, empty, empty
         r_max = float(np.max(ctx.radius))
@@ -311,10 +311,9 @@ class Wavefront(ModifiedEscape):
     def _window_discs(self, ctx: StepContext, b: np.ndarray, win_q: np.ndarray, mover_at: np.ndarray):
         """(disc_of, disc_xy, disc_r): each window's hard discs, PASS_MARGIN larger than the robots: the standing
         robots round its parked robot b[win_q] and that robot where the window puts it (``mover_at``)."""
-        standing = ctx.arrived | self.away
         r_max = float(np.max(ctx.radius))
         pa, pb, _ = ctx.robots_within(np.unique(b), WINDOW_HALF * np.sqrt(2.0) + 2 * r_max)
-        keep = standing[pb]
+        keep = self._standing(ctx)[pb]
         pa, pb = pa[keep], pb[keep]
         by = np.argsort(pa, kind="stable")
         pa, pb = pa[by], pb[by]
@@ -328,6 +327,10 @@ class Wavefront(ModifiedEscape):
         disc_xy = np.concatenate([ctx.pos[neighbour], mover_at])
         disc_r = np.concatenate([ctx.radius[neighbour], ctx.radius[owner]]) + PASS_MARGIN
         return disc_of, disc_xy, disc_r
+
+    def _standing(self, ctx: StepContext) -> np.ndarray:
+        """(N,) bool: robots parked, or standing aside for another robot already."""
+        return ctx.arrived | self.away
 
     @staticmethod
     def _one_to_one(a: np.ndarray, b: np.ndarray, opens: np.ndarray):
@@ -432,5 +435,5 @@ class Wavefront(ModifiedEscape):
         rho = length(d[:, 0], d[:, 1])
         to_goal[rows] = d
         rho_g[rows] = rho
-        goal_unit[rows] = d / np.maximum(rho, 1e-12)[:, None]
+        goal_unit[rows] = unit_rows(d, rho)
         return to_goal, rho_g, goal_unit

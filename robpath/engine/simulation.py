@@ -37,10 +37,10 @@ SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each oth
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt is no progress (W = PROGRESS_WINDOW)
-HELD_SHARE = 0.1          # a robot bound for a spaced target that the cap would slow below this share of its
-                          # planned speed steers again, along its tight contacts (docs/crowds.md §9) ...
-SLIDE_SHARE = 0.25        # ... those whose cap allows it less than this share of its top speed toward them (a
-                          # gap under half a step at top speed)
+HELD_SHARE = 0.9          # a robot bound for a spaced target that the cap would slow below this share of its
+                          # planned speed takes the nearest velocity its contacts allow (docs/crowds.md §10)
+SPACED_VORTEX_SHARE = 0.5  # the share of field.robot_vortex that turns a robot bound for a spaced target (§10)
+PROJECTION_SWEEPS = 8     # averaged projections onto the contacts' half-planes (Cimmino's method)
 
 
 @dataclass(frozen=True)
@@ -334,10 +334,13 @@ class Simulation:
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
         contacts = self._cap_contacts(sensed, give_way)
         capped = self._directional_cap(speed, new_cos, new_sin, contacts)
-        rows, slid = self._slide_along_contacts(steer_by, contacts, active & (capped < HELD_SHARE * speed))
+        rows, allowed = self._nearest_allowed_velocity(steer_by, speed, contacts,
+                                                       active & (capped < HELD_SHARE * speed))
         if len(rows):
-            # steering is row by row: only the robots that slide steer again, the others' commands stand
-            speed[rows], omega[rows], (new_cos[rows], new_sin[rows]) = self._heading_steer(slid, rho_g, rows)
+            # steering is row by row: only these robots steer again, the others' commands stand; the speed law
+            # v ≤ k_v|F| makes the velocity's length the speed
+            speed[rows], omega[rows], (new_cos[rows], new_sin[rows]) = self._heading_steer(
+                allowed / SPEED_GAIN, rho_g, rows)
             capped = self._directional_cap(speed, new_cos, new_sin, contacts)
         speed = capped
         plan = StepPlan(speed, omega, (new_cos, new_sin), ctx, held, pinned, tuple(events))
@@ -435,39 +438,44 @@ class Simulation:
             allow = np.concatenate([allow, np.zeros(len(src))])
         return robot, normal, allow
 
-    def _slide_along_contacts(self, steer_by: np.ndarray, contacts, held_back: np.ndarray):
-        """(rows (R,), vectors (R, 2)): the robots that slide and their steering vectors with the part that
-        presses into a tight contact (of ``contacts``, ``_cap_contacts``) taken out, among the robots
-        ``held_back`` (N,) bool (those the cap would all but stop) that are bound for spaced targets
-        (``docs/crowds.md`` §9).
+    def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, held_back: np.ndarray):
+        """(rows (R,), velocities (R, 2) [m/s]): for the robots ``held_back`` (N,) bool (those the cap would slow
+        a lot) that are bound for spaced targets, the velocity nearest the planned one, ``speed`` (N,) along
+        ``steer_by`` (N, 2), that the directional cap allows toward every contact (``_cap_contacts``):
+        −v·n ≤ allow for each (``docs/crowds.md`` §10).
 
         The cap scales a robot's whole speed by its tightest contact, so a robot whose steering points even a
-        little into a contact at the floor (a neighbour, a post, the winner it gives way to) stands still, for
-        as long as its field keeps pointing there: robots stood pressed together for 20 s at a time in the
-        random swaps. A contact is tight when the cap allows less than SLIDE_SHARE of the top speed toward it;
-        the component of the steering vector along its inward normal is removed, so the robot turns along it
-        and slides. Safety does not rest on this: the cap still acts on the heading the robot turns to.
-        Among packed targets the order in which robots park decides which targets stay reachable, and sliding
-        changed it (doorway robots lost), so robots bound for packed targets steer as before.
+        little into a neighbour at the floor stands still, and in the random swaps robots stood pressed
+        together for 20 s at a time. The nearest allowed velocity keeps the motion along the contacts and drops
+        only the part into them: the robot slides round its neighbours as ORCA's agents do. It is found by
+        PROJECTION_SWEEPS averaged projections onto the violated half-planes (Cimmino's method, all robots at
+        once), which need not land exactly inside them: safety does not rest on it, the cap still acts on the
+        heading the robot turns to. Among packed targets the order in which robots park decides which targets
+        stay reachable, and changing how robots pass there lost doorway robots, so robots bound for packed
+        targets steer as before.
         """
         none = np.empty(0, np.intp), steer_by[:0]
         if len(self.target_pos) == 0 or not held_back.any():
             return none
-        bound = held_back & self._bound_for_spaced(self.target_index)
-        if not bound.any():
+        rows = np.flatnonzero(held_back & self._bound_for_spaced(self.target_index))
+        if len(rows) == 0:
             return none
         robot, normal, allow = contacts
-        s = steer_by.take(robot, axis=0)
-        into = s[:, 0] * normal[:, 0] + s[:, 1] * normal[:, 1]
-        tight = np.flatnonzero((into < 0) & (allow < SLIDE_SHARE * self.max_speed.take(robot)) & bound.take(robot))
-        if len(tight) == 0:
-            return none
-        who = robot.take(tight)
-        rows = np.unique(who)
-        out = steer_by.take(rows, axis=0)
-        # all of a robot's tight contacts at once: a part pressed into two is taken out of each
-        np.subtract.at(out, np.searchsorted(rows, who), into.take(tight)[:, None] * normal.take(tight, axis=0))
-        return rows, out
+        mine = np.flatnonzero(np.isin(robot, rows))
+        who = np.searchsorted(rows, robot.take(mine))
+        normal, allow = normal.take(mine, axis=0), allow.take(mine)
+        wanted = steer_by.take(rows, axis=0)
+        v = unit_rows(wanted, length(wanted[:, 0], wanted[:, 1])) * speed.take(rows)[:, None]
+        for _ in range(PROJECTION_SWEEPS):
+            excess = np.maximum(-(v.take(who, axis=0) * normal).sum(axis=1) - allow, 0.0)
+            if not excess.any():
+                break
+            shift = np.zeros_like(v)
+            count = np.zeros(len(rows))
+            np.add.at(shift, who, excess[:, None] * normal)
+            np.add.at(count, who, excess > 0)
+            v += shift / np.maximum(count, 1.0)[:, None]
+        return rows, v
 
     def _obstacle_contacts(self, sensed: "_Sensed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The obstacle contacts the cap holds each robot to: (robot (C,), unit normal away from the obstacle
@@ -749,15 +757,30 @@ class Simulation:
             a_seen = a.take(seen)
             away = np.concatenate([sensed.robot_unit, -sensed.robot_unit]).take(seen, axis=0)
             other = np.concatenate([j, i]).take(seen)
-            # round each other, not round a robot already home: circling a parked robot only orbits it
-            vortex = f.robot_vortex * ~self.arrived.take(other) if f.robot_vortex and self.technique.robot_vortex \
-                else None
+            vortex = self._vortex_weight(a_seen, other)
             force += fields.repulsion_sum(a_seen, a_clear.take(seen), away, f.robot_rho0, f.robot_alpha, n,
                                           rho_g=self._goal_distance_past(a_seen, other, rho_g),
                                           goal_unit=goal_unit.take(a_seen, axis=0), n=n_exp,
                                           length_scale=f.length_scale, vortex=vortex)
         force[np.flatnonzero(self.target_index < 0)] = 0.0
         return force, attractive
+
+    def _vortex_weight(self, robot: np.ndarray, other: np.ndarray) -> np.ndarray | None:
+        """(P,) the weight of the rotational part of ``other``'s push on ``robot``, or None for none.
+
+        Round each other, not round a robot already home: circling a parked robot only orbits it. A robot bound
+        for a spaced target, whose push is the paper's (``field.robot_bounded_push``), turns with
+        SPACED_VORTEX_SHARE of the weight: at the whole weight its paths in the random swaps were 1.53 times the
+        straight line, at half 1.38, and the last arrival came 8 s sooner (``docs/crowds.md`` §10).
+        """
+        f = self.scenario.field
+        if not (f.robot_vortex and self.technique.robot_vortex):
+            return None
+        weight = np.where(self.arrived.take(other), 0.0, f.robot_vortex)
+        if f.robot_bounded_push and len(self.target_pos):
+            weight = np.where(self._bound_for_spaced(self.target_index.take(robot)), SPACED_VORTEX_SHARE * weight,
+                              weight)
+        return weight
 
     def _goal_distance_past(self, robot: np.ndarray, other: np.ndarray, rho_g: np.ndarray) -> np.ndarray:
         """(P,) [m] the goal distance ρ_g that scales the modified repulsion of ``other`` on ``robot``.
@@ -775,10 +798,9 @@ class Simulation:
         §8). Among packed targets the parked robots form a wall with no gate to pass, and the stiff push stays.
 
         The push of a robot that is not parked, on a robot bound for a spaced target, uses ρ_g no larger than
-        the centre distance within which robots push at all, ρ0,r + r_i + r_j, so its factor is at most that of a
-        post ((ρ0,r + 2r)/L_g)^n, 16 in the crowd benchmark, instead of hundreds far from the goal, where robots
-        passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9). Robots bound for packed
-        targets keep the whole factor: softer traffic there changed which targets filled first.
+        L_g, so its factor is at most 1: the paper's push, not hundreds of times it far from the goal, where
+        robots passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9, §10). Robots bound
+        for packed targets keep the whole factor: softer traffic there changed which targets filled first.
         ``field.robot_bounded_push: false`` gives the paper's factor.
         """
         rho = rho_g.take(robot)
@@ -788,8 +810,7 @@ class Simulation:
         parked = self.arrived.take(other) & (k >= 0)
         bound = self._bound_for_spaced(k) & ~self.arrived.take(other)
         if self.scenario.field.robot_bounded_push and bound.any():
-            reach = self.scenario.field.robot_rho0 + self.radius.take(robot) + self.radius.take(other)
-            rho = np.where(bound, np.minimum(rho, reach), rho)
+            rho = np.where(bound, np.minimum(rho, self.scenario.field.length_scale), rho)
         if not parked.any():
             return rho
         k_other = self.target_index.take(other)

@@ -50,21 +50,20 @@ def _check_batch_equals_alone(scenario, seeds, technique, steps):
 @pytest.mark.parametrize("name, technique, steps", [
     ("dead_ends.yaml", None, 400),                  # 15 robots, the Petri net, escape layer
     ("fig6_u_enclosure.yaml", "modified", 500),
-    ("conflict_ring.yaml", None, 1300),             # random placement: worlds finish at different steps
+    ("conflict_ring.yaml", None, 600),              # 20 robots in the net's ring
     ("rooms.yaml", None, 500),
 ])
 def test_bundled_worlds_batched_equal_alone(name, technique, steps):
     scenario = load_scenario(SCENARIOS / name)
-    reports = _check_batch_equals_alone(scenario, [0, 1, 2], technique, steps)
-    if name == "conflict_ring.yaml":
-        assert len({r["steps"] for r in reports}) == 3, "the worlds should stop at different steps"
-        assert max(r["steps"] for r in reports) < steps
+    _check_batch_equals_alone(scenario, [0, 1, 2], technique, steps)
 
 
 def test_generated_worlds_batched_equal_alone():
     # a benchmark world (polygons, the net), a crowd placed at random, a dead end whose escape flips coins
     _check_batch_equals_alone(bench_scenario(10, seed=4), [3, 7], None, 300)
-    _check_batch_equals_alone(crowd_scenario(12, seed=1), [0, 5, 9], None, 300)
+    reports = _check_batch_equals_alone(crowd_scenario(12, seed=1), [0, 1, 2], None, 400)
+    assert len({r["steps"] for r in reports}) == 3, "the worlds should stop at different steps"
+    assert max(r["steps"] for r in reports) < 400
     reports = _check_batch_equals_alone(dead_end(11).scenario, list(range(6)), "modified-escape", 1500)
     assert len({r["per_robot"][0]["path_length"] for r in reports}) > 1, "the seeds should make a difference"
 

@@ -3,12 +3,16 @@ no contact, the waits-for graph acyclic after every step, and no wait longer tha
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from robpath.engine.conflicts import Place
 from robpath.engine.crowdbench import circle_world, doorway_world, measure
 from robpath.engine.simulation import Simulation
+from robpath.model import RobotSpec
 
 P4 = int(Place.TASK4_NEGOTIATING)
 P6 = int(Place.TASK6_WAITING)
@@ -202,10 +206,10 @@ def _two_robots_passing(packed: bool) -> Simulation:
 
 
 def test_a_moving_robot_pushes_one_bound_for_a_spaced_target_with_a_bounded_factor():
-    """The goal distance in the modified push of a moving robot is at most the centre distance within which
-    robots push at all, ρ0,r + r_i + r_j = 1 + 1.5 + 1.5 = 4 m: 30 m from its goal, the factor is 4² = 16
-    instead of 30² = 900. A robot bound for a packed target keeps the whole factor."""
-    for packed, expected in ((False, 4.0), (True, 30.0)):
+    """The goal distance in the modified push of a moving robot is at most L_g = 1 m: 30 m from its goal, the
+    factor is 1, the paper's push, instead of 30² = 900. A robot bound for a packed target keeps the whole
+    factor."""
+    for packed, expected in ((False, 1.0), (True, 30.0)):
         sim = _two_robots_passing(packed)
         assert not sim.arrived.any()
         assert bool(sim._spaced_targets()[0]) is not packed
@@ -215,24 +219,70 @@ def test_a_moving_robot_pushes_one_bound_for_a_spaced_target_with_a_bounded_fact
         assert scaled[0] == pytest.approx(expected)
 
 
-def test_a_robot_the_cap_holds_slides_along_a_tight_contact():
-    """Robot m pressed against robot o (0.1 mm rim to rim, o due north of it) and steering by (1, 1): the cap
-    would allow it only ½·(0.1 mm − 1 µm)/0.25 s ≈ 0.2 mm/s toward o, below a quarter of its top speed, so the
-    part of the vector into o, (0, 1), is taken out and (1, 0) is left: it slides east along o. A robot not
-    held back, or bound for a packed target, keeps its vector."""
+def test_a_robot_bound_for_a_spaced_target_turns_with_half_the_rotational_weight():
+    """field.robot_vortex is 4: a robot bound for a spaced target turns round a moving robot with 2, one bound
+    for a packed target with 4, round a parked robot neither does; without the bounded push, 4 for both."""
+    for packed, expected in ((False, 2.0), (True, 4.0)):
+        sim = _two_robots_passing(packed)
+        assert sim._vortex_weight(np.array([0]), np.array([1])).tolist() == [expected]
+        sim.arrived[1] = True
+        assert sim._vortex_weight(np.array([0]), np.array([1])).tolist() == [0.0]
+        scenario = sim.scenario
+        paper = Simulation(replace(scenario, field=replace(scenario.field, robot_bounded_push=False)))
+        assert paper._vortex_weight(np.array([0]), np.array([1])).tolist() == [4.0]
+
+
+def _pressed_against(sim: Simulation, *offsets) -> None:
+    """Put robots 1, 2, ... of ``sim`` touching robot 0 (0.1 mm rim to rim) along the unit ``offsets``."""
+    for k, (ux, uy) in enumerate(offsets, start=1):
+        sim.pos[k] = sim.pos[0] + (3.0 + 1e-4) * np.array([ux, uy])
+
+
+def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
+    """Robot m pressed against robot o (0.1 mm rim to rim, o due north of it), planning 2 m/s along (1, 1): the
+    cap allows it only a = ½·(0.1 mm − 1 µm)/0.25 s = 0.198 mm/s toward o, so the nearest allowed velocity is
+    (√2, a): the motion into o is taken out, the motion along it kept, and m slides east along o instead of
+    standing. A robot not held back, or bound for a packed target, keeps its plan."""
+    allow = 0.5 * (1e-4 - 1e-6) / 0.25
     for packed in (False, True):
         sim = _two_robots_passing(packed)
-        sim.pos[1] = (40.0, 20.0 + 3.0 + 1e-4)
-        sensed = sim._sense()
+        _pressed_against(sim, (0.0, 1.0))
+        contacts = sim._cap_contacts(sim._sense(), None)
         steer_by = np.zeros((sim.n_robots, 2))
         steer_by[0] = (1.0, 1.0)
+        speed = np.zeros(sim.n_robots)
+        speed[0] = 2.0
         held = np.zeros(sim.n_robots, bool)
         held[0] = True
-        contacts = sim._cap_contacts(sensed, None)
-        rows, slid = sim._slide_along_contacts(steer_by, contacts, held)
+        rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, held)
         if packed:
             assert len(rows) == 0
         else:
-            assert rows.tolist() == [0] and slid[0].tolist() == pytest.approx([1.0, 0.0], abs=1e-12)
-        rows, _ = sim._slide_along_contacts(steer_by, contacts, np.zeros(sim.n_robots, bool))
+            assert rows.tolist() == [0]
+            assert v[0].tolist() == pytest.approx([math.sqrt(2.0), allow], rel=1e-9)
+        rows, _ = sim._nearest_allowed_velocity(steer_by, speed, contacts, np.zeros(sim.n_robots, bool))
         assert len(rows) == 0
+
+
+def test_the_nearest_allowed_velocity_in_a_corner_of_two_contacts():
+    """Pressed against robots due north and due east and planning along (1, 1), the nearest allowed velocity is
+    (a, a). The averaged projections halve what is left in each sweep, so after PROJECTION_SWEEPS the excess
+    over the allowance is at most 2^-8 of the first: that is what the directional cap then removes."""
+    from robpath.engine.simulation import PROJECTION_SWEEPS
+
+    scenario = _two_robots_passing(False).scenario
+    sim = Simulation(replace(scenario, robots=scenario.robots + (RobotSpec("e", (60.0, 60.0), target="to"),)))
+    _pressed_against(sim, (0.0, 1.0), (1.0, 0.0))
+    contacts = sim._cap_contacts(sim._sense(), None)
+    steer_by = np.zeros((sim.n_robots, 2))
+    steer_by[0] = (1.0, 1.0)
+    speed = np.zeros(sim.n_robots)
+    speed[0] = 2.0
+    held = np.zeros(sim.n_robots, bool)
+    held[0] = True
+    rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, held)
+    allow = 0.5 * (1e-4 - 1e-6) / 0.25
+    first = math.sqrt(2.0) - allow
+    assert rows.tolist() == [0]
+    assert np.all(v[0] >= allow - 1e-12)
+    assert np.all(v[0] - allow <= first * 2.0 ** -PROJECTION_SWEEPS * (1 + 1e-9))

@@ -798,10 +798,11 @@ class Simulation:
         §8). Among packed targets the parked robots form a wall with no gate to pass, and the stiff push stays.
 
         The push of a robot that is not parked, on a robot bound for a spaced target, uses ρ_g no larger than
-        L_g, so its factor is at most 1: the paper's push, not hundreds of times it far from the goal, where
-        robots passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9, §10). Robots bound
-        for packed targets keep the whole factor: softer traffic there changed which targets filled first.
-        ``field.robot_bounded_push: false`` gives the paper's factor.
+        L_g or the centre distance within which robots push at all, ρ0,r + r_i + r_j, whichever is smaller: its
+        factor is at most 1, the paper's push, and at most a post's, not hundreds of times the paper's far from
+        the goal, where robots passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9,
+        §10). Robots bound for packed targets keep the whole factor: softer traffic there changed which targets
+        filled first. ``field.robot_bounded_push: false`` gives the paper's factor.
         """
         rho = rho_g.take(robot)
         k = self.target_index.take(robot)
@@ -810,7 +811,9 @@ class Simulation:
         parked = self.arrived.take(other) & (k >= 0)
         bound = self._bound_for_spaced(k) & ~self.arrived.take(other)
         if self.scenario.field.robot_bounded_push and bound.any():
-            rho = np.where(bound, np.minimum(rho, self.scenario.field.length_scale), rho)
+            f = self.scenario.field
+            reach = f.robot_rho0 + self.radius.take(robot) + self.radius.take(other)
+            rho = np.where(bound, np.minimum(rho, np.minimum(reach, f.length_scale)), rho)
         if not parked.any():
             return rho
         k_other = self.target_index.take(other)

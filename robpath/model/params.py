@@ -35,8 +35,8 @@ class FieldParams:
     robot_vortex : weight of the rotational part of the robot–robot repulsion (its push turned 90° to the
       right of a robot heading at the other), so that robots pass on the same side; 0 gives the paper's field
     robot_bounded_push : True: in the modified form, a robot not parked pushes a robot bound for a spaced target
-      with ρ_g no larger than L_g, so the factor is at most 1, the paper's push (``docs/crowds.md`` §9, §10);
-      False gives the paper's factor (ρ_g / L_g)^n
+      with ρ_g no larger than L_g or the push's reach ρ0,r + r_i + r_j, whichever is smaller, so the factor is at
+      most 1 (``docs/crowds.md`` §9, §10); False gives the paper's factor (ρ_g / L_g)^n
     """
 
     delta: float = 1.0

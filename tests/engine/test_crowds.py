@@ -219,6 +219,16 @@ def test_a_moving_robot_pushes_one_bound_for_a_spaced_target_with_a_bounded_fact
         assert scaled[0] == pytest.approx(expected)
 
 
+def test_with_a_map_sized_length_scale_the_bound_is_the_push_reach():
+    """The maps benchmark sets L_g to the map's scale (45 m in the maze): bounded at L_g alone, ρ_g would stay
+    30 m and the push between moving robots be 800 times §9's; the bound is the smaller of L_g and the push's
+    reach, ρ0,r + r_i + r_j = 4 m."""
+    scenario = _two_robots_passing(False).scenario
+    sim = Simulation(replace(scenario, field=replace(scenario.field, length_scale=45.0)))
+    _, rho_g, _ = sim._goal_frame()
+    assert sim._goal_distance_past(np.array([0]), np.array([1]), rho_g)[0] == pytest.approx(4.0)
+
+
 def test_a_robot_bound_for_a_spaced_target_turns_with_half_the_rotational_weight():
     """field.robot_vortex is 4: a robot bound for a spaced target turns round a moving robot with 2, one bound
     for a packed target with 4, round a parked robot neither does; without the bounded push, 4 for both."""

@@ -235,3 +235,20 @@ def test_shipped_scenarios_load(name):
     obstacles = shapely.union_all([obstacle_region(o) for o in sc.obstacles])
     for robot in sc.robots:
         assert not obstacles.intersects(Point(robot.position).buffer(0.25))
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_robots_held_in_place_beside_the_robots_parked_on_their_target_give_up_following(seed):
+    """The bundled moving-obstacles hall at other seeds than its own: two robots reach the robots parked on the
+    west of their target's rim together and follow them, each the other's obstacle too, back and forth over
+    0.2 m for ever, because a robot following the robots parked on its own target never gave up. At seeds 1
+    and 4 two of the twelve were still away after 6,000 steps (300 s). A robot that has not got a metre from
+    where it began following in two cycles is held in place, not going round: it gives up, as along any wall."""
+    from dataclasses import replace
+
+    from robpath.io import load_scenario
+
+    scenario = load_scenario(SCENARIOS / "moving_obstacles.yaml")
+    sim = run(Simulation(replace(scenario, sim=replace(scenario.sim, seed=seed))), scenario.sim.max_steps)
+    assert sim.all_arrived, f"{int(sim.arrived.sum())}/12 home after {sim.step_count} steps"
+    assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0

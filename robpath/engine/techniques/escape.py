@@ -62,6 +62,7 @@ RETURN_NEAR = 1.0            # [m] ... and coming back within this distance
 CYCLE_PERIMETERS = 2.5       # a follow cycle fails after this many perimeters of the hit obstacle ...
 CYCLE_MIN_STEPS = 600        # ... and never before this many steps
 CYCLE_MAX_STEPS = 8000       # the most a cycle grows to as it reaches further obstacles of one boundary
+HOME_HELD_CYCLES = 2         # follow cycles round its own target's parked robots without getting RETURN_NEAR away: held
 MAX_FAILED_CYCLES = 2        # K: failed cycles before a random walk
 WALK_FIRST_STEPS = 60        # first random-walk duration [steps]; it doubles on every walk
 WALK_MAX_STEPS = 1920
@@ -97,7 +98,7 @@ class ModifiedEscape(Technique):
         self.followed = np.full(n, -1, np.intp)       # obstacle index being followed (−1: none)
         self.followed_bounds = np.zeros((n, 4))       # [m] its bounding box when last seen
         self.cycle_limit = np.zeros(n, np.int64)      # [steps] length of a follow cycle before it fails
-        self.left_hit = np.zeros(n, bool)             # went farther than RETURN_AWAY from the hit point
+        self.farthest = np.zeros(n)                   # [m] farthest from the hit point in this cycle
         self.prev_tangent = np.zeros((n, 2))
         self.failed_cycles = np.zeros(n, np.int64)
         self.walk_left = np.zeros(n, np.int64)        # [steps] remaining in the random walk
@@ -196,7 +197,7 @@ class ModifiedEscape(Technique):
         perimeter[on_obstacle] = self._perimeter[obstacle[on_obstacle]]     # be no obstacle at all)
         steps = CYCLE_PERIMETERS * perimeter / speed
         self.cycle_limit[idx] = np.maximum(CYCLE_MIN_STEPS, np.ceil(steps)).astype(np.int64)
-        self.left_hit[idx] = False
+        self.farthest[idx] = 0.0
         self.prev_tangent[idx] = self.follow_dir[idx, None] * tangent
         self.idle[idx] = 0
         self.misaligned[idx] = 0
@@ -228,7 +229,7 @@ class ModifiedEscape(Technique):
         on_obstacle = seen & (self._wall_obstacle >= 0)
         self.followed_bounds[on_obstacle] = self._bounds[self._wall_obstacle[on_obstacle]]
         away = length(*(ctx.pos - self.hit_point).T)
-        self.left_hit |= follow & (away > RETURN_AWAY)
+        self.farthest = np.where(follow, np.maximum(self.farthest, away), self.farthest)
         closer = ctx.rho_g < self.hit_distance - self.leave_margin
         goal_free = ctx.to_goal[:, 0] * self._wall_normal[:, 0] + ctx.to_goal[:, 1] * self._wall_normal[:, 1] > 0
         leave = seen & closer & goal_free
@@ -236,11 +237,14 @@ class ModifiedEscape(Technique):
 
         follow &= ~(leave | lost)
         too_long = ctx.step_count - self.follow_start > self.cycle_limit
-        back = self.left_hit & (away < RETURN_NEAR)
+        back = (self.farthest > RETURN_AWAY) & (away < RETURN_NEAR)
         # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
         blocked = self.idle >= PROGRESS_WINDOW
-        # round the robots parked on its own target, a robot keeps going: every lap passes every gap among them
-        failed = follow & (((too_long | back) & ~self._wall_home) | blocked)
+        # round the robots parked on its own target, a robot keeps going: every lap passes every gap among them;
+        # but one that never got a metre from where it began in HOME_HELD_CYCLES cycles is held in place
+        held_home = (self.farthest <= RETURN_NEAR) & (ctx.step_count - self.follow_start
+                                                      > HOME_HELD_CYCLES * self.cycle_limit)
+        failed = follow & (((too_long | back) & ~self._wall_home) | (self._wall_home & held_home) | blocked)
         if failed.any():
             self.failed_cycles[failed] += 1
             give_up = failed & (self.failed_cycles >= MAX_FAILED_CYCLES)

@@ -77,6 +77,10 @@ class MainWindow(QMainWindow):
         self.view.spaceTapped.connect(self.live_actions.start_or_pause)
         self.toggles_keep_space = TogglesKeepSpace(self)   # Space on a focused check box toggles it
         self.run_summary = RunSummaryDock(self)          # shows itself when a run ends
+        # the right dock area as wide from the start as the summary needs: the summary showing itself at a run's
+        # end would otherwise widen the area and shrink the canvas under the user's eyes
+        self.properties.setMinimumWidth(max(self.properties.minimumSizeHint().width(),
+                                            self.run_summary.minimumSizeHint().width()))
         self.charts = ChartsDock(self)                   # View ▸ Live Charts
         self.autosave = Autosave(self)                   # a recovery file while there are unsaved changes
         self._make_status_bar()

@@ -113,3 +113,19 @@ def test_the_canvas_keeps_its_width_when_the_summary_fills_in(window, ui, qtbot,
     QApplication.processEvents()
     assert window.view.width() == canvas_width
     assert dock.minimumSizeHint().width() <= room          # the filled rows ask for no more room than the dashes
+
+
+def test_the_canvas_keeps_its_width_when_the_summary_shows_itself_at_the_end(window, ui, qtbot, monkeypatch):
+    """The summary shows itself when a run ends. It was wider than the property panel, so the right dock area grew
+    by about 90 px at that moment, and the canvas shrank and cut the world's left edge off (found in a real window
+    at the end of the moving-obstacles hall). The area is as wide as the summary needs from the start."""
+    window.resize(1280, 800)
+    open_through_the_menu(window, ui, monkeypatch, SCENARIOS / "conflict_head_on.yaml")
+    dock = window.findChild(QDockWidget, "runSummaryDock")
+    assert not dock.isVisible()
+    QApplication.processEvents()
+    canvas_width = window.view.width()
+    run_to_the_end(window, ui, qtbot, faster=4)
+    qtbot.waitUntil(dock.isVisible)
+    QApplication.processEvents()
+    assert window.view.width() == canvas_width

@@ -768,16 +768,17 @@ class Simulation:
     def _vortex_weight(self, robot: np.ndarray, other: np.ndarray) -> np.ndarray | None:
         """(P,) the weight of the rotational part of ``other``'s push on ``robot``, or None for none.
 
-        Round each other, not round a robot already home: circling a parked robot only orbits it. A robot bound
-        for a spaced target, whose push is the paper's (``field.robot_bounded_push``), turns with
-        SPACED_VORTEX_SHARE of the weight: at the whole weight its paths in the random swaps were 1.53 times the
-        straight line, at half 1.38, and the last arrival came 8 s sooner (``docs/crowds.md`` §10).
+        Round each other, not round a robot already home: circling a parked robot only orbits it. In the
+        modified form, a robot bound for a spaced target, whose push is bounded to the paper's
+        (``field.robot_bounded_push``), turns with SPACED_VORTEX_SHARE of the weight: at the whole weight its paths
+        in the random swaps were 1.53 times the straight line, at half 1.38, and the last arrival came 8 s sooner
+        (``docs/crowds.md`` §10).
         """
         f = self.scenario.field
         if not (f.robot_vortex and self.technique.robot_vortex):
             return None
         weight = np.where(self.arrived.take(other), 0.0, f.robot_vortex)
-        if f.robot_bounded_push and len(self.target_pos):
+        if f.robot_bounded_push and self.technique.repulsion == "modified" and len(self.target_pos):
             weight = np.where(self._bound_for_spaced(self.target_index.take(robot)), SPACED_VORTEX_SHARE * weight,
                               weight)
         return weight

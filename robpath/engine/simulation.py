@@ -461,20 +461,22 @@ class Simulation:
         if len(rows) == 0:
             return none
         robot, normal, allow = contacts
-        mine = np.flatnonzero(np.isin(robot, rows))
-        who = np.searchsorted(rows, robot.take(mine))
-        normal, allow = normal.take(mine, axis=0), allow.take(mine)
+        slot = np.full(self.n_robots, -1, np.intp)
+        slot[rows] = np.arange(len(rows))
+        # a projection onto a half-plane holding the origin never lengthens v, so a contact that allows the
+        # planned speed itself is never violated and is left out
+        mine = np.flatnonzero((slot.take(robot) >= 0) & (allow < speed.take(robot)))
+        who = slot.take(robot.take(mine))
+        nx, ny, allow = normal[:, 0].take(mine), normal[:, 1].take(mine), allow.take(mine)
         wanted = steer_by.take(rows, axis=0)
         v = unit_rows(wanted, length(wanted[:, 0], wanted[:, 1])) * speed.take(rows)[:, None]
         for _ in range(PROJECTION_SWEEPS):
-            excess = np.maximum(-(v.take(who, axis=0) * normal).sum(axis=1) - allow, 0.0)
+            excess = np.maximum(-(v[:, 0].take(who) * nx + v[:, 1].take(who) * ny) - allow, 0.0)
             if not excess.any():
                 break
-            shift = np.zeros_like(v)
-            count = np.zeros(len(rows))
-            np.add.at(shift, who, excess[:, None] * normal)
-            np.add.at(count, who, excess > 0)
-            v += shift / np.maximum(count, 1.0)[:, None]
+            count = np.maximum(np.bincount(who, weights=excess > 0, minlength=len(rows)), 1.0)
+            v[:, 0] += np.bincount(who, weights=excess * nx, minlength=len(rows)) / count
+            v[:, 1] += np.bincount(who, weights=excess * ny, minlength=len(rows)) / count
         return rows, v
 
     def _obstacle_contacts(self, sensed: "_Sensed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:

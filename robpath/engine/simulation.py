@@ -4,7 +4,7 @@ One step is ``advance(plan())`` once the moving obstacles have moved, and ``plan
 frame → sense (obstacles and robots within each robot's reach) → record contacts → forces → the Petri net
 decides who must stand still → the technique's steering vector, from its context → heading-angle steering with
 the speed law → the half-gap cap on the motion toward each contact (a robot bound for a spaced target that the cap
-would hold back steers again, along the contacts it presses into). ``advance`` integrates the plan, then
+would hold back steers again, to the nearest velocity its contacts allow). ``advance`` integrates the plan, then
 arrivals and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
 """
@@ -812,9 +812,9 @@ class Simulation:
         if len(self.target_radius) == 0:
             return rho
         parked = self.arrived.take(other) & (k >= 0)
+        f = self.scenario.field
         bound = self._bound_for_spaced(k) & ~self.arrived.take(other)
-        if self.scenario.field.robot_bounded_push and bound.any():
-            f = self.scenario.field
+        if f.robot_bounded_push and bound.any():
             reach = f.robot_rho0 + self.radius.take(robot) + self.radius.take(other)
             rho = np.where(bound, np.minimum(rho, np.minimum(reach, f.length_scale)), rho)
         if not parked.any():
@@ -824,7 +824,7 @@ class Simulation:
         past = np.maximum(rho - self.target_radius.take(np.maximum(k, 0)), 0.0)
         post = parked & (k_other != k) & self._bound_for_spaced(k_other)
         d = self.pos.take(other, axis=0) - self.target_pos.take(np.maximum(k, 0), axis=0)
-        beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), self.scenario.field.length_scale)
+        beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), f.length_scale)
         return np.where(own, past, np.where(post, np.minimum(rho, beyond), rho))
 
     def _spaced_targets(self) -> np.ndarray:

@@ -172,7 +172,7 @@ def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly(seed):
     of times the paper's push in the gates between them; scaled as posts (§8), by about 93 s. At seed 2 it was
     home at 211 s with the posts alone, when robots bound for spaced targets still pushed each other with the
     whole factor and the cap held robots pressed into a contact still; with the factor bounded and such robots
-    sliding along the contact (§9), by about 88 s."""
+    sliding along the contact (§9), by about 88 s; with §10, by 75 s (seed 1) and 71.5 s (seed 2)."""
     from robpath.engine.crowdbench import random_swap_world
 
     sim = Simulation(random_swap_world(100, seed=seed).scenario)
@@ -242,10 +242,22 @@ def test_a_robot_bound_for_a_spaced_target_turns_with_half_the_rotational_weight
         assert paper._vortex_weight(np.array([0]), np.array([1])).tolist() == [4.0]
 
 
-def _pressed_against(sim: Simulation, *offsets) -> None:
-    """Put robots 1, 2, ... of ``sim`` touching robot 0 (0.1 mm rim to rim) along the unit ``offsets``."""
+PRESSED_ALLOW = 0.5 * (1e-4 - 1e-6) / 0.25     # [m/s] the cap's allowance toward a robot 0.1 mm away, Δt 0.25 s
+
+
+def _pressed_against(sim: Simulation, *offsets):
+    """Put robots 1, 2, ... of ``sim`` touching robot 0 (0.1 mm rim to rim) along the unit ``offsets``; return
+    their contacts and a plan of robot 0 alone, held back, for 2 m/s along (1, 1): (contacts, steer_by, speed,
+    held)."""
     for k, (ux, uy) in enumerate(offsets, start=1):
         sim.pos[k] = sim.pos[0] + (3.0 + 1e-4) * np.array([ux, uy])
+    steer_by = np.zeros((sim.n_robots, 2))
+    steer_by[0] = (1.0, 1.0)
+    speed = np.zeros(sim.n_robots)
+    speed[0] = 2.0
+    held = np.zeros(sim.n_robots, bool)
+    held[0] = True
+    return sim._cap_contacts(sim._sense(), None), steer_by, speed, held
 
 
 def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
@@ -253,23 +265,15 @@ def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
     cap allows it only a = ½·(0.1 mm − 1 µm)/0.25 s = 0.198 mm/s toward o, so the nearest allowed velocity is
     (√2, a): the motion into o is taken out, the motion along it kept, and m slides east along o instead of
     standing. A robot not held back, or bound for a packed target, keeps its plan."""
-    allow = 0.5 * (1e-4 - 1e-6) / 0.25
     for packed in (False, True):
         sim = _two_robots_passing(packed)
-        _pressed_against(sim, (0.0, 1.0))
-        contacts = sim._cap_contacts(sim._sense(), None)
-        steer_by = np.zeros((sim.n_robots, 2))
-        steer_by[0] = (1.0, 1.0)
-        speed = np.zeros(sim.n_robots)
-        speed[0] = 2.0
-        held = np.zeros(sim.n_robots, bool)
-        held[0] = True
+        contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0))
         rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, held)
         if packed:
             assert len(rows) == 0
         else:
             assert rows.tolist() == [0]
-            assert v[0].tolist() == pytest.approx([math.sqrt(2.0), allow], rel=1e-9)
+            assert v[0].tolist() == pytest.approx([math.sqrt(2.0), PRESSED_ALLOW], rel=1e-9)
         rows, _ = sim._nearest_allowed_velocity(steer_by, speed, contacts, np.zeros(sim.n_robots, bool))
         assert len(rows) == 0
 
@@ -282,17 +286,9 @@ def test_the_nearest_allowed_velocity_in_a_corner_of_two_contacts():
 
     scenario = _two_robots_passing(False).scenario
     sim = Simulation(replace(scenario, robots=scenario.robots + (RobotSpec("e", (60.0, 60.0), target="to"),)))
-    _pressed_against(sim, (0.0, 1.0), (1.0, 0.0))
-    contacts = sim._cap_contacts(sim._sense(), None)
-    steer_by = np.zeros((sim.n_robots, 2))
-    steer_by[0] = (1.0, 1.0)
-    speed = np.zeros(sim.n_robots)
-    speed[0] = 2.0
-    held = np.zeros(sim.n_robots, bool)
-    held[0] = True
+    contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0), (1.0, 0.0))
     rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, held)
-    allow = 0.5 * (1e-4 - 1e-6) / 0.25
-    first = math.sqrt(2.0) - allow
+    first = math.sqrt(2.0) - PRESSED_ALLOW
     assert rows.tolist() == [0]
-    assert np.all(v[0] >= allow - 1e-12)
-    assert np.all(v[0] - allow <= first * 2.0 ** -PROJECTION_SWEEPS * (1 + 1e-9))
+    assert np.all(v[0] >= PRESSED_ALLOW - 1e-12)
+    assert np.all(v[0] - PRESSED_ALLOW <= first * 2.0 ** -PROJECTION_SWEEPS * (1 + 1e-9))

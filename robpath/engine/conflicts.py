@@ -756,10 +756,15 @@ class ConflictNet:
         dst = np.concatenate((self.records.winner, w_of, l_of))
         return np.stack((src, dst))
 
-    def closing_speeds(self, pos: np.ndarray, vel: np.ndarray) -> np.ndarray:
+    def closing_speeds(self, pos: np.ndarray, vel: np.ndarray, avoiding: np.ndarray | None = None) -> np.ndarray:
         """(E,) [m/s] along each waits-for edge src → dst, src's velocity toward dst: v_src · unit(p_dst − p_src),
-        at the positions pos (N, 2) [m] the marking was decided at; vel (N, 2) [m/s]."""
+        at the positions pos (N, 2) [m] the marking was decided at; vel (N, 2) [m/s]. The edges of the robots
+        ``avoiding`` (N,) bool are left out: they give way by reciprocal avoidance, not by never closing
+        (``docs/crowds.md`` §11)."""
         src, dst = self.waits_for_edges()
+        if avoiding is not None:
+            keep = ~avoiding[src]
+            src, dst = src[keep], dst[keep]
         d = pos[dst] - pos[src]
         dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
         return (vel[src, 0] * d[:, 0] + vel[src, 1] * d[:, 1]) / dist
@@ -795,11 +800,13 @@ class ConflictNet:
         return problems, False
 
     def check_invariants(self, pos: np.ndarray, vel: np.ndarray, radius: np.ndarray,
-                         check_overlap: bool = True) -> list[str]:
+                         check_overlap: bool = True, avoiding: np.ndarray | None = None) -> list[str]:
         """Descriptions of the violated invariants of ``docs/model.md`` §5.5 (empty when all hold).
 
         pos : (N, 2) float [m] and vel : (N, 2) float [m/s], the state after the robots moved with the
-        marking of the last update (vel is the velocity they actually moved with); radius : (N,) float [m].
+        marking of the last update (vel is the velocity they actually moved with); radius : (N,) float [m];
+        avoiding : (N,) bool or None, the robots that gave way by reciprocal avoidance in that step
+        (``StepPlan.avoiding``), whose closing speeds are not checked.
         Checks: P-invariant (1), pairing (2), priority at T3 for unswapped records (3), static held robots (4),
         robot–robot overlap (5, only with ``check_overlap``; obstacles are not known here), bounded waiting (6)
         and an acyclic waits-for graph (7).
@@ -812,7 +819,7 @@ class ConflictNet:
         if fatal:
             return problems
         problems += self._priority_problems()
-        problems += self._static_problems(pos, vel)
+        problems += self._static_problems(pos, vel, avoiding)
         if check_overlap:
             problems += _overlap_problems(pos, radius)
         problems += self._bounded_waiting_problems()
@@ -829,9 +836,9 @@ class ConflictNet:
             return []
         return [f"priority: unswapped records whose winner has the lower priority: {np.flatnonzero(fresh)[~ok][:10]}"]
 
-    def _static_problems(self, pos: np.ndarray, vel: np.ndarray) -> list[str]:
+    def _static_problems(self, pos: np.ndarray, vel: np.ndarray, avoiding: np.ndarray | None) -> list[str]:
         """Invariant 4 (static): what stands still does; with give_way, who gives way never closes on whom it
-        waits for."""
+        waits for, unless it gives way by reciprocal avoidance (``avoiding``)."""
         problems: list[str] = []
         place = self.place
         held = self.standing()
@@ -841,9 +848,11 @@ class ConflictNet:
             problems.append(f"static: held robots moved: {np.flatnonzero(moving_held)[:10]} "
                             f"(places {place[moving_held][:10]}, speeds {speed[moving_held][:10]})")
         if self.settings.give_way:
-            closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel)
+            closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel, avoiding)
             if np.any(closing > STATIC_SPEED_TOL):
                 src = self.waits_for_edges()[0]
+                if avoiding is not None:
+                    src = src[~avoiding[src]]
                 problems.append(f"give way: robots moved toward the robot they wait for: "
                                 f"{src[closing > STATIC_SPEED_TOL][:10]} (closing {closing[closing > 0][:10]})")
         return problems

@@ -18,6 +18,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
+from robpath.engine.avoidance import HalfPlanes, avoidance_half_planes
 from robpath.engine.budget import check_robot_pairs
 from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import DTYPE, ObstaclePairs, build_geometry, first_of_each, length, max_moved, unit_rows
@@ -39,7 +40,10 @@ NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt is no progress (W = PROGRESS_WINDOW)
 HELD_SHARE = 0.9          # a robot bound for a spaced target that the cap would slow below this share of its
                           # planned speed takes the nearest velocity its contacts allow (docs/crowds.md §10)
-SPACED_VORTEX_SHARE = 0.5  # the share of field.robot_vortex that turns a robot bound for a spaced target (§10)
+SPACED_VORTEX_SHARE = 0.5  # without the avoidance, the share of field.robot_vortex that turns a robot bound for
+                          # a spaced target (§10)
+AVOIDING_VORTEX_SHARE = 0.25  # with the avoidance, the share of field.robot_vortex that turns such a robot (§11)
+AVOIDANCE_SHARE = 0.5     # the share of the reciprocal avoidance a robot takes against one that avoids too (§11)
 PROJECTION_SWEEPS = 8     # averaged projections onto the contacts' half-planes (Cimmino's method)
 
 
@@ -60,7 +64,8 @@ class StepPlan:
     speed (N,) [m/s] and omega (N,) [rad/s]: the commands; heading_unit: (cos, sin) (N,) of the headings after
     the turn (``advance`` needs no trigonometry for them); context: what the technique read; held (N,) bool: robots
     the Petri net holds still (not parked ones); pinned (N,) bool or None: held again by the same partner after
-    their record timed out; events: the contacts found at the planned poses.
+    their record timed out; events: the contacts found at the planned poses; avoiding (N,) bool: the robots that
+    avoided the others reciprocally, and so gave way by avoidance, not by never closing (``docs/crowds.md`` §11).
     """
 
     speed: np.ndarray
@@ -70,6 +75,7 @@ class StepPlan:
     held: np.ndarray
     pinned: np.ndarray | None
     events: tuple[Event, ...]
+    avoiding: np.ndarray
 
 
 class Simulation:
@@ -332,9 +338,11 @@ class Simulation:
         ctx = self._context(sensed, force, attractive, to_goal, rho_g, active, held)
         steer_by = self.technique.steer_force(self, ctx)
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
-        contacts = self._cap_contacts(sensed, give_way)
+        avoiding = self._avoiding(active)
+        contacts = self._cap_contacts(sensed, _without_sources(give_way, avoiding))
         capped = self._directional_cap(speed, new_cos, new_sin, contacts)
-        rows, allowed = self._nearest_allowed_velocity(steer_by, speed, contacts,
+        planes = self._avoidance(avoiding, give_way)
+        rows, allowed = self._nearest_allowed_velocity(steer_by, speed, contacts, planes,
                                                        active & (capped < HELD_SHARE * speed))
         if len(rows):
             # steering is row by row: only these robots steer again, the others' commands stand; the speed law
@@ -343,7 +351,7 @@ class Simulation:
                 allowed / SPEED_GAIN, rho_g, rows)
             capped = self._directional_cap(speed, new_cos, new_sin, contacts)
         speed = capped
-        plan = StepPlan(speed, omega, (new_cos, new_sin), ctx, held, pinned, tuple(events))
+        plan = StepPlan(speed, omega, (new_cos, new_sin), ctx, held, pinned, tuple(events), avoiding)
         self.last_plan = plan
         return plan
 
@@ -438,38 +446,79 @@ class Simulation:
             allow = np.concatenate([allow, np.zeros(len(src))])
         return robot, normal, allow
 
-    def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, held_back: np.ndarray):
-        """(rows (R,), velocities (R, 2) [m/s]): for the robots ``held_back`` (N,) bool (those the cap would slow
-        a lot) that are bound for spaced targets, the velocity nearest the planned one, ``speed`` (N,) along
-        ``steer_by`` (N, 2), that the directional cap allows toward every contact (``_cap_contacts``):
-        −v·n ≤ allow for each (``docs/crowds.md`` §10).
+    def _avoiding(self, active: np.ndarray) -> np.ndarray:
+        """(N,) bool: the robots that avoid the others reciprocally this step, the navigating ones bound for
+        spaced targets (``docs/crowds.md`` §11), unless ``field.robot_horizon`` is 0."""
+        if self.scenario.field.robot_horizon <= 0 or len(self.target_pos) == 0 or self.n_robots < 2:
+            return np.zeros(self.n_robots, bool)
+        return active & self._bound_for_spaced(self.target_index)
+
+    def _avoidance(self, avoiding: np.ndarray, give_way: np.ndarray | None) -> HalfPlanes:
+        """The half-planes of reciprocal avoidance of the robots ``avoiding`` (N,) bool, against every robot
+        that could reach them within the horizon τ (``field.robot_horizon``) at top speed.
+
+        A robot takes half of the avoidance of a robot that avoids too, and the whole of it against any other
+        (parked, standing, hand-driven or bound for a packed target) and against a robot it gives way to in the
+        Petri net (``give_way`` (2, E), robot → robot it waits for, or None): a loser or a waiter keeps out of
+        the way of the robots it waits for over τ, while they go on as if it were not waiting.
+        """
+        rows = np.flatnonzero(avoiding)
+        if len(rows) == 0:
+            empty = np.empty(0, np.intp)
+            return HalfPlanes(empty, np.empty((0, 2)), np.empty(0))
+        horizon = float(self.scenario.field.robot_horizon)
+        reach = 2 * float(self.radius.max()) + 2 * float(self.max_speed.max()) * horizon
+        a, b, _ = self.robots_within(rows, reach)
+        share = np.where(avoiding.take(b), AVOIDANCE_SHARE, 1.0)
+        if give_way is not None and give_way.shape[1]:
+            src, dst = give_way
+            share[np.isin(a * self.n_robots + b, src * self.n_robots + dst)] = 1.0
+        return avoidance_half_planes(a, self.pos.take(b, axis=0) - self.pos.take(a, axis=0),
+                                     self.vel.take(a, axis=0) - self.vel.take(b, axis=0), self.vel.take(a, axis=0),
+                                     self.radius.take(a) + self.radius.take(b), share, horizon)
+
+    def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
+                                  held_back: np.ndarray):
+        """(rows (R,), velocities (R, 2) [m/s]): for the robots bound for spaced targets that are ``held_back``
+        (N,) bool (those the cap would slow a lot) or whose plan leaves one of their half-planes of avoidance
+        ``planes`` (``_avoidance``), the velocity nearest the planned one, ``speed`` (N,) along ``steer_by``
+        (N, 2), that keeps to every half-plane and that the directional cap allows toward every contact
+        (``_cap_contacts``): −v·n ≤ allow for each, and no faster than the plan (``docs/crowds.md`` §10, §11).
 
         The cap scales a robot's whole speed by its tightest contact, so a robot whose steering points even a
         little into a neighbour at the floor stands still, and in the random swaps robots stood pressed
         together for 20 s at a time. The nearest allowed velocity keeps the motion along the contacts and drops
         only the part into them: the robot slides round its neighbours as ORCA's agents do. It is found by
-        PROJECTION_SWEEPS averaged projections onto the violated half-planes (Cimmino's method, all robots at
-        once), which need not land exactly inside them: safety does not rest on it, the cap still acts on the
-        heading the robot turns to. Among packed targets the order in which robots park decides which targets
-        stay reachable, and changing how robots pass there lost doorway robots, so robots bound for packed
-        targets steer as before.
+        PROJECTION_SWEEPS averaged projections onto the violated half-planes and the disc of the planned speed
+        (Cimmino's method, all robots at once), which need not land exactly inside them: safety does not rest on
+        it, the cap still acts on the heading the robot turns to. Among packed targets the order in which robots
+        park decides which targets stay reachable, and changing how robots pass there lost doorway robots, so
+        robots bound for packed targets steer as before.
         """
         none = np.empty(0, np.intp), steer_by[:0]
-        if len(self.target_pos) == 0 or not held_back.any():
+        if len(self.target_pos) == 0:
             return none
-        rows = np.flatnonzero(held_back & self._bound_for_spaced(self.target_index))
+        wanted = unit_rows(steer_by, length(steer_by[:, 0], steer_by[:, 1])) * speed[:, None]
+        leaves = np.zeros(self.n_robots, bool)
+        if len(planes.robot):
+            outside = -(wanted[:, 0].take(planes.robot) * planes.normal[:, 0]
+                        + wanted[:, 1].take(planes.robot) * planes.normal[:, 1]) > planes.allow
+            leaves[planes.robot.compress(outside)] = True
+        rows = np.flatnonzero((held_back & self._bound_for_spaced(self.target_index)) | leaves)
         if len(rows) == 0:
             return none
-        robot, normal, allow = contacts
+        robot = np.concatenate([contacts[0], planes.robot])
+        normal = np.concatenate([contacts[1], planes.normal])
+        allow = np.concatenate([contacts[2], planes.allow])
         slot = np.full(self.n_robots, -1, np.intp)
         slot[rows] = np.arange(len(rows))
-        # a projection onto a half-plane holding the origin never lengthens v, so a contact that allows the
-        # planned speed itself is never violated and is left out
+        # v is kept within the planned speed, so a half-plane that allows the planned speed toward its normal
+        # is never left and is left out
+        limit = speed.take(rows)
         mine = np.flatnonzero((slot.take(robot) >= 0) & (allow < speed.take(robot)))
         who = slot.take(robot.take(mine))
         nx, ny, allow = normal[:, 0].take(mine), normal[:, 1].take(mine), allow.take(mine)
-        wanted = steer_by.take(rows, axis=0)
-        v = unit_rows(wanted, length(wanted[:, 0], wanted[:, 1])) * speed.take(rows)[:, None]
+        v = wanted.take(rows, axis=0)
         for _ in range(PROJECTION_SWEEPS):
             excess = np.maximum(-(v[:, 0].take(who) * nx + v[:, 1].take(who) * ny) - allow, 0.0)
             if not excess.any():
@@ -477,6 +526,7 @@ class Simulation:
             count = np.maximum(np.bincount(who, weights=excess > 0, minlength=len(rows)), 1.0)
             v[:, 0] += np.bincount(who, weights=excess * nx, minlength=len(rows)) / count
             v[:, 1] += np.bincount(who, weights=excess * ny, minlength=len(rows)) / count
+            v *= np.minimum(1.0, limit / np.maximum(length(v[:, 0], v[:, 1]), 1e-300))[:, None]
         return rows, v
 
     def _obstacle_contacts(self, sensed: "_Sensed") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -770,19 +820,24 @@ class Simulation:
     def _vortex_weight(self, robot: np.ndarray, other: np.ndarray) -> np.ndarray | None:
         """(P,) the weight of the rotational part of ``other``'s push on ``robot``, or None for none.
 
-        Round each other, not round a robot already home: circling a parked robot only orbits it. In the
-        modified form, a robot bound for a spaced target, whose push is bounded to the paper's
-        (``field.robot_bounded_push``), turns with SPACED_VORTEX_SHARE of the weight: at the whole weight its paths
-        in the random swaps were 1.53 times the straight line, at half 1.38, and the last arrival came 8 s sooner
-        (``docs/crowds.md`` §10).
+        Round each other, not round a robot already home: circling a parked robot only orbits it. A robot bound
+        for a spaced target turns round no one while it avoids the others reciprocally (``field.robot_horizon``
+        > 0): the avoidance picks the side to pass on, and the rotational part only swung it wide (random swaps:
+        paths 1.25 times the straight line with half the weight, 1.11 with none; ``docs/crowds.md`` §11). Without
+        the avoidance, in the modified form, whose push is bounded to the paper's (``field.robot_bounded_push``),
+        it turns with SPACED_VORTEX_SHARE of the weight (§10).
         """
         f = self.scenario.field
         if not (f.robot_vortex and self.technique.robot_vortex):
             return None
         weight = np.where(self.arrived.take(other), 0.0, f.robot_vortex)
-        if f.robot_bounded_push and self.technique.repulsion == "modified" and len(self.target_pos):
-            weight = np.where(self._bound_for_spaced(self.target_index.take(robot)), SPACED_VORTEX_SHARE * weight,
-                              weight)
+        if not len(self.target_pos):
+            return weight
+        spaced = self._bound_for_spaced(self.target_index.take(robot))
+        if f.robot_horizon > 0:
+            return np.where(spaced, AVOIDING_VORTEX_SHARE * weight, weight)
+        if f.robot_bounded_push and self.technique.repulsion == "modified":
+            return np.where(spaced, SPACED_VORTEX_SHARE * weight, weight)
         return weight
 
     def _goal_distance_past(self, robot: np.ndarray, other: np.ndarray, rho_g: np.ndarray) -> np.ndarray:
@@ -897,3 +952,10 @@ class _Sensed:
     pairs: np.ndarray              # (2, Q) robot pairs i < j within reach
     robot_clearance: np.ndarray    # (Q,) rim to rim [m]
     robot_unit: np.ndarray         # (Q, 2) unit vector from j to i
+
+
+def _without_sources(edges: np.ndarray | None, sources: np.ndarray) -> np.ndarray | None:
+    """The edges (2, E) (or None) whose source robot is not in ``sources`` (N,) bool."""
+    if edges is None or not sources.any():
+        return edges
+    return edges.compress(~sources.take(edges[0]), axis=1)

@@ -511,6 +511,7 @@ FIELD_KEYS = (
     Key("robot_rho0", POSITIVE),
     Key("robot_vortex", NON_NEGATIVE),
     Key("robot_bounded_push", BOOLEAN),
+    Key("robot_horizon", NON_NEGATIVE),
 )
 SIM_KEYS = (
     Key("dt", POSITIVE),

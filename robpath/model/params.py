@@ -37,6 +37,8 @@ class FieldParams:
     robot_bounded_push : True: in the modified form, a robot not parked pushes a robot bound for a spaced target
       with ρ_g no larger than L_g or the push's reach ρ0,r + r_i + r_j, whichever is smaller, so the factor is at
       most 1 (``docs/crowds.md`` §9, §10); False gives the paper's factor (ρ_g / L_g)^n
+    robot_horizon : look-ahead τ [s] of the reciprocal avoidance between robots bound for spaced targets
+      (``docs/crowds.md`` §11); 0 turns it off
     """
 
     delta: float = 1.0
@@ -49,6 +51,7 @@ class FieldParams:
     robot_rho0: float = 1.0
     robot_vortex: float = 4.0
     robot_bounded_push: bool = True
+    robot_horizon: float = 1.5
 
 
 @dataclass(frozen=True)

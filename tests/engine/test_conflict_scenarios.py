@@ -37,7 +37,9 @@ class Run:
     violations: list[tuple[int, list[str]]] = field(default_factory=list)
     loser_steps: int = 0                 # robot-steps spent as a loser in Task 4
     loser_max_speed: float = 0.0         # the largest |v| (speed and velocity vector) of such a robot [m/s]
-    max_closing: float = -np.inf         # the fastest a loser or waiter moved toward whom it waits for [m/s]
+    max_closing: float = -np.inf         # the fastest a loser or waiter moved toward whom it waits for [m/s],
+                                         # among those that give way by never closing
+    avoiding_steps: int = 0              # robot-steps of losers and waiters giving way by reciprocal avoidance
     waiter_steps: int = 0                # robot-steps spent in Task 6
     last_arrival_step: int = -1
 
@@ -62,7 +64,8 @@ def run(sc: Scenario, max_steps: int | None = None) -> Run:
         sim.step()
         if net is None:
             continue
-        problems = net.check_invariants(sim.pos, sim.vel, sim.radius)
+        avoiding = sim.last_plan.avoiding
+        problems = net.check_invariants(sim.pos, sim.vel, sim.radius, avoiding=avoiding)
         if problems:
             out.violations.append((sim.step_count, problems))
         loser = (net.place == P4) & ~net.winner
@@ -71,7 +74,8 @@ def run(sc: Scenario, max_steps: int | None = None) -> Run:
             out.loser_max_speed = max(out.loser_max_speed, float(np.max(np.abs(sim.speed[loser]))),
                                       float(np.max(np.abs(sim.vel[loser]))))
         out.waiter_steps += int(np.count_nonzero(net.place == P6))
-        closing = net.closing_speeds(net.last_pos, sim.vel)
+        closing = net.closing_speeds(net.last_pos, sim.vel, avoiding)
+        out.avoiding_steps += int(np.count_nonzero(avoiding & (loser | (net.place == P6))))
         if len(closing):
             out.max_closing = max(out.max_closing, float(closing.max()))
     sim.measure()

@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from robpath.engine.avoidance import HalfPlanes
 from robpath.engine.conflicts import Place
 from robpath.engine.crowdbench import circle_world, doorway_world, measure
 from robpath.engine.simulation import Simulation
@@ -30,7 +31,7 @@ def run_checked(scenario):
     for _ in range(scenario.sim.max_steps):
         sim.step()
         track.append(sim.pos.copy())
-        problems = net.check_invariants(sim.pos, sim.vel, sim.radius)
+        problems = net.check_invariants(sim.pos, sim.vel, sim.radius, avoiding=sim.last_plan.avoiding)
         assert problems == [], f"step {sim.step_count}: {problems}"
         waiting = ((net.place == P4) & ~net.winner) | (net.place == P6)
         waited = np.where(waiting, waited + 1, 0)
@@ -229,17 +230,24 @@ def test_with_a_map_sized_length_scale_the_bound_is_the_push_reach():
     assert sim._goal_distance_past(np.array([0]), np.array([1]), rho_g)[0] == pytest.approx(4.0)
 
 
-def test_a_robot_bound_for_a_spaced_target_turns_with_half_the_rotational_weight():
-    """field.robot_vortex is 4: a robot bound for a spaced target turns round a moving robot with 2, one bound
-    for a packed target with 4, round a parked robot neither does; without the bounded push, 4 for both."""
-    for packed, expected in ((False, 2.0), (True, 4.0)):
+def test_a_robot_bound_for_a_spaced_target_turns_with_a_quarter_of_the_weight_while_it_avoids():
+    """field.robot_vortex is 4: a robot bound for a packed target turns round a moving robot with 4, one bound
+    for a spaced target, which avoids the others reciprocally, with 1; round a parked robot neither does.
+    Without the avoidance (robot_horizon 0) the spaced one turns with 2 (§10), and without the bounded push as
+    well, with 4."""
+    def weight(sim):
+        return sim._vortex_weight(np.array([0]), np.array([1])).tolist()
+
+    for packed, expected in ((False, 1.0), (True, 4.0)):
         sim = _two_robots_passing(packed)
-        assert sim._vortex_weight(np.array([0]), np.array([1])).tolist() == [expected]
+        assert weight(sim) == [expected]
         sim.arrived[1] = True
-        assert sim._vortex_weight(np.array([0]), np.array([1])).tolist() == [0.0]
+        assert weight(sim) == [0.0]
         scenario = sim.scenario
-        paper = Simulation(replace(scenario, field=replace(scenario.field, robot_bounded_push=False)))
-        assert paper._vortex_weight(np.array([0]), np.array([1])).tolist() == [4.0]
+        unavoiding = replace(scenario.field, robot_horizon=0.0)
+        assert weight(Simulation(replace(scenario, field=unavoiding))) == [4.0 if packed else 2.0]
+        paper = replace(unavoiding, robot_bounded_push=False)
+        assert weight(Simulation(replace(scenario, field=paper))) == [4.0]
 
 
 PRESSED_ALLOW = 0.5 * (1e-4 - 1e-6) / 0.25     # [m/s] the cap's allowance toward a robot 0.1 mm away, Δt 0.25 s
@@ -260,6 +268,9 @@ def _pressed_against(sim: Simulation, *offsets):
     return sim._cap_contacts(sim._sense(), None), steer_by, speed, held
 
 
+NO_PLANES = HalfPlanes(np.empty(0, np.intp), np.empty((0, 2)), np.empty(0))
+
+
 def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
     """Robot m pressed against robot o (0.1 mm rim to rim, o due north of it), planning 2 m/s along (1, 1): the
     cap allows it only a = ½·(0.1 mm − 1 µm)/0.25 s = 0.198 mm/s toward o, so the nearest allowed velocity is
@@ -268,13 +279,13 @@ def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
     for packed in (False, True):
         sim = _two_robots_passing(packed)
         contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0))
-        rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, held)
+        rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, NO_PLANES, held)
         if packed:
             assert len(rows) == 0
         else:
             assert rows.tolist() == [0]
             assert v[0].tolist() == pytest.approx([math.sqrt(2.0), PRESSED_ALLOW], rel=1e-9)
-        rows, _ = sim._nearest_allowed_velocity(steer_by, speed, contacts, np.zeros(sim.n_robots, bool))
+        rows, _ = sim._nearest_allowed_velocity(steer_by, speed, contacts, NO_PLANES, np.zeros(sim.n_robots, bool))
         assert len(rows) == 0
 
 
@@ -287,7 +298,7 @@ def test_the_nearest_allowed_velocity_in_a_corner_of_two_contacts():
     scenario = _two_robots_passing(False).scenario
     sim = Simulation(replace(scenario, robots=scenario.robots + (RobotSpec("e", (60.0, 60.0), target="to"),)))
     contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0), (1.0, 0.0))
-    rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, held)
+    rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, NO_PLANES, held)
     first = math.sqrt(2.0) - PRESSED_ALLOW
     assert rows.tolist() == [0]
     assert np.all(v[0] >= PRESSED_ALLOW - 1e-12)

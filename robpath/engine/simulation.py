@@ -27,6 +27,7 @@ from robpath.engine.motion import ObstacleMotion
 from robpath.engine.raster import obstacle_index
 from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, Surroundings, make_technique
+from robpath.engine.techniques.base import MODE_DESCENDING
 from robpath.model.obstacles import translated
 from robpath.model.parking import spaced_targets
 from robpath.model.placement import expand_robots
@@ -447,11 +448,13 @@ class Simulation:
         return robot, normal, allow
 
     def _avoiding(self, active: np.ndarray) -> np.ndarray:
-        """(N,) bool: the robots that avoid the others reciprocally this step, the navigating ones bound for
-        spaced targets (``docs/crowds.md`` §11), unless ``field.robot_horizon`` is 0."""
+        """(N,) bool: the robots that avoid the others reciprocally this step (``docs/crowds.md`` §11), unless
+        ``field.robot_horizon`` is 0: the navigating ones bound for spaced targets that follow the field. A robot
+        that follows a wall or walks at random escapes by the escape layer's rules, and the avoidance only held
+        it back: two robots swapping through a corridor with the net off never both got home."""
         if self.scenario.field.robot_horizon <= 0 or len(self.target_pos) == 0 or self.n_robots < 2:
             return np.zeros(self.n_robots, bool)
-        return active & self._bound_for_spaced(self.target_index)
+        return active & self._bound_for_spaced(self.target_index) & (self.mode == MODE_DESCENDING)
 
     def _avoidance(self, avoiding: np.ndarray, give_way: np.ndarray | None) -> HalfPlanes:
         """The half-planes of reciprocal avoidance of the robots ``avoiding`` (N,) bool, against every robot
@@ -496,7 +499,7 @@ class Simulation:
         robots bound for packed targets steer as before.
         """
         none = np.empty(0, np.intp), steer_by[:0]
-        if len(self.target_pos) == 0:
+        if len(self.target_pos) == 0 or not (held_back.any() or len(planes.robot)):
             return none
         wanted = unit_rows(steer_by, length(steer_by[:, 0], steer_by[:, 1])) * speed[:, None]
         leaves = np.zeros(self.n_robots, bool)

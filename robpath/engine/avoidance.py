@@ -27,51 +27,55 @@ class HalfPlanes(NamedTuple):
     allow: np.ndarray
 
 
-def avoidance_half_planes(robot: np.ndarray, rel_pos: np.ndarray, rel_vel: np.ndarray, own_vel: np.ndarray,
-                          combined_radius: np.ndarray, share: np.ndarray, horizon: float) -> HalfPlanes:
-    """The half-planes of ``robot`` (P,) against its neighbours, each pair one row.
+def least_change(rel_pos: np.ndarray, rel_vel: np.ndarray, combined_radius: np.ndarray,
+                 horizon: float) -> tuple[np.ndarray, np.ndarray]:
+    """(change (P,) [m/s], normal (P, 2)) of P robot pairs (a, b) apart: the smallest change u of the relative
+    velocity that takes it to the edge of the velocity obstacle is change · normal, with normal the edge's outward
+    unit normal (on a leg of the cone, u is the relative velocity's part across the leg; on the cut-off disc, the
+    way out along its radius).
 
-    rel_pos (P, 2) [m]: neighbour minus robot; rel_vel (P, 2) [m/s]: robot minus neighbour; own_vel (P, 2)
-    [m/s]: the robot's current velocity; combined_radius (P,) [m]: the sum of the radii; share (P,): the part of
-    the avoidance the robot takes (½ against a robot that avoids too, 1 otherwise); horizon τ [s] > 0.
-    Pairs already in contact (centres within the combined radius) get no half-plane: the safety cap holds them.
+    rel_pos (P, 2) [m]: b minus a; rel_vel (P, 2) [m/s]: a's velocity minus b's; combined_radius (P,) [m], less
+    than each pair's distance; horizon τ [s] > 0. Seen from b the normal is negated and the change the same.
     """
     px, py = rel_pos[:, 0], rel_pos[:, 1]
-    dist_sq = px * px + py * py
-    radius = combined_radius
-    apart = dist_sq > radius * radius
-    if not apart.all():
-        keep = np.flatnonzero(apart)
-        robot, rel_pos, rel_vel, own_vel = robot[keep], rel_pos[keep], rel_vel[keep], own_vel[keep]
-        radius, share, dist_sq = radius[keep], share[keep], dist_sq[keep]
-        px, py = rel_pos[:, 0], rel_pos[:, 1]
     vx, vy = rel_vel[:, 0], rel_vel[:, 1]
+    radius = combined_radius
+    dist_sq = px * px + py * py
     # w: the relative velocity seen from the centre of the cut-off disc (rel_pos / τ, radius / τ)
     wx, wy = vx - px / horizon, vy - py / horizon
     w_sq = wx * wx + wy * wy
     w_dot_p = wx * px + wy * py
     on_disc = (w_dot_p < 0.0) & (w_dot_p * w_dot_p > radius * radius * w_sq)
     w_len = np.sqrt(np.maximum(w_sq, 1e-300))
-    # nearest edge on the cut-off disc: u along w, to the disc's rim
-    disc_ux = (radius / horizon - w_len) * wx / w_len
-    disc_uy = (radius / horizon - w_len) * wy / w_len
-    disc_nx, disc_ny = wx / w_len, wy / w_len
-    # nearest edge on a leg of the cone: the leg on w's side of rel_pos (the right one on a tie, so that two
-    # robots met exactly head on both step to their right)
-    leg = np.sqrt(np.maximum(dist_sq - radius * radius, 0.0))
-    left = px * wy - py * wx > 0.0
-    side = np.where(left, 1.0, -1.0)
-    dx = (px * leg - side * py * radius) / dist_sq
-    dy = (side * px * radius + py * leg) / dist_sq
-    dx, dy = side * dx, side * dy
-    along = vx * dx + vy * dy
-    leg_ux, leg_uy = along * dx - vx, along * dy - vy
-    # the normal points out of the cone: the leg direction turned a quarter (to its left on the left leg)
-    leg_nx, leg_ny = -dy, dx
-    ux = np.where(on_disc, disc_ux, leg_ux)
-    uy = np.where(on_disc, disc_uy, leg_uy)
-    nx = np.where(on_disc, disc_nx, leg_nx)
-    ny = np.where(on_disc, disc_ny, leg_ny)
-    # v·n ≥ (v_own + s·u)·n, written as −v·n ≤ allow
-    allow = -((own_vel[:, 0] + share * ux) * nx + (own_vel[:, 1] + share * uy) * ny)
-    return HalfPlanes(robot, np.stack((nx, ny), axis=1), allow)
+    # a leg of the cone, direction (dx, dy): the one on w's side of rel_pos (the right one on a tie, so that two
+    # robots met exactly head on both step to their right); its outward normal is (−dy, dx)
+    side_leg = np.sqrt(np.maximum(dist_sq - radius * radius, 0.0)) * (2.0 * (px * wy - py * wx > 0.0) - 1.0)
+    dx = (px * side_leg - py * radius) / dist_sq
+    dy = (px * radius + py * side_leg) / dist_sq
+    nx = np.where(on_disc, wx / w_len, -dy)
+    ny = np.where(on_disc, wy / w_len, dx)
+    change = np.where(on_disc, radius / horizon - w_len, -(vx * nx + vy * ny))
+    return change, np.stack((nx, ny), axis=1)
+
+
+def half_planes(robot: np.ndarray, own_vel: np.ndarray, change: np.ndarray, normal: np.ndarray,
+                share: np.ndarray) -> HalfPlanes:
+    """The half-planes of ``robot`` (P,) that take the share (P,) of the changes u = change · normal
+    (``least_change``): v·n ≥ (v_own + s·u)·n, written as −v·n ≤ allow = −v_own·n − s·change; own_vel (P, 2)
+    [m/s]."""
+    allow = -(own_vel[:, 0] * normal[:, 0] + own_vel[:, 1] * normal[:, 1]) - share * change
+    return HalfPlanes(robot, normal, allow)
+
+
+def avoidance_half_planes(robot: np.ndarray, rel_pos: np.ndarray, rel_vel: np.ndarray, own_vel: np.ndarray,
+                          combined_radius: np.ndarray, share: np.ndarray, horizon: float) -> HalfPlanes:
+    """The half-planes of ``robot`` (P,) against its neighbours, each pair one row: ``least_change`` and then
+    ``half_planes``, for pairs apart (those in contact get none: the safety cap holds them).
+
+    rel_pos (P, 2) [m]: neighbour minus robot; rel_vel (P, 2) [m/s]: robot minus neighbour; own_vel (P, 2)
+    [m/s]: the robot's current velocity; combined_radius (P,) [m]: the sum of the radii; share (P,): the part of
+    the avoidance the robot takes (½ against a robot that avoids too, 1 otherwise); horizon τ [s] > 0.
+    """
+    apart = np.flatnonzero((rel_pos * rel_pos).sum(axis=1) > combined_radius * combined_radius)
+    change, normal = least_change(rel_pos[apart], rel_vel[apart], combined_radius[apart], horizon)
+    return half_planes(robot[apart], own_vel[apart], change, normal, share[apart])

@@ -174,7 +174,8 @@ class WorldBatch(Simulation):
     def _robot_pairs(self, reach: float):
         """The Verlet list of ``Simulation._robot_pairs``, kept per world: a world's list is rebuilt from its own
         KD-tree when one of its robots moved more than half the skin, as it is in a lone run."""
-        if self._pairs_at is None or reach != self._pairs_reach:
+        listed = self._pair_list_reach(reach)
+        if self._pairs_at is None or listed != self._pairs_reach:
             stale = np.ones(self.n_worlds, bool)
         else:
             d = self.pos - self._pairs_at
@@ -190,8 +191,8 @@ class WorldBatch(Simulation):
                     continue
                 tree = cKDTree(self.pos[lo:hi], balanced_tree=False, compact_nodes=False)
                 self._world_trees[k] = tree
-                self._world_pairs[k] = tree.query_pairs(reach + NEIGHBOUR_SKIN, output_type="ndarray").T + lo
-            self._pairs_reach = reach
+                self._world_pairs[k] = tree.query_pairs(listed + NEIGHBOUR_SKIN, output_type="ndarray").T + lo
+            self._pairs_reach = listed
             self._pairs = np.concatenate(self._world_pairs, axis=1)
         i, j = self._pairs
         if len(i) == 0:

@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from robpath.engine import fields
-from robpath.engine.avoidance import HalfPlanes, avoidance_half_planes
+from robpath.engine.avoidance import HalfPlanes, half_planes, least_change
 from robpath.engine.budget import check_robot_pairs
 from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import DTYPE, ObstaclePairs, build_geometry, first_of_each, length, max_moved, unit_rows
@@ -113,7 +113,7 @@ class Simulation:
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         self.step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, self.step_reach)
-        check_robot_pairs(self._initial_pos, self.robot_pair_reach() + NEIGHBOUR_SKIN)   # before any pair list
+        check_robot_pairs(self._initial_pos, self._pair_list_reach(self.robot_pair_reach()) + NEIGHBOUR_SKIN)
         self.technique = make_technique(self.technique_name)
         self.notes: list[str] = []
         self._heading_unit: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # (headings, cos, sin)
@@ -336,13 +336,19 @@ class Simulation:
         force, attractive = self._forces(sensed, to_goal, rho_g, goal_unit)
         standing, held, pinned, give_way = self._hold(sensed, rho_g)
         active = ~standing & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
+        avoiding = self._avoiding(active)
+        if pinned is not None:
+            # one that gives way by avoiding steers by the field: it is navigating, not waiting, so the stuck
+            # detector counts it as it counts any robot (three robots knotted at a block's corner renegotiated
+            # among themselves for 460 s without ever being found stuck)
+            held = held & ~avoiding
+            pinned = pinned & held
         ctx = self._context(sensed, force, attractive, to_goal, rho_g, active, held)
         steer_by = self.technique.steer_force(self, ctx)
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
-        avoiding = self._avoiding(active)
         contacts = self._cap_contacts(sensed, _without_sources(give_way, avoiding))
         capped = self._directional_cap(speed, new_cos, new_sin, contacts)
-        planes = self._avoidance(avoiding, give_way)
+        planes = self._avoidance(sensed, avoiding, give_way)
         rows, allowed = self._nearest_allowed_velocity(steer_by, speed, contacts, planes,
                                                        active & (capped < HELD_SHARE * speed))
         if len(rows):
@@ -456,29 +462,46 @@ class Simulation:
             return np.zeros(self.n_robots, bool)
         return active & self._bound_for_spaced(self.target_index) & (self.mode == MODE_DESCENDING)
 
-    def _avoidance(self, avoiding: np.ndarray, give_way: np.ndarray | None) -> HalfPlanes:
+    def _avoidance_reach(self) -> float:
+        """[m] the centre distance within which two robots could touch within the horizon of the reciprocal
+        avoidance at top speed, or 0 when no robot avoids (no horizon, or no robot bound for a spaced target)."""
+        horizon = self.scenario.field.robot_horizon
+        if horizon <= 0 or self.n_robots < 2 or not self._bound_for_spaced(self.target_index).any():
+            return 0.0
+        return 2 * float(self.radius.max()) + 2 * float(self.max_speed.max()) * horizon
+
+    def _avoidance(self, sensed: "_Sensed", avoiding: np.ndarray, give_way: np.ndarray | None) -> HalfPlanes:
         """The half-planes of reciprocal avoidance of the robots ``avoiding`` (N,) bool, against every robot
         that could reach them within the horizon τ (``field.robot_horizon``) at top speed.
 
         A robot takes half of the avoidance of a robot that avoids too, and the whole of it against any other
         (parked, standing, hand-driven or bound for a packed target) and against a robot it gives way to in the
         Petri net (``give_way`` (2, E), robot → robot it waits for, or None): a loser or a waiter keeps out of
-        the way of the robots it waits for over τ, while they go on as if it were not waiting.
+        the way of the robots it waits for over τ, while they go on as if it were not waiting. Each pair's
+        change is found once and shared by its two robots (their normals are opposite); the pairs are those
+        the step sensed with (``sensed.listed``).
         """
-        rows = np.flatnonzero(avoiding)
-        if len(rows) == 0:
+        if not avoiding.any():
             empty = np.empty(0, np.intp)
             return HalfPlanes(empty, np.empty((0, 2)), np.empty(0))
-        horizon = float(self.scenario.field.robot_horizon)
-        reach = 2 * float(self.radius.max()) + 2 * float(self.max_speed.max()) * horizon
-        a, b, _ = self.robots_within(rows, reach)
-        share = np.where(avoiding.take(b), AVOIDANCE_SHARE, 1.0)
-        if give_way is not None and give_way.shape[1]:
-            src, dst = give_way
-            share[np.isin(a * self.n_robots + b, src * self.n_robots + dst)] = 1.0
-        return avoidance_half_planes(a, self.pos.take(b, axis=0) - self.pos.take(a, axis=0),
-                                     self.vel.take(a, axis=0) - self.vel.take(b, axis=0), self.vel.take(a, axis=0),
-                                     self.radius.take(a) + self.radius.take(b), share, horizon)
+        i, j, d_ij, dist = sensed.listed
+        radius = self.radius.take(i) + self.radius.take(j)
+        # pairs in contact are the cap's
+        keep = np.flatnonzero((avoiding.take(i) | avoiding.take(j)) & (dist > radius)
+                              & (dist <= self._avoidance_reach()))
+        i, j, radius = i.take(keep), j.take(keep), radius.take(keep)
+        vel_i, vel_j = self.vel.take(i, axis=0), self.vel.take(j, axis=0)
+        change, normal = least_change(-d_ij.take(keep, axis=0), vel_i - vel_j, radius,
+                                      float(self.scenario.field.robot_horizon))
+        waited = _waited_for(give_way, self.n_robots)
+        planes = []
+        for me, other, my_vel, sign in ((i, j, vel_i, 1.0), (j, i, vel_j, -1.0)):
+            share = np.where(avoiding.take(other), AVOIDANCE_SHARE, 1.0)
+            share[(waited[:, 0].take(me) == other) | (waited[:, 1].take(me) == other)] = 1.0
+            mine = np.flatnonzero(avoiding.take(me))
+            planes.append(half_planes(me.take(mine), my_vel.take(mine, axis=0), change.take(mine),
+                                      sign * normal.take(mine, axis=0), share.take(mine)))
+        return HalfPlanes(*(np.concatenate(parts) for parts in zip(*planes)))
 
     def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
                                   held_back: np.ndarray):
@@ -696,22 +719,29 @@ class Simulation:
         step_reach = 2 * float(self.max_speed.max(initial=0.0)) * self.dt
         return 2 * r_max + max(self.scenario.field.robot_rho0, step_reach) + 1e-9
 
+    def _pair_list_reach(self, reach: float) -> float:
+        """[m] the reach of the robot-pair list: one list serves the step's pairs (``robot_pair_reach``) and the
+        reciprocal avoidance's, so it reaches as far as the farther of the two."""
+        return max(reach, self._avoidance_reach())
+
     def _robot_pairs(self, reach: float):
         """Robot pairs i < j with centres within ``reach`` [m]: (i, j, p_i − p_j (P, 2), distance (P,)).
 
-        A Verlet list: candidates within reach + NEIGHBOUR_SKIN are found with a KD-tree, then reused while no
-        robot has moved more than half the skin since, which keeps every pair within reach in the list.
+        A Verlet list: candidates within the list's reach (``_pair_list_reach``) + NEIGHBOUR_SKIN are found with
+        a KD-tree, then reused while no robot has moved more than half the skin since, which keeps every pair
+        within reach in the list.
         """
         n = self.n_robots
         if n < 2:
             empty = np.empty(0, np.intp)
             return empty, empty, np.empty((0, 2)), np.empty(0)
+        listed = self._pair_list_reach(reach)
         moved = max_moved(self.pos, self._pairs_at) if self._pairs_at is not None else np.inf
-        if moved > NEIGHBOUR_SKIN / 2 or reach != self._pairs_reach:
+        if moved > NEIGHBOUR_SKIN / 2 or listed != self._pairs_reach:
             self._pairs_tree = self.robot_tree
-            self._pairs = self._pairs_tree.query_pairs(reach + NEIGHBOUR_SKIN, output_type="ndarray").T
+            self._pairs = self._pairs_tree.query_pairs(listed + NEIGHBOUR_SKIN, output_type="ndarray").T
             self._pairs_at = self.pos.copy()
-            self._pairs_reach = reach
+            self._pairs_reach = listed
         i, j = self._pairs
         d_ij = self.pos.take(i, axis=0) - self.pos.take(j, axis=0)
         dist_ij = length(d_ij[:, 0], d_ij[:, 1])
@@ -755,10 +785,13 @@ class Simulation:
         robot pairs within the robot reach, with their clearances, at the current poses."""
         obs = self.index.pairs(self.pos, self.radius + self.safety_range)
         obs_clear = obs.distance - self.radius.take(obs.robot)
-        i, j, d_ij, dist_ij = self._robot_pairs(self.robot_pair_reach())
+        reach = self.robot_pair_reach()
+        listed = self._robot_pairs(self._pair_list_reach(reach))
+        near = listed[3] <= reach
+        i, j, d_ij, dist_ij = (a.compress(near, axis=0) for a in listed)
         rr_clear = dist_ij - self.radius.take(i) - self.radius.take(j)
         clearance = self._smallest_clearance(obs.robot, obs_clear, i, j, rr_clear)
-        return _Sensed(obs, obs_clear, clearance, np.array((i, j)), rr_clear, unit_rows(d_ij, dist_ij))
+        return _Sensed(obs, obs_clear, clearance, np.array((i, j)), rr_clear, unit_rows(d_ij, dist_ij), listed)
 
     def _smallest_clearance(self, o_robot: np.ndarray, o_clear: np.ndarray, i: np.ndarray, j: np.ndarray,
                             rr_clear: np.ndarray) -> np.ndarray:
@@ -955,6 +988,22 @@ class _Sensed:
     pairs: np.ndarray              # (2, Q) robot pairs i < j within reach
     robot_clearance: np.ndarray    # (Q,) rim to rim [m]
     robot_unit: np.ndarray         # (Q, 2) unit vector from j to i
+    listed: tuple                  # (i, j, p_i − p_j, distance) of every pair within the pair list's reach, which
+                                   # the reciprocal avoidance reaches as far as (``_pair_list_reach``)
+
+
+def _waited_for(give_way: np.ndarray | None, n: int) -> np.ndarray:
+    """(n, 2) intp: the robots each robot gives way to along the edges ``give_way`` (2, E) (or None), −1 for
+    none. A robot waits for at most two: a loser for its winner, a Task 6 waiter for the pair it waits on."""
+    waited = np.full((n, 2), -1, np.intp)
+    if give_way is None or give_way.shape[1] == 0:
+        return waited
+    order = np.argsort(give_way[0], kind="stable")
+    src, dst = give_way[0].take(order), give_way[1].take(order)
+    second = np.concatenate(([False], src[1:] == src[:-1]))
+    waited[src[~second], 0] = dst[~second]
+    waited[src[second], 1] = dst[second]
+    return waited
 
 
 def _without_sources(edges: np.ndarray | None, sources: np.ndarray) -> np.ndarray | None:

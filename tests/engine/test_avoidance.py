@@ -121,16 +121,17 @@ def test_robots_bound_for_spaced_targets_take_half_each_and_the_whole_toward_who
     sim = moving(head_on())
     everyone = np.ones(sim.n_robots, bool)
     assert sim._avoiding(everyone).tolist() == [True, True]
-    half = sim._avoidance(everyone, None)
+    sensed = sim._sense()
+    half = sim._avoidance(sensed, everyone, None)
     assert sorted(half.robot.tolist()) == [0, 1]
     # a gives way to b: a takes the whole, b still its half
-    given = sim._avoidance(everyone, np.array([[0], [1]]))
+    given = sim._avoidance(sensed, everyone, np.array([[0], [1]]))
     a, b = (np.flatnonzero(given.robot == k)[0] for k in (0, 1))
     ha, hb = (np.flatnonzero(half.robot == k)[0] for k in (0, 1))
     assert given.allow[b] == pytest.approx(half.allow[hb])
     assert given.allow[a] < half.allow[ha] - 0.1
     # against a robot that does not avoid this step (standing, parked, hand-driven), the whole as well
-    alone = sim._avoidance(np.array([True, False]), None)
+    alone = sim._avoidance(sensed, np.array([True, False]), None)
     assert alone.robot.tolist() == [0]
     assert alone.allow[0] == pytest.approx(given.allow[a])
 

@@ -130,9 +130,11 @@ def test_hand_two_robots_head_on():
 
 def test_hand_two_robots_head_on_with_the_rotational_term():
     # as above (classic: each pushed back by 0.5), robot vortex 4: the push 0.5 turned +90° from the normal
-    # (−1, 0) of robot 0 is 4·0.5·(0, −1) = (0, −2), to its right as it heads +x; robot 1 gets (0, +2), its right
+    # (−1, 0) of robot 0 is 4·0.5·(0, −1) = (0, −2), to its right as it heads +x; robot 1 gets (0, +2), its right.
+    # Without the reciprocal avoidance (robot_horizon 0): while they avoid, robots bound for spaced targets like
+    # these turn with a quarter of the weight (test_crowds)
     sc = scene([(0.0, 0.0, 0.25), (1.5, 0.0, 0.25)], [(4.0, 0.0), (-2.5, 0.0)], technique="classic",
-               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=4.0)
+               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=4.0, robot_horizon=0.0)
     total = engine_forces(sc)
     assert total == pytest.approx(np.array([[3.5, -2.0], [-3.5, 2.0]]), abs=HAND)
     # no rotational part round a robot already home: robot 1 parked on its target
@@ -144,8 +146,10 @@ def test_hand_two_robots_head_on_with_the_rotational_term():
 def test_hand_head_on_first_step():
     # classic, as in the head-on case: both face their force, so Δθ* = 0 (robot 1 faces 180°)
     # speed = min(v_max = 1, |F| = 3.5, ρ_g/Δt = 4/0.05, ½ c_min/Δt = 0.5·1/0.05 = 10) = 1; Δt = 0.05
+    # the paper's step: no rotational term, the paper's push, no reciprocal avoidance (which would let each close
+    # at most 1/3 m/s here: half of the 1 m to cover in 1.5 s)
     sc = scene([(0.0, 0.0, 0.25), (1.5, 0.0, 0.25)], [(4.0, 0.0), (-2.5, 0.0)], technique="classic",
-               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=0.0, robot_bounded_push=False)
+               robot_rho0=2.0, robot_alpha=1.0, robot_vortex=0.0, robot_bounded_push=False, robot_horizon=0.0)
     sc = sc.with_(robots=(sc.robots[0], RobotSpec("r1", (1.5, 0.0), heading=180.0, target="t1", radius=0.25,
                                                   sensor_range=50.0)))
     sim = Simulation(sc)

@@ -466,7 +466,8 @@ class Simulation:
         """[m] the centre distance within which two robots could touch within the horizon of the reciprocal
         avoidance at top speed, or 0 when no robot avoids (no horizon, or no robot bound for a spaced target)."""
         horizon = self.scenario.field.robot_horizon
-        if horizon <= 0 or self.n_robots < 2 or not self._bound_for_spaced(self.target_index).any():
+        if (horizon <= 0 or self.n_robots < 2 or len(self.target_pos) == 0
+                or not self._bound_for_spaced(self.target_index).any()):
             return 0.0
         return 2 * float(self.radius.max()) + 2 * float(self.max_speed.max()) * horizon
 

@@ -136,6 +136,15 @@ def test_robots_bound_for_spaced_targets_take_half_each_and_the_whole_toward_who
     assert alone.allow[0] == pytest.approx(given.allow[a])
 
 
+def test_robots_without_targets_have_nothing_to_avoid_for():
+    """No target at all: no robot avoids, and the pair list reaches no farther than the step's own pairs."""
+    sim = Simulation(Scenario(world=World(50.0, 10.0, False),
+                              robots=(RobotSpec("a", (1.0, 3.0)), RobotSpec("b", (1.0, 7.0)))))
+    assert sim._avoidance_reach() == 0.0
+    sim.step()
+    assert not sim.last_plan.avoiding.any()
+
+
 def test_no_avoidance_for_packed_targets_or_with_a_zero_horizon():
     """Packed by c's target, a's target takes no avoidance; b's stays spaced. A zero horizon turns it off."""
     assert moving(head_on(spaced=False))._avoiding(np.ones(3, bool)).tolist() == [False, True, False]

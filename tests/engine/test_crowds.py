@@ -173,16 +173,21 @@ def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly(seed):
     of times the paper's push in the gates between them; scaled as posts (§8), by about 93 s. At seed 2 it was
     home at 211 s with the posts alone, when robots bound for spaced targets still pushed each other with the
     whole factor and the cap held robots pressed into a contact still; with the factor bounded and such robots
-    sliding along the contact (§9), by about 88 s; with §10, by 75 s (seed 1) and 71.5 s (seed 2)."""
+    sliding along the contact (§9), by about 88 s; with §10, by 75 s (seed 1) and 71.5 s (seed 2), with mean
+    paths of 1.44 and 1.39 times the straight line. With the reciprocal avoidance of §11, by 64.5 and 70.2 s, with
+    mean paths of 1.20 and 1.17: the paths are checked to be within 1.3."""
     from robpath.engine.crowdbench import random_swap_world
 
     sim = Simulation(random_swap_world(100, seed=seed).scenario)
+    start = sim.pos.copy()
     for _ in range(sim.scenario.sim.max_steps):
         sim.step()
         if sim.all_arrived:
             break
     assert sim.all_arrived and sim.time <= 120.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+    straight = np.hypot(*(sim.target_pos[sim.target_index] - start).T)
+    assert float(np.mean(sim.metrics.path_length / straight)) <= 1.3
 
 
 def _two_robots_passing(packed: bool) -> Simulation:

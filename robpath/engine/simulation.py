@@ -4,8 +4,8 @@ One step is ``advance(plan())`` once the moving obstacles have moved, and ``plan
 frame → sense (obstacles and robots within each robot's reach) → record contacts → forces → the Petri net
 decides who must stand still → the technique's steering vector, from its context → heading-angle steering with
 the speed law → the half-gap cap on the motion toward each contact (a robot bound for a spaced target that the cap
-would hold back steers again, to the nearest velocity its contacts allow). ``advance`` integrates the plan, then
-arrivals and metrics.
+would hold back, or whose plan leaves a half-plane of its reciprocal avoidance, steers again, to the nearest velocity
+its contacts and half-planes allow). ``advance`` integrates the plan, then arrivals and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
 """
 
@@ -338,7 +338,7 @@ class Simulation:
         active = ~standing & ~self.arrived & (self.target_index >= 0) & self.enabled & ~self.manual
         avoiding = self._avoiding(active)
         if pinned is not None:
-            # one that gives way by avoiding steers by the field: it is navigating, not waiting, so the stuck
+            # a robot that gives way by avoiding steers by the field: it is navigating, not waiting, so the stuck
             # detector counts it as it counts any robot (three robots knotted at a block's corner renegotiated
             # among themselves for 460 s without ever being found stuck)
             held = held & ~avoiding
@@ -858,11 +858,11 @@ class Simulation:
         """(P,) the weight of the rotational part of ``other``'s push on ``robot``, or None for none.
 
         Round each other, not round a robot already home: circling a parked robot only orbits it. A robot bound
-        for a spaced target turns round no one while it avoids the others reciprocally (``field.robot_horizon``
-        > 0): the avoidance picks the side to pass on, and the rotational part only swung it wide (random swaps:
-        paths 1.25 times the straight line with half the weight, 1.11 with none; ``docs/crowds.md`` §11). Without
-        the avoidance, in the modified form, whose push is bounded to the paper's (``field.robot_bounded_push``),
-        it turns with SPACED_VORTEX_SHARE of the weight (§10).
+        for a spaced target turns with AVOIDING_VORTEX_SHARE of the weight while it avoids the others
+        reciprocally (``field.robot_horizon`` > 0): the avoidance picks the side to pass on, and half the weight
+        only swung it wide, but with none two robots met exactly head on slow down toward each other for ever
+        (``docs/crowds.md`` §11). Without the avoidance, in the modified form, whose push is bounded to the
+        paper's (``field.robot_bounded_push``), it turns with SPACED_VORTEX_SHARE of the weight (§10).
         """
         f = self.scenario.field
         if not (f.robot_vortex and self.technique.robot_vortex):

@@ -66,16 +66,3 @@ def half_planes(robot: np.ndarray, own_vel: np.ndarray, change: np.ndarray, norm
     allow = -(own_vel[:, 0] * normal[:, 0] + own_vel[:, 1] * normal[:, 1]) - share * change
     return HalfPlanes(robot, normal, allow)
 
-
-def avoidance_half_planes(robot: np.ndarray, rel_pos: np.ndarray, rel_vel: np.ndarray, own_vel: np.ndarray,
-                          combined_radius: np.ndarray, share: np.ndarray, horizon: float) -> HalfPlanes:
-    """The half-planes of ``robot`` (P,) against its neighbours, each pair one row: ``least_change`` and then
-    ``half_planes``, for pairs apart (those in contact get none: the safety cap holds them).
-
-    rel_pos (P, 2) [m]: neighbour minus robot; rel_vel (P, 2) [m/s]: robot minus neighbour; own_vel (P, 2)
-    [m/s]: the robot's current velocity; combined_radius (P,) [m]: the sum of the radii; share (P,): the part of
-    the avoidance the robot takes (½ against a robot that avoids too, 1 otherwise); horizon τ [s] > 0.
-    """
-    apart = np.flatnonzero((rel_pos * rel_pos).sum(axis=1) > combined_radius * combined_radius)
-    change, normal = least_change(rel_pos[apart], rel_vel[apart], combined_radius[apart], horizon)
-    return half_planes(robot[apart], own_vel[apart], change, normal, share[apart])

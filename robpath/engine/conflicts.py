@@ -761,13 +761,16 @@ class ConflictNet:
         at the positions pos (N, 2) [m] the marking was decided at; vel (N, 2) [m/s]. The edges of the robots
         ``avoiding`` (N,) bool are left out: they give way by reciprocal avoidance, not by never closing
         (``docs/crowds.md`` §11)."""
-        src, dst = self.waits_for_edges()
-        if avoiding is not None:
-            keep = ~avoiding[src]
-            src, dst = src[keep], dst[keep]
+        src, dst = self._never_closing_edges(avoiding)
         d = pos[dst] - pos[src]
         dist = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
         return (vel[src, 0] * d[:, 0] + vel[src, 1] * d[:, 1]) / dist
+
+    def _never_closing_edges(self, avoiding: np.ndarray | None) -> np.ndarray:
+        """(2, E') the waits-for edges whose source gives way by never closing: all of them but those of the
+        robots ``avoiding`` (N,) bool (or None: all)."""
+        edges = self.waits_for_edges()
+        return edges if avoiding is None else edges.compress(~avoiding[edges[0]], axis=1)
 
     def _pairing_problems(self) -> tuple[list[str], bool]:
         """Invariant 2 (pairing): |P4| = 2|K|, each P4 robot in exactly one record, partner(partner(i)) = i.
@@ -850,9 +853,7 @@ class ConflictNet:
         if self.settings.give_way:
             closing = self.closing_speeds(pos if self.last_pos is None else self.last_pos, vel, avoiding)
             if np.any(closing > STATIC_SPEED_TOL):
-                src = self.waits_for_edges()[0]
-                if avoiding is not None:
-                    src = src[~avoiding[src]]
+                src = self._never_closing_edges(avoiding)[0]
                 problems.append(f"give way: robots moved toward the robot they wait for: "
                                 f"{src[closing > STATIC_SPEED_TOL][:10]} (closing {closing[closing > 0][:10]})")
         return problems

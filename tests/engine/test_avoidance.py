@@ -11,16 +11,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robpath.engine.avoidance import avoidance_half_planes
+from robpath.engine.avoidance import half_planes, least_change
 from robpath.engine.simulation import Simulation
 from robpath.model import ConflictParams, RobotSpec, Scenario, SimParams, Target, World
 from robpath.model.params import RobotDefaults
 
 
 def planes(rel_pos, rel_vel, own_vel, radius=2.0, share=0.5, horizon=2.0):
-    one = np.array([0])
-    return avoidance_half_planes(one, np.array([rel_pos], float), np.array([rel_vel], float),
-                                 np.array([own_vel], float), np.array([radius]), np.array([share]), horizon)
+    """Robot 0's half-plane against one neighbour at rel_pos, as the simulation builds it for a pair apart."""
+    change, normal = least_change(np.array([rel_pos], float), np.array([rel_vel], float), np.array([radius]),
+                                  horizon)
+    return half_planes(np.array([0]), np.array([own_vel], float), change, normal, np.array([share]))
 
 
 def test_head_on_within_the_horizon_each_robot_steps_to_its_right():
@@ -55,11 +56,6 @@ def test_the_whole_share_asks_twice_the_change():
     whole = planes((4.0, 0.0), (2.0, 0.0), (1.0, 0.0), share=1.0)
     assert whole.normal[0].tolist() == pytest.approx(half.normal[0].tolist())
     assert whole.allow[0] == pytest.approx(half.allow[0] - 0.5)
-
-
-def test_robots_in_contact_get_no_half_plane():
-    p = planes((1.5, 0.0), (2.0, 0.0), (1.0, 0.0))
-    assert len(p.robot) == 0 and p.normal.shape == (0, 2)
 
 
 coordinate = st.floats(-12.0, 12.0, allow_nan=False)
@@ -143,6 +139,14 @@ def test_robots_without_targets_have_nothing_to_avoid_for():
     assert sim._avoidance_reach() == 0.0
     sim.step()
     assert not sim.last_plan.avoiding.any()
+
+
+def test_robots_in_contact_get_no_half_plane():
+    """Touching (centres 3 m apart, radii 1.5 m): the safety cap holds the pair, the avoidance gives it nothing."""
+    sim = moving(head_on())
+    sim.pos[1] = sim.pos[0] + (3.0, 0.0)
+    p = sim._avoidance(sim._sense(), np.ones(sim.n_robots, bool), None)
+    assert len(p.robot) == 0 and p.normal.shape == (0, 2)
 
 
 def test_no_avoidance_for_packed_targets_or_with_a_zero_horizon():

@@ -109,7 +109,8 @@ def test_net_on_invariants_hold_every_step_and_everyone_arrives_safely(name):
     assert sim.metrics.robot_obstacle == 0
     assert sim.metrics.min_robot_clearance > 0.0
     assert sim.conflicts.counters["negotiated"] >= 1, "the robots never came into conflict"
-    # every loser and waiter gave way: never a step toward whom it waits for (the cap makes it exactly 0)
+    # every loser and waiter that gives way by never closing took no step toward whom it waits for (the cap makes
+    # it exactly 0); those bound for spaced targets that follow the field give way by the avoidance instead
     assert r.max_closing <= 1e-12
 
 
@@ -126,11 +127,14 @@ def test_without_give_way_losers_stand_exactly_still_as_in_the_paper(name):
 
 def test_head_on_negotiates_at_most_twice_and_the_loser_gives_way():
     """S1 (the paper's Figs. 12–13): one T3 firing as they meet, and at most one more as they pass side by side
-    (the rotational repulsion makes them pass close); the loser never moves toward the winner in Task 4."""
+    (the rotational repulsion makes them pass close). The targets are spaced, so the loser gives way by taking
+    the whole reciprocal avoidance of its winner (docs/crowds.md §11) in every step of Task 4, and none gives way
+    by never closing: the closing speeds checked are none."""
     r = bundled_run("conflict_head_on", True)
     net = r.sim.conflicts
     assert 1 <= net.counters["negotiated"] <= 2
     assert r.loser_steps > 0, "no robot was ever a loser in Task 4"
+    assert r.avoiding_steps == r.loser_steps + r.waiter_steps
     assert r.max_closing <= 1e-12
     assert net.counters["timeouts"] == 0 and net.counters["swaps"] == 0
     assert r.sim.all_arrived

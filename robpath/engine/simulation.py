@@ -22,6 +22,7 @@ from robpath.engine.avoidance import HalfPlanes, half_planes, least_change
 from robpath.engine.budget import check_robot_pairs
 from robpath.engine.constants import PROGRESS_WINDOW
 from robpath.engine.geometry import DTYPE, ObstaclePairs, build_geometry, first_of_each, length, max_moved, unit_rows
+from robpath.engine.heap import keep_freed_heap
 from robpath.engine.metrics import Metrics
 from robpath.engine.motion import ObstacleMotion
 from robpath.engine.raster import obstacle_index
@@ -88,6 +89,7 @@ class Simulation:
     """
 
     def __init__(self, scenario: Scenario, technique: str | None = None, seed: int | None = None):
+        keep_freed_heap()       # a step's temporary arrays reuse the last step's memory (robpath.engine.heap)
         self.scenario = scenario
         self.technique_name = technique or scenario.technique
         self.seed = scenario.sim.seed if seed is None else seed

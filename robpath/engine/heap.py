@@ -1,11 +1,11 @@
 """Keep the memory a step frees for the next step, on Linux with glibc.
 
-A step allocates and frees hundreds of temporary arrays, a few megabytes in all at 10,000 robots. glibc returns
-the freed top of its heap to the system as soon as more than twice its largest recent ``mmap`` chunk is free,
-so every step faulted the same pages back in: 145,000 page faults in 36 steps of the 10,000-robot benchmark
-world, about 40 % of the step's time (``docs/api.md``, "Speed"). Arrays of up to 32 MB are kept on the heap
-(glibc's largest threshold) and freed heap is returned only when more than 256 MB of it is free, so the process
-holds on to what its largest step used; its peak memory is unchanged.
+A step allocates and frees hundreds of temporary arrays, tens of megabytes in all at 10,000 robots. glibc gives
+the freed top of its heap back to the system as soon as more than twice its largest recent ``mmap`` chunk is
+free, so every step faulted the same pages in again: two builds and 66 steps of the 10,000-robot benchmark world
+took 141,800 page faults against 21,700 with this setting, and 18 ms a step against 11. Arrays of up to 32 MB
+now come from the heap (glibc's largest threshold), and freed heap goes back only once more than 256 MB of it is
+free, so the process holds on to what its largest step used; its peak memory is unchanged.
 
 Elsewhere, or when the user has set glibc's own ``MALLOC_MMAP_THRESHOLD_`` or ``MALLOC_TRIM_THRESHOLD_``, nothing
 is changed.

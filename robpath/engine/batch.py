@@ -33,8 +33,7 @@ from robpath.engine.conflicts import ConflictNet, Transition
 from robpath.engine.geometry import ObstacleGeometry, ObstacleIndex, length, max_moved
 from robpath.engine.metrics import Metrics
 from robpath.engine.report import metrics_dict
-from robpath.engine.simulation import NEIGHBOUR_SKIN, Simulation
-from robpath.model.parking import spaced_targets
+from robpath.engine.simulation import NEIGHBOUR_SKIN, Simulation, target_kinds
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
 
@@ -152,17 +151,15 @@ class WorldBatch(Simulation):
             all_arrived=bool(np.all(arrived[reachable])) and bool(reachable.any()))
 
     # ------------------------------------------------------------- per-world overrides
-    def _spaced_targets(self) -> np.ndarray:
-        """Each world's targets are spaced as a lone run finds them: every world holds the same targets at the same
-        places, so they are found for world 0 and tiled (worlds never see each other's targets)."""
-        if self._spaced is None:
+    def _target_kinds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each world's targets are spaced and open as a lone run finds them: every world holds the same targets
+        at the same places, so they are found for world 0 and tiled (worlds never see each other's targets)."""
+        if self._kinds is None:
             t = self.n_targets_per_world
-            index = self.target_index[self.starts[0]:self.starts[1]]
-            per_target = np.bincount(index.compress(index >= 0), minlength=t)
-            one = spaced_targets(self.target_pos[:t], self.target_radius[:t], per_target,
-                                 float(self.radius.max(initial=0.0)))
-            self._spaced = np.tile(one, self.n_worlds)
-        return self._spaced
+            one = target_kinds(self.target_pos[:t], self.target_radius[:t],
+                               self.target_index[self.starts[0]:self.starts[1]], float(self.radius.max(initial=0.0)))
+            self._kinds = tuple(np.tile(kind, self.n_worlds) for kind in one)
+        return self._kinds
 
     def rng_for(self, rows: np.ndarray) -> _RowStreams:
         return _RowStreams(self._rngs, np.bincount(self.world_of.take(rows), minlength=self.n_worlds))

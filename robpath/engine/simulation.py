@@ -3,7 +3,7 @@
 One step is ``advance(plan())`` once the moving obstacles have moved, and ``plan`` reads top to bottom: the goal
 frame → sense (obstacles and robots within each robot's reach) → record contacts → forces → the Petri net
 decides who must stand still → the technique's steering vector, from its context → heading-angle steering with
-the speed law → the half-gap cap on the motion toward each contact (a robot bound for a spaced target that the cap
+the speed law → the half-gap cap on the motion toward each contact (a robot bound for an open target that the cap
 would hold back, or whose plan leaves a half-plane of its reciprocal avoidance, steers again, to the nearest velocity
 its contacts and half-planes allow). ``advance`` integrates the plan, then arrivals and metrics.
 Everything is deterministic for a scenario and seed. Angles are radians inside, degrees in the model.
@@ -30,7 +30,7 @@ from robpath.engine.steering import steer, wrap_angle, wrap_turned
 from robpath.engine.techniques import StepContext, Surroundings, make_technique
 from robpath.engine.techniques.base import MODE_DESCENDING
 from robpath.model.obstacles import translated
-from robpath.model.parking import spaced_targets
+from robpath.model.parking import open_targets, spaced_targets
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
 from robpath.model.shapes import bounding_box
@@ -40,10 +40,10 @@ SAFETY_FRACTION = 0.5     # v·Δt ≤ ½·c_min: two robots closing on each oth
 CONTACT_FLOOR = 1e-6      # [m] the cap keeps gaps above this; at or below it a robot may only move along or away
 NEIGHBOUR_SKIN = 0.5      # [m] margin of the robot-pair list, rebuilt once some robot has moved half of it
 STUCK_FRACTION = 1 / 30   # net displacement below this share of v_max·W·Δt is no progress (W = PROGRESS_WINDOW)
-HELD_SHARE = 0.9          # a robot bound for a spaced target that the cap would slow below this share of its
+HELD_SHARE = 0.9          # a robot bound for an open target that the cap would slow below this share of its
                           # planned speed takes the nearest velocity its contacts allow (docs/crowds.md §10)
 SPACED_VORTEX_SHARE = 0.5  # without the avoidance, the share of field.robot_vortex that turns a robot bound for
-                          # a spaced target (§10)
+                          # an open target (§10, §12)
 AVOIDING_VORTEX_SHARE = 0.25  # with the avoidance, the share of field.robot_vortex that turns such a robot (§11)
 AVOIDANCE_SHARE = 0.5     # the share of the reciprocal avoidance a robot takes against one that avoids too (§11)
 PROJECTION_SWEEPS = 8     # averaged projections onto the contacts' half-planes (Cimmino's method)
@@ -111,7 +111,7 @@ class Simulation:
         self.target_radius = np.array([t.radius for t in scenario.targets], DTYPE)
         index_of = {tid: k for k, tid in enumerate(self.target_ids)}
         self.target_index = np.array([index_of.get(r.target, -1) for r in robots], np.intp)
-        self._spaced: np.ndarray | None = None        # spaced_targets(), found again when the targets change
+        self._kinds: tuple[np.ndarray, np.ndarray] | None = None   # _target_kinds(), found again when they change
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         self.step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, self.step_reach)
@@ -248,7 +248,7 @@ class Simulation:
         new_index = np.array([index_of.get(t, -1) if t is not None else -1 for t in robot_targets], np.intp)
         changed = new_index != self.target_index
         self.target_index = new_index
-        self._spaced = None
+        self._kinds = None
         has = new_index >= 0
         rho = np.full(self.n_robots, np.inf)
         rho[has] = np.hypot(*(self.target_pos[new_index[has]] - self.pos[has]).T)
@@ -457,19 +457,19 @@ class Simulation:
 
     def _avoiding(self, active: np.ndarray) -> np.ndarray:
         """(N,) bool: the robots that avoid the others reciprocally this step (``docs/crowds.md`` §11), unless
-        ``field.robot_horizon`` is 0: the navigating ones bound for spaced targets that follow the field. A robot
+        ``field.robot_horizon`` is 0: the navigating ones bound for open targets that follow the field. A robot
         that follows a wall or walks at random escapes by the escape layer's rules, and the avoidance only held
         it back: two robots swapping through a corridor with the net off never both got home."""
         if self.scenario.field.robot_horizon <= 0 or len(self.target_pos) == 0 or self.n_robots < 2:
             return np.zeros(self.n_robots, bool)
-        return active & self._bound_for_spaced(self.target_index) & (self.mode == MODE_DESCENDING)
+        return active & self._bound_for_open(self.target_index) & (self.mode == MODE_DESCENDING)
 
     def _avoidance_reach(self) -> float:
         """[m] the centre distance within which two robots could touch within the horizon of the reciprocal
-        avoidance at top speed, or 0 when no robot avoids (no horizon, or no robot bound for a spaced target)."""
+        avoidance at top speed, or 0 when no robot avoids (no horizon, or no robot bound for an open target)."""
         horizon = self.scenario.field.robot_horizon
         if (horizon <= 0 or self.n_robots < 2 or len(self.target_pos) == 0
-                or not self._bound_for_spaced(self.target_index).any()):
+                or not self._bound_for_open(self.target_index).any()):
             return 0.0
         return 2 * float(self.radius.max()) + 2 * float(self.max_speed.max()) * horizon
 
@@ -478,7 +478,7 @@ class Simulation:
         that could reach them within the horizon τ (``field.robot_horizon``) at top speed.
 
         A robot takes half of the avoidance of a robot that avoids too, and the whole of it against any other
-        (parked, standing, hand-driven or bound for a packed target) and against a robot it gives way to in the
+        (parked, standing, hand-driven or bound for a target that is not open) and against a robot it gives way to in the
         Petri net (``give_way`` (2, E), robot → robot it waits for, or None): a loser or a waiter keeps out of
         the way of the robots it waits for over τ, while they go on as if it were not waiting. Each pair's
         change is found once and shared by its two robots (their normals are opposite); the pairs are those
@@ -508,7 +508,7 @@ class Simulation:
 
     def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
                                   held_back: np.ndarray):
-        """(rows (R,), velocities (R, 2) [m/s]): for the robots bound for spaced targets that are ``held_back``
+        """(rows (R,), velocities (R, 2) [m/s]): for the robots bound for open targets that are ``held_back``
         (N,) bool (those the cap would slow a lot) or whose plan leaves one of their half-planes of avoidance
         ``planes`` (``_avoidance``), the velocity nearest the planned one, ``speed`` (N,) along ``steer_by``
         (N, 2), that keeps to every half-plane and that the directional cap allows toward every contact
@@ -520,9 +520,9 @@ class Simulation:
         only the part into them: the robot slides round its neighbours as ORCA's agents do. It is found by
         PROJECTION_SWEEPS averaged projections onto the violated half-planes and the disc of the planned speed
         (Cimmino's method, all robots at once), which need not land exactly inside them: safety does not rest on
-        it, the cap still acts on the heading the robot turns to. Among packed targets the order in which robots
-        park decides which targets stay reachable, and changing how robots pass there lost doorway robots, so
-        robots bound for packed targets steer as before.
+        it, the cap still acts on the heading the robot turns to. Among packed targets that are not open (a
+        lattice) the order in which robots park decides which targets stay reachable, and changing how robots pass
+        there lost doorway robots, so robots bound for them steer as before (``docs/crowds.md`` §12).
         """
         none = np.empty(0, np.intp), steer_by[:0]
         if len(self.target_pos) == 0 or not (held_back.any() or len(planes.robot)):
@@ -533,7 +533,7 @@ class Simulation:
             outside = -(wanted[:, 0].take(planes.robot) * planes.normal[:, 0]
                         + wanted[:, 1].take(planes.robot) * planes.normal[:, 1]) > planes.allow
             leaves[planes.robot.compress(outside)] = True
-        rows = np.flatnonzero((held_back & self._bound_for_spaced(self.target_index)) | leaves)
+        rows = np.flatnonzero((held_back & self._bound_for_open(self.target_index)) | leaves)
         if len(rows) == 0:
             return none
         robot = np.concatenate([contacts[0], planes.robot])
@@ -860,7 +860,7 @@ class Simulation:
         """(P,) the weight of the rotational part of ``other``'s push on ``robot``, or None for none.
 
         Round each other, not round a robot already home: circling a parked robot only orbits it. A robot bound
-        for a spaced target turns with AVOIDING_VORTEX_SHARE of the weight while it avoids the others
+        for an open target turns with AVOIDING_VORTEX_SHARE of the weight while it avoids the others
         reciprocally (``field.robot_horizon`` > 0): the avoidance picks the side to pass on, and half the weight
         only swung it wide, but with none two robots met exactly head on slow down toward each other for ever
         (``docs/crowds.md`` §11). Without the avoidance, in the modified form, whose push is bounded to the
@@ -872,11 +872,11 @@ class Simulation:
         weight = np.where(self.arrived.take(other), 0.0, f.robot_vortex)
         if not len(self.target_pos):
             return weight
-        spaced = self._bound_for_spaced(self.target_index.take(robot))
+        bound = self._bound_for_open(self.target_index.take(robot))
         if f.robot_horizon > 0:
-            return np.where(spaced, AVOIDING_VORTEX_SHARE * weight, weight)
+            return np.where(bound, AVOIDING_VORTEX_SHARE * weight, weight)
         if f.robot_bounded_push and self.technique.repulsion == "modified":
-            return np.where(spaced, SPACED_VORTEX_SHARE * weight, weight)
+            return np.where(bound, SPACED_VORTEX_SHARE * weight, weight)
         return weight
 
     def _goal_distance_past(self, robot: np.ndarray, other: np.ndarray, rho_g: np.ndarray) -> np.ndarray:
@@ -888,18 +888,18 @@ class Simulation:
         eighty-fold, and the robots still coming cannot slip into the gaps between them. Safety does not rest
         on the repulsion: the directional cap keeps every gap above the contact floor.
 
-        A robot parked on another, spaced target (``_spaced_targets``) is a post in a gate the robot must pass.
+        A robot parked on another, spaced target (``_bound_for_spaced``) is a post in a gate the robot must pass.
         Its push uses how much farther from the goal the robot is than the post, max(ρ_g − d, L_g) with d the
         post's distance from the robot's goal, so beside it the push is about the paper's, not (ρ_g/L_g)^n
         times it: that magnification made shallow minima in the gates of a parked lattice (``docs/crowds.md``
         §8). Among packed targets the parked robots form a wall with no gate to pass, and the stiff push stays.
 
-        The push of a robot that is not parked, on a robot bound for a spaced target, uses ρ_g no larger than
+        The push of a robot that is not parked, on a robot bound for an open target (``_bound_for_open``), uses ρ_g no larger than
         L_g or the centre distance within which robots push at all, ρ0,r + r_i + r_j, whichever is smaller: its
         factor is at most 1, the paper's push, and at most a post's, not hundreds of times the paper's far from
         the goal, where robots passing each other in a crowd bounced from side to side (``docs/crowds.md`` §9,
-        §10). Robots bound for packed targets keep the whole factor: softer traffic there changed which targets
-        filled first. ``field.robot_bounded_push: false`` gives the paper's factor.
+        §10, §12). Robots bound for the other packed targets keep the whole factor: softer traffic there changed
+        which targets filled first. ``field.robot_bounded_push: false`` gives the paper's factor.
         """
         rho = rho_g.take(robot)
         k = self.target_index.take(robot)
@@ -907,7 +907,7 @@ class Simulation:
             return rho
         parked = self.arrived.take(other) & (k >= 0)
         f = self.scenario.field
-        bound = self._bound_for_spaced(k) & ~self.arrived.take(other)
+        bound = self._bound_for_open(k) & ~self.arrived.take(other)
         if f.robot_bounded_push and bound.any():
             reach = f.robot_rho0 + self.radius.take(robot) + self.radius.take(other)
             rho = np.where(bound, np.minimum(rho, np.minimum(reach, f.length_scale)), rho)
@@ -921,18 +921,22 @@ class Simulation:
         beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), f.length_scale)
         return np.where(own, past, np.where(post, np.minimum(rho, beyond), rho))
 
-    def _spaced_targets(self) -> np.ndarray:
-        """(T,) bool: ``parking.spaced_targets`` of this run's targets, found once and again when they change."""
-        if self._spaced is None:
-            per_target = np.bincount(self.target_index.compress(self.target_index >= 0),
-                                     minlength=len(self.target_pos))
-            self._spaced = spaced_targets(self.target_pos, self.target_radius, per_target,
-                                          float(self.radius.max(initial=0.0)))
-        return self._spaced
+    def _target_kinds(self) -> tuple[np.ndarray, np.ndarray]:
+        """((T,) spaced, (T,) open) bool: ``parking.spaced_targets`` and ``parking.open_targets`` of this run's
+        targets (``target_kinds``), found once and again when they change."""
+        if self._kinds is None:
+            self._kinds = target_kinds(self.target_pos, self.target_radius, self.target_index,
+                                       float(self.radius.max(initial=0.0)))
+        return self._kinds
 
     def _bound_for_spaced(self, target_index: np.ndarray) -> np.ndarray:
         """(len(target_index),) bool: the entries that name a spaced target (−1, no target, is not spaced)."""
-        return (target_index >= 0) & self._spaced_targets().take(np.maximum(target_index, 0))
+        return (target_index >= 0) & self._target_kinds()[0].take(np.maximum(target_index, 0))
+
+    def _bound_for_open(self, target_index: np.ndarray) -> np.ndarray:
+        """(len(target_index),) bool: the entries that name an open target, one that every order of parking
+        leaves open: a spaced target, or a packed one in a row or a ring (``parking.open_targets``)."""
+        return (target_index >= 0) & self._target_kinds()[1].take(np.maximum(target_index, 0))
 
     def _surroundings(self) -> Surroundings:
         """What a technique may read of the run at any moment (``Surroundings``)."""
@@ -1014,3 +1018,12 @@ def _without_sources(edges: np.ndarray | None, sources: np.ndarray) -> np.ndarra
     if edges is None or not sources.any():
         return edges
     return edges.compress(~sources.take(edges[0]), axis=1)
+
+
+def target_kinds(target_pos: np.ndarray, target_radius: np.ndarray, target_index: np.ndarray,
+                 robot_radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """((T,) spaced, (T,) open) bool of the targets at ``target_pos`` (T, 2) [m] with ``target_radius`` (T,) [m]
+    for the robots bound for them, ``target_index`` (N,) (−1: none), the largest of radius ``robot_radius`` [m]."""
+    per_target = np.bincount(target_index.compress(target_index >= 0), minlength=len(target_pos))
+    return (spaced_targets(target_pos, target_radius, per_target, robot_radius),
+            open_targets(target_pos, target_radius, per_target, robot_radius))

@@ -8,7 +8,7 @@ takes all 81 robots of 0.2 m sent to it (83).
 
 Targets for one robot each can be packed too: when the robots parked on two neighbouring targets leave a gap
 narrower than a robot, the parked robots are a wall, and a target whose neighbours fill first cannot be reached
-(``spaced_targets``).
+(``spaced_targets``), unless the packed targets form a row or a ring (``open_targets``).
 """
 
 from __future__ import annotations
@@ -17,6 +17,8 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 RIM_PER_ROBOT = 3.4          # rim length a parked robot takes, in robot radii
@@ -37,26 +39,67 @@ def rim_capacity(target_radius: float, robot_radius: float) -> int:
     return int(2 * math.pi * target_radius / (RIM_PER_ROBOT * robot_radius))
 
 
+def _tight_pairs(positions: np.ndarray, radii: np.ndarray, robot_radius: float):
+    """(a (P,), b (P,), clear (P,) [m]) the pairs of targets whose parked robots may leave less than a robot's
+    width between them, and how far apart their circles are, |p_a − p_b| − R_a − R_b.
+
+    A robot parks anywhere in its target's circle, so two robots parked on targets a and b leave a gap of at least
+    clear − 2r; a robot of radius r passes when that is 2r or more."""
+    if len(positions) < 2:
+        empty = np.empty(0, np.intp)
+        return empty, empty, np.empty(0)
+    width = 2 * robot_radius
+    reach = 2 * width + 2 * float(radii.max())       # farther apart than this, any two targets leave room
+    a, b = cKDTree(positions).query_pairs(reach, output_type="ndarray").T
+    clear = np.hypot(*(positions[a] - positions[b]).T) - radii[a] - radii[b]
+    tight = clear - width < width
+    return a[tight], b[tight], clear[tight]
+
+
 def spaced_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: np.ndarray,
                    robot_radius: float) -> np.ndarray:
     """(T,) bool: the targets where a robot parks alone and leaves room for any robot to pass between it and the
     robot parked on any other target.
 
-    positions (T, 2) [m], radii (T,) [m], robots_per_target (T,) int, robot_radius [m] the largest robot's. A robot
-    parks anywhere in its target's circle, so two robots parked on targets a and b leave a gap of at least
-    |p_a − p_b| − R_a − R_b − 2r; a robot of radius r passes when that is 2r or more. A target shared by several
-    robots fills from its rim (``rim_capacity``), so it is never spaced.
+    positions (T, 2) [m], radii (T,) [m], robots_per_target (T,) int, robot_radius [m] the largest robot's
+    (``_tight_pairs`` says when robots pass). A target shared by several robots fills from its rim
+    (``rim_capacity``), so it is never spaced.
     """
     positions = np.asarray(positions, float).reshape(-1, 2)
     radii = np.asarray(radii, float)
     spaced = np.asarray(robots_per_target) <= 1
-    if len(positions) < 2:
-        return spaced
-    width = 2 * robot_radius
-    reach = 2 * width + 2 * float(radii.max())       # farther apart than this, any two targets leave room
-    a, b = cKDTree(positions).query_pairs(reach, output_type="ndarray").T
-    gap = np.hypot(*(positions[a] - positions[b]).T) - radii[a] - radii[b] - width
-    tight = gap < width
-    spaced[a[tight]] = False
-    spaced[b[tight]] = False
+    a, b, _ = _tight_pairs(positions, radii, robot_radius)
+    spaced[a] = False
+    spaced[b] = False
     return spaced
+
+
+def open_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: np.ndarray,
+                 robot_radius: float) -> np.ndarray:
+    """(T,) bool: the targets that every order of parking leaves open to their robots: the spaced ones, and those
+    of the chains of packed targets.
+
+    Packed targets too close for a robot to pass between their parked robots (``_tight_pairs``) join into
+    clusters. A cluster is a chain, a row or a ring of targets, when each of its targets is for one robot at most
+    and has at most two such neighbours, whose parked robots leave it a way in: a robot coming at the target
+    passes a neighbour's robot parked anywhere in its circle only at an angle of asin(2r / clear) or more from
+    the neighbour's direction, so each neighbour closes a sector of twice that, and the two sectors must not close
+    the whole circle. In a chain no order of parking walls a target in. In a lattice it does: a target whose four
+    neighbours fill first cannot be reached, so there the order in which robots arrive decides who gets home.
+    """
+    positions = np.asarray(positions, float).reshape(-1, 2)
+    radii = np.asarray(radii, float)
+    per_target = np.asarray(robots_per_target)
+    spaced = spaced_targets(positions, radii, per_target, robot_radius)
+    a, b, clear = _tight_pairs(positions, radii, robot_radius)
+    n = len(positions)
+    if len(a) == 0:
+        return spaced
+    closed = 2 * np.arcsin(np.minimum(1.0, 2 * robot_radius / np.maximum(clear, 1e-12)))
+    ends = np.concatenate([a, b])
+    degree = np.bincount(ends, minlength=n)
+    sector = np.bincount(ends, weights=np.concatenate([closed, closed]), minlength=n)
+    link = (degree <= 2) & (sector < 2 * np.pi) & (per_target <= 1)
+    _, cluster = connected_components(coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n)), directed=False)
+    broken = np.bincount(cluster, weights=~link, minlength=cluster.max() + 1) > 0
+    return spaced | ~broken[cluster]

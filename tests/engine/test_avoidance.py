@@ -89,16 +89,20 @@ def test_two_robots_that_each_take_half_are_apart_for_the_horizon(px, py, ax, ay
 
 
 # ------------------------------------------------------------------ in the simulation
-def head_on(spaced: bool = True, horizon: float | None = None, net: bool = False) -> Simulation:
+def head_on(packing: str | None = None, horizon: float | None = None, net: bool = False) -> Simulation:
     """Two robots 8 m apart heading at each other, bound for targets 40 m behind each other (spaced: no other
-    target near); with ``spaced`` False a third robot's target lies 4 m from the first one's, which packs it.
-    ``horizon``: field.robot_horizon, None for the default."""
+    target near). With ``packing`` "row", a third robot's target lies 4 m from the first one's, which packs it in
+    a row of two (open: ``parking.open_targets``); with "cluster", two more targets 4 m from it on two other
+    sides give it three packed neighbours, a cluster that is not open. ``horizon``: field.robot_horizon, None
+    for the default."""
     robots = [RobotSpec("a", (20.0, 30.0), heading=0.0, target="ta"),
               RobotSpec("b", (28.0, 30.0), heading=180.0, target="tb")]
     targets = [Target("ta", (60.0, 30.0), 0.5), Target("tb", (-12.0, 30.0), 0.5)]
-    if not spaced:
+    if packing:
         robots.append(RobotSpec("c", (5.0, 5.0), target="tc"))
         targets.append(Target("tc", (60.0, 34.0), 0.5))
+    if packing == "cluster":
+        targets += [Target("td", (60.0, 26.0), 0.5), Target("te", (64.0, 30.0), 0.5)]
     return Simulation(Scenario(
         world=World(80.0, 60.0, walls=False), sim=SimParams(dt=0.25, max_steps=400),
         conflicts=ConflictParams(enabled=net), robots=tuple(robots), targets=tuple(targets),
@@ -149,9 +153,12 @@ def test_robots_in_contact_get_no_half_plane():
     assert len(p.robot) == 0 and p.normal.shape == (0, 2)
 
 
-def test_no_avoidance_for_packed_targets_or_with_a_zero_horizon():
-    """Packed by c's target, a's target takes no avoidance; b's stays spaced. A zero horizon turns it off."""
-    assert moving(head_on(spaced=False))._avoiding(np.ones(3, bool)).tolist() == [False, True, False]
+def test_no_avoidance_for_packed_targets_that_are_not_open_or_with_a_zero_horizon():
+    """In a cluster that is not a row or a ring, a's packed target takes no avoidance; b's stays spaced. In a row
+    of two with c's target, a's is open and a avoids as b does (c, not active here, does not). A zero horizon
+    turns it off."""
+    assert moving(head_on("cluster"))._avoiding(np.ones(3, bool)).tolist() == [False, True, False]
+    assert moving(head_on("row"))._avoiding(np.array([True, True, False])).tolist() == [True, True, False]
     assert not moving(head_on(horizon=0.0))._avoiding(np.ones(2, bool)).any()
 
 

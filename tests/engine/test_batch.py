@@ -68,12 +68,14 @@ def test_generated_worlds_batched_equal_alone():
     assert len({r["per_robot"][0]["path_length"] for r in reports}) > 1, "the seeds should make a difference"
 
 
-def test_spaced_targets_are_found_within_each_world():
+def test_spaced_and_open_targets_are_found_within_each_world():
     """Every world of a batch holds the same targets at the same places; seen together they would all be packed,
-    and the robots parked on them would push with the stiff factor that a lone run does not use."""
-    from robpath.engine.crowdbench import random_swap_world
+    and the robots parked on them would push with the stiff factor that a lone run does not use. A ring of packed
+    targets seen together with its copies would not be a ring, and its robots would not avoid each other."""
+    from robpath.engine.crowdbench import circle_world, random_swap_world
 
     _check_batch_equals_alone(random_swap_world(16).scenario, [0, 1], None, 400)
+    _check_batch_equals_alone(circle_world(12).scenario, [0, 1], None, 400)
 
 
 def test_worlds_are_frozen_once_over():

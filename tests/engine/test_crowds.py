@@ -61,12 +61,17 @@ def test_crowd_gets_every_robot_home_without_a_contact(world):
 
 def test_circle_swap_is_about_as_fast_as_straight_lines_allow():
     """40 robots on a 64 m circle: the straight swap takes 32 s at 2 m/s; the crowd, passing on the right, is
-    home within 2.5 times that (about 71 s measured) and the mean path within 1.6 times the straight line."""
+    home within twice that and the mean path within 1.3 times the straight line. Its targets, 5 m apart, are
+    packed but a ring, so its robots avoid each other reciprocally (§12): 56 s and 1.13 measured, against 70.75 s
+    and 1.55 when they steered as robots bound for a lattice do. The doorway's lattice is not open."""
     sim, track, _ = run_checked(circle_world(40).scenario)
     m = measure(track, sim.target_pos[sim.target_index], sim.radius, sim.dt, sim.target_radius[sim.target_index])
     straight = np.hypot(*(sim.target_pos[sim.target_index] - track[0]).T).max() / 2.0
-    assert m["last_arrival_s"] <= 2.5 * straight
-    assert m["path_ratio_mean"] <= 1.6
+    assert m["last_arrival_s"] <= 2.0 * straight
+    assert m["path_ratio_mean"] <= 1.3
+    ring, lattice = Simulation(circle_world(40).scenario), Simulation(doorway_world(6).scenario)
+    assert ring._target_kinds()[1].all() and not ring._target_kinds()[0].any()
+    assert not lattice._target_kinds()[1].any()
 
 
 def test_measure_counts_contact_episodes_and_the_deepest_overlap():
@@ -194,7 +199,8 @@ def _two_robots_passing(packed: bool) -> Simulation:
     """A robot 30 m from its goal and a moving robot 3.5 m beside it (0.5 m rim to rim), bound for a target
     far away: the crowd benchmark's robots. With ``packed``, a third robot's target lies 5 m from the first
     robot's, too close for a robot to pass between robots parked on the two, so the first robot's target is
-    packed."""
+    packed, and two more targets 5 m from it on two other sides make a cluster that is not a row or a ring
+    (not open: ``parking.open_targets``)."""
     from robpath.engine.crowdbench import CRUISE, DT, RADIUS, SENSOR, TARGET_RADIUS, TURN_RATE
     from robpath.model import ConflictParams, RobotSpec, Scenario, SimParams, Target, World
     from robpath.model.params import RobotDefaults
@@ -204,7 +210,8 @@ def _two_robots_passing(packed: bool) -> Simulation:
     targets = [Target("tm", (10.0, 20.0), TARGET_RADIUS), Target("to", (70.0, 70.0), TARGET_RADIUS)]
     if packed:
         robots.append(RobotSpec("q", (70.0, 10.0), target="tq"))
-        targets.append(Target("tq", (10.0, 25.0), TARGET_RADIUS))
+        targets += [Target("tq", (10.0, 25.0), TARGET_RADIUS), Target("tr", (10.0, 15.0), TARGET_RADIUS),
+                    Target("ts", (5.0, 20.0), TARGET_RADIUS)]
     return Simulation(Scenario(world=World(80.0, 80.0, walls=False), sim=SimParams(dt=DT),
                                conflicts=ConflictParams(enabled=True), robot_defaults=RobotDefaults(
                                    radius=RADIUS, max_speed=CRUISE, max_turn_rate=TURN_RATE, sensor_range=SENSOR),
@@ -213,12 +220,12 @@ def _two_robots_passing(packed: bool) -> Simulation:
 
 def test_a_moving_robot_pushes_one_bound_for_a_spaced_target_with_a_bounded_factor():
     """The goal distance in the modified push of a moving robot is at most L_g = 1 m: 30 m from its goal, the
-    factor is 1, the paper's push, instead of 30² = 900. A robot bound for a packed target keeps the whole
-    factor."""
+    factor is 1, the paper's push, instead of 30² = 900. A robot bound for a packed target that is not open
+    keeps the whole factor."""
     for packed, expected in ((False, 1.0), (True, 30.0)):
         sim = _two_robots_passing(packed)
         assert not sim.arrived.any()
-        assert bool(sim._spaced_targets()[0]) is not packed
+        assert bool(sim._target_kinds()[0][0]) is not packed
         _, rho_g, _ = sim._goal_frame()
         assert rho_g[0] == pytest.approx(30.0)
         scaled = sim._goal_distance_past(np.array([0]), np.array([1]), rho_g)
@@ -236,7 +243,7 @@ def test_with_a_map_sized_length_scale_the_bound_is_the_push_reach():
 
 
 def test_a_robot_bound_for_a_spaced_target_turns_with_a_quarter_of_the_weight_while_it_avoids():
-    """field.robot_vortex is 4: a robot bound for a packed target turns round a moving robot with 4, one bound
+    """field.robot_vortex is 4: a robot bound for a packed target that is not open turns round a moving robot with 4, one bound
     for a spaced target, which avoids the others reciprocally, with 1; round a parked robot neither does.
     Without the avoidance (robot_horizon 0) the spaced one turns with 2 (§10), and without the bounded push as
     well, with 4."""
@@ -280,7 +287,7 @@ def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
     """Robot m pressed against robot o (0.1 mm rim to rim, o due north of it), planning 2 m/s along (1, 1): the
     cap allows it only a = ½·(0.1 mm − 1 µm)/0.25 s = 0.198 mm/s toward o, so the nearest allowed velocity is
     (√2, a): the motion into o is taken out, the motion along it kept, and m slides east along o instead of
-    standing. A robot not held back, or bound for a packed target, keeps its plan."""
+    standing. A robot not held back, or bound for a packed target that is not open, keeps its plan."""
     for packed in (False, True):
         sim = _two_robots_passing(packed)
         contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0))

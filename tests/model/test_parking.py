@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from robpath.model.parking import RIM_PER_ROBOT, rim_capacity, rim_room_radius
@@ -17,3 +18,59 @@ def test_the_rim_room_of_hand_worked_cases():
     assert rim_room_radius([0.3, 0.3]) == pytest.approx(2 * 3.4 * 0.3 / (2 * math.pi))
     r = rim_room_radius([0.3] * 40)
     assert rim_capacity(r + 1e-9, 0.3) == 40 and RIM_PER_ROBOT == 3.4
+
+
+# Robots of 1.5 m on targets of 0.5 m, as in the crowd benchmark: two targets 5 m apart leave their parked robots
+# 5 − 1 − 3 = 1 m, too little for a 3 m robot, so they are packed; 8 m apart they are spaced.
+R_TARGET, R_ROBOT = 0.5, 1.5
+
+
+def _open(positions, per_target=None):
+    from robpath.model.parking import open_targets
+
+    positions = np.asarray(positions, float)
+    per = np.ones(len(positions), int) if per_target is None else np.asarray(per_target)
+    return open_targets(positions, np.full(len(positions), R_TARGET), per, R_ROBOT)
+
+
+def _ring(n: int, chord: float, centre=(0.0, 0.0)):
+    radius = chord / (2 * math.sin(math.pi / n))
+    angle = 2 * np.pi * np.arange(n) / n
+    return np.column_stack([np.cos(angle), np.sin(angle)]) * radius + centre
+
+
+def _lattice(cols: int, rows: int, spacing: float, origin=(0.0, 0.0)):
+    xs, ys = np.meshgrid(np.arange(cols) * spacing, np.arange(rows) * spacing)
+    return np.column_stack([xs.ravel(), ys.ravel()]) + origin
+
+
+def test_a_ring_and_a_row_of_packed_targets_are_open():
+    """Twelve targets on a ring, 5 m apart along it: each has two packed neighbours (the next but one is 9.66 m
+    away, spaced), and each neighbour's robot closes 2·asin(3 / 4) = 97.2° of the ways in, 194.4° of 360° in
+    all. A row's end has one neighbour. No order of parking walls a robot out of its target."""
+    ring = _ring(12, 5.0)
+    assert np.hypot(*(ring[2] - ring[0])) == pytest.approx(9.659, abs=1e-3)
+    assert _open(ring).all()
+    assert _open(_lattice(4, 1, 5.0)).all()
+
+
+def test_a_lattice_of_packed_targets_is_not_open_not_even_at_its_corners():
+    """3 × 4 targets 5 m apart (the doorway's): the two inner ones have four packed neighbours and are walled in
+    once those fill, so the order of parking matters for the whole cluster, corners included."""
+    assert not _open(_lattice(3, 4, 5.0)).any()
+
+
+def test_a_chain_is_not_open_when_its_neighbours_nearly_touch_or_a_target_is_shared():
+    """3.5 m apart, two parked neighbours may stand 2.5 m from the middle target's circle, less than the 3 m
+    robot: each closes 180° and together they wall it in. A target two robots share fills from its rim, which
+    makes its whole row a matter of order."""
+    assert not _open(_lattice(3, 1, 3.5)).any()
+    assert not _open(_lattice(4, 1, 5.0), per_target=[1, 2, 1, 1]).any()
+
+
+def test_spaced_targets_are_open_and_each_cluster_is_judged_alone():
+    ring, lattice = _ring(12, 5.0), _lattice(3, 4, 5.0, origin=(100.0, 0.0))
+    lone = np.array([[0.0, 100.0], [8.0, 100.0]])                 # 8 m apart: spaced
+    found = _open(np.concatenate([ring, lattice, lone]))
+    assert found.tolist() == [True] * 12 + [False] * 12 + [True, True]
+    assert _open(lone[:1]).tolist() == [True]

@@ -40,20 +40,20 @@ def rim_capacity(target_radius: float, robot_radius: float) -> int:
 
 
 def _tight_pairs(positions: np.ndarray, radii: np.ndarray, robot_radius: float):
-    """(a (P,), b (P,), clear (P,) [m]) the pairs of targets whose parked robots may leave less than a robot's
-    width between them, and how far apart their circles are, |p_a − p_b| − R_a − R_b.
+    """(a (P,), b (P,), distance (P,) [m]) the pairs of targets whose parked robots may leave less than a robot's
+    width between them, and the distance between their centres.
 
     A robot parks anywhere in its target's circle, so two robots parked on targets a and b leave a gap of at least
-    clear − 2r; a robot of radius r passes when that is 2r or more."""
+    |p_a − p_b| − R_a − R_b − 2r; a robot of radius r passes when that is 2r or more."""
     if len(positions) < 2:
         empty = np.empty(0, np.intp)
         return empty, empty, np.empty(0)
     width = 2 * robot_radius
     reach = 2 * width + 2 * float(radii.max())       # farther apart than this, any two targets leave room
     a, b = cKDTree(positions).query_pairs(reach, output_type="ndarray").T
-    clear = np.hypot(*(positions[a] - positions[b]).T) - radii[a] - radii[b]
-    tight = clear - width < width
-    return a[tight], b[tight], clear[tight]
+    distance = np.hypot(*(positions[a] - positions[b]).T)
+    tight = distance - radii[a] - radii[b] - width < width
+    return a[tight], b[tight], distance[tight]
 
 
 def spaced_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: np.ndarray,
@@ -81,24 +81,25 @@ def open_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: np
 
     Packed targets too close for a robot to pass between their parked robots (``_tight_pairs``) join into
     clusters. A cluster is a chain, a row or a ring of targets, when each of its targets is for one robot at most
-    and has at most two such neighbours, whose parked robots leave it a way in: a robot coming at the target
-    passes a neighbour's robot parked anywhere in its circle only at an angle of asin(2r / clear) or more from
-    the neighbour's direction, so each neighbour closes a sector of twice that, and the two sectors must not close
-    the whole circle. In a chain no order of parking walls a target in. In a lattice it does: a target whose four
+    and has at most two such neighbours, whose parked robots leave it a way in. A neighbour's robot parks
+    anywhere in its circle, so at least D = |p_a − p_b| − R_b from the target's centre; a robot of radius r
+    coming straight at the centre passes it only at an angle of asin(2r / D) or more from its direction. Each
+    neighbour closes a sector of twice that, and the two sectors must not close the whole circle. In a chain no order of parking walls a target in. In a lattice it does: a target whose four
     neighbours fill first cannot be reached, so there the order in which robots arrive decides who gets home.
     """
     positions = np.asarray(positions, float).reshape(-1, 2)
     radii = np.asarray(radii, float)
     per_target = np.asarray(robots_per_target)
     spaced = spaced_targets(positions, radii, per_target, robot_radius)
-    a, b, clear = _tight_pairs(positions, radii, robot_radius)
+    a, b, distance = _tight_pairs(positions, radii, robot_radius)
     n = len(positions)
     if len(a) == 0:
         return spaced
-    closed = 2 * np.arcsin(np.minimum(1.0, 2 * robot_radius / np.maximum(clear, 1e-12)))
     ends = np.concatenate([a, b])
+    nearest = np.concatenate([distance - radii[b], distance - radii[a]])      # D, seen from a, then from b
+    closed = 2 * np.arcsin(np.minimum(1.0, 2 * robot_radius / np.maximum(nearest, 1e-12)))
     degree = np.bincount(ends, minlength=n)
-    sector = np.bincount(ends, weights=np.concatenate([closed, closed]), minlength=n)
+    sector = np.bincount(ends, weights=closed, minlength=n)
     link = (degree <= 2) & (sector < 2 * np.pi) & (per_target <= 1)
     _, cluster = connected_components(coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n)), directed=False)
     broken = np.bincount(cluster, weights=~link, minlength=cluster.max() + 1) > 0

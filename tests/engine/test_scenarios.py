@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,6 +11,8 @@ import reference as ref
 
 from robpath.engine.simulation import Simulation
 from robpath.model import ConflictParams, FieldParams, PointObstacle, RobotSpec, Scenario, Target, World
+
+REPO = Path(__file__).resolve().parents[2]
 
 
 def run_until_arrived(sim: Simulation, max_steps: int, each=None) -> int:
@@ -125,3 +128,21 @@ def test_head_on_both_arrive_without_touching(technique):
     assert min(gaps) < 1.0                       # they did meet and pass each other
     assert sim.metrics.robot_robot == 0
     assert sim.metrics.min_robot_clearance > 0.0
+
+
+def test_the_five_robot_room_crosses_without_detours():
+    """scenarios/real_five_robots.yaml headless: five robots 1 m apart cross 5 m to a row of targets 1 m apart.
+    Those targets are packed, and their robots pushed each other with the factor (ρ_g/L_g)² = 25 five metres out:
+    the robots scattered and looped round the room, one drove 29.1 m, and the last arrived after 742 steps. The
+    row is open (``parking.open_targets``), so they push with the paper's factor and avoid each other
+    reciprocally (docs/crowds.md §12): 253 steps, the longest path 6.4 m, measured."""
+    from robpath.io import load_scenario
+
+    sim = Simulation(load_scenario(REPO / "scenarios" / "real_five_robots.yaml"))
+    straight = np.hypot(*(sim.target_pos[sim.target_index] - sim.pos).T) - sim.target_radius[sim.target_index]
+    for _ in range(400):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived and sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+    assert np.all(sim.metrics.path_length <= 1.5 * straight)

@@ -46,12 +46,25 @@ def _lattice(cols: int, rows: int, spacing: float, origin=(0.0, 0.0)):
 
 def test_a_ring_and_a_row_of_packed_targets_are_open():
     """Twelve targets on a ring, 5 m apart along it: each has two packed neighbours (the next but one is 9.66 m
-    away, spaced), and each neighbour's robot closes 2·asin(3 / 4) = 97.2° of the ways in, 194.4° of 360° in
-    all. A row's end has one neighbour. No order of parking walls a robot out of its target."""
+    away, spaced), whose robots park at least 5 − 0.5 = 4.5 m from its centre, and each closes 2·asin(3 / 4.5) =
+    83.6° of the ways in, 167.2° of 360° in all. A row's end has one neighbour. No order of parking walls a robot
+    out of its target."""
     ring = _ring(12, 5.0)
     assert np.hypot(*(ring[2] - ring[0])) == pytest.approx(9.659, abs=1e-3)
     assert _open(ring).all()
     assert _open(_lattice(4, 1, 5.0)).all()
+
+
+def test_the_five_robot_room_s_row_of_targets_is_open():
+    """scenarios/real_five_robots.yaml: targets of 0.4 m, 1 m apart, for robots of 0.25 m. Two robots parked on
+    neighbours may leave 1 − 0.8 − 0.5 = −0.3 m, so the row is packed; but they park at least 0.6 m from the
+    middle target's centre, and each closes 2·asin(0.5 / 0.6) = 112.9°, 225.9° in all."""
+    from robpath.model.parking import open_targets, spaced_targets
+
+    row = _lattice(5, 1, 1.0)
+    args = (row, np.full(5, 0.4), np.ones(5, int), 0.25)
+    assert not spaced_targets(*args).any()
+    assert open_targets(*args).all()
 
 
 def test_a_lattice_of_packed_targets_is_not_open_not_even_at_its_corners():
@@ -61,8 +74,8 @@ def test_a_lattice_of_packed_targets_is_not_open_not_even_at_its_corners():
 
 
 def test_a_chain_is_not_open_when_its_neighbours_nearly_touch_or_a_target_is_shared():
-    """3.5 m apart, two parked neighbours may stand 2.5 m from the middle target's circle, less than the 3 m
-    robot: each closes 180° and together they wall it in. A target two robots share fills from its rim, which
+    """3.5 m apart, two parked neighbours may stand 3 m from the middle target's centre, no more than the 3 m
+    between the centres of two robots touching: each closes 180°, and together they wall it in. A target two robots share fills from its rim, which
     makes its whole row a matter of order."""
     assert not _open(_lattice(3, 1, 3.5)).any()
     assert not _open(_lattice(4, 1, 5.0), per_target=[1, 2, 1, 1]).any()

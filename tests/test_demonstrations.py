@@ -22,6 +22,7 @@ DEMONSTRATIONS = ["fig3_three_obstacles", "fig4_four_obstacles", "fig6_u_enclosu
                   "moving_obstacles"]
 SLOW = ["fig10_thousand_robots"]
 CONFLICTS = sorted(p.stem for p in SCENARIOS.glob("conflict_*.yaml"))
+CROWDS = ["crowd_circle"]
 
 
 def _run(name: str, technique: str | None = None) -> Simulation:
@@ -43,7 +44,7 @@ def _check_completed(name: str) -> None:
     assert sim.n_robots < 2 or m.min_robot_clearance > 0
 
 
-@pytest.mark.parametrize("name", DEMONSTRATIONS + CONFLICTS)
+@pytest.mark.parametrize("name", DEMONSTRATIONS + CONFLICTS + CROWDS)
 def test_demonstration_completes(name):
     _check_completed(name)
 

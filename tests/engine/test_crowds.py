@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -315,3 +317,17 @@ def test_the_nearest_allowed_velocity_in_a_corner_of_two_contacts():
     assert rows.tolist() == [0]
     assert np.all(v[0] >= PRESSED_ALLOW - 1e-12)
     assert np.all(v[0] - PRESSED_ALLOW <= first * 2.0 ** -PROJECTION_SWEEPS * (1 + 1e-9))
+
+
+def test_the_bundled_circle_is_the_benchmark_s_circle_of_50():
+    """scenarios/crowd_circle.yaml, to watch in the window, is crowdbench's circle-50 written out."""
+    from robpath.io import load_scenario
+
+    bundled = Simulation(load_scenario(Path(__file__).resolve().parents[2] / "scenarios" / "crowd_circle.yaml"))
+    generated = Simulation(circle_world(50).scenario)
+    assert bundled.n_robots == generated.n_robots == 50
+    np.testing.assert_allclose(bundled.pos, generated.pos, atol=1e-9)
+    np.testing.assert_allclose(bundled.target_pos[bundled.target_index],
+                               generated.target_pos[generated.target_index], atol=1e-9)
+    assert bundled.scenario.field == generated.scenario.field and bundled.scenario.sim == generated.scenario.sim
+    assert bundled.scenario.robot_defaults == generated.scenario.robot_defaults

@@ -33,7 +33,7 @@ MEMORY_LIMIT = 8 << 30        # [bytes] of address space for each seed's process
 def run_seed(seed: int, args, tmp: Path) -> dict:
     """One seed in this process: a fresh window, ``args.actions`` random actions; the findings and counts."""
     from robpath.gui.app import default_scenario_path
-    from robpath.gui.fuzz import Fuzzer, known_elsewhere
+    from robpath.gui.fuzz import Fuzzer
     from robpath.gui.main_window import MainWindow
     from robpath.io import load_scenario
 
@@ -44,9 +44,7 @@ def run_seed(seed: int, args, tmp: Path) -> dict:
     window.show()
     window.view.fit_world()
     trace = open(tmp / f"trace-{seed}.txt", "w", encoding="utf-8")
-    fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}", ignore=None if args.all else known_elsewhere(window),
-                    trace=trace)
-    fuzzer.known_limits = not args.no_known_limits
+    fuzzer = Fuzzer(window, seed, tmp / f"seed-{seed}", trace=trace)
     t0 = time.perf_counter()
     found = fuzzer.run(args.actions, args.check_every)
     window.simulation.pause()
@@ -55,7 +53,7 @@ def run_seed(seed: int, args, tmp: Path) -> dict:
     window.close()
     app.processEvents()
     return {"actions": fuzzer.stats.actions, "dialogs": fuzzer.stats.dialogs_answered,
-            "round_trips": fuzzer.stats.round_trips, "set_aside": len(fuzzer.ignored),
+            "round_trips": fuzzer.stats.round_trips,
             "seconds": time.perf_counter() - t0, "findings": [dataclasses.asdict(f) for f in found]}
 
 
@@ -66,10 +64,6 @@ def main(argv=None) -> int:
     parser.add_argument("--actions", type=int, default=3000)
     parser.add_argument("--check-every", type=int, default=100)
     parser.add_argument("--verbose", action="store_true", help="print every finding's traceback")
-    parser.add_argument("--all", action="store_true",
-                        help="also report the findings of defects fixed elsewhere (robpath.gui.fuzz.known_elsewhere)")
-    parser.add_argument("--no-known-limits", action="store_true",
-                        help="type any number and any key (robpath.gui.fuzz KNOWN_* limits off), to see if still needed")
     parser.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)   # one seed, JSON to stdout
     parser.add_argument("--tmp", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -90,8 +84,7 @@ def main(argv=None) -> int:
         # each seed in its own process: a crash (PySide 6.12 turns an exception in an event handler into a
         # segmentation fault) or a runaway allocation ends that seed only, and is reported as a finding
         command = [sys.executable, "-X", "faulthandler", __file__, "--child", str(seed), "--tmp", str(tmp),
-                   "--actions", str(args.actions), "--check-every", str(args.check_every)] + \
-            (["--all"] if args.all else []) + (["--no-known-limits"] if args.no_known_limits else [])
+                   "--actions", str(args.actions), "--check-every", str(args.check_every)]
         child = subprocess.run(command, capture_output=True, text=True, env=env)
         lines = [line for line in child.stdout.splitlines() if line.startswith("RESULT ")]
         if lines:
@@ -101,15 +94,14 @@ def main(argv=None) -> int:
             done = trace.read_text(encoding="utf-8").splitlines() if trace.exists() else []
             last = done[-1] if done else "before the first action"
             python_frames = [line.strip() for line in child.stderr.splitlines() if line.strip().startswith("File ")]
-            result = {"actions": len(done) + 1, "dialogs": 0, "round_trips": 0, "set_aside": 0, "seconds": 0.0,
+            result = {"actions": len(done) + 1, "dialogs": 0, "round_trips": 0, "seconds": 0.0,
                       "findings": [{"kind": "crash", "action": f"after {last}",
                                     "text": f"the process ended with {child.returncode}",
                                     "detail": "\n".join(python_frames[:6])}]}
         found = [Finding(**f) for f in result["findings"]]
         total += result["actions"]
         print(f"seed {seed}: {result['actions']} actions, {result['dialogs']} dialogs answered, "
-              f"{result['round_trips']} save/load checks, {len(found)} findings "
-              f"({result['set_aside']} of defects fixed elsewhere set aside), {result['seconds']:.0f} s", flush=True)
+              f"{result['round_trips']} save/load checks, {len(found)} findings, {result['seconds']:.0f} s", flush=True)
         findings += [(seed, f) for f in found]
     groups = collections.defaultdict(list)
     for seed, f in findings:

@@ -14,7 +14,6 @@ where PySide reports exceptions in slots and event handlers), Qt warnings, actio
 
 from __future__ import annotations
 
-import math
 import os
 import random
 import shutil
@@ -50,12 +49,6 @@ RUN_WAIT_S = 2.0              # ... or this long
 # A GIF recording holds every frame in memory until it is closed (about 3 MB a frame at this window size): the
 # fuzzer stops a recording after this many frames, or a long random run would take gigabytes.
 MAX_RECORDED_FRAMES = 30
-ROBOT_RADIUS_FIELDS = ("property_radius", "property_robot_defaults.radius")   # see _number_text
-KNOWN_RADIUS_LIMIT = 20.0     # [m]
-# Issue 18 (fixed on another branch; remove this limit once merged): the engine's obstacle grid takes memory in
-# proportion to the world's area (a world typed 86,873 m wide asked for 162 GiB; an obstacle 1,000,000 m high for
-# 5 GiB). Until then numbers typed into a field stay within ± KNOWN_EXTENT_LIMIT.
-KNOWN_EXTENT_LIMIT = 1000.0   # [m]
 MEMORY_STEP_MB = 600          # one action that grows the process by more than this is reported (a redo of seed 1
                               # grew a fresh install by 347 MB once, not yet explained; 300 reported it)
 MEMORY_LIMIT_MB = 4000        # beyond this the run stops (the machine is shared)
@@ -99,43 +92,6 @@ class FuzzStats:
     round_trips: int = 0
 
 
-def known_elsewhere(window):
-    """``ignore`` for findings of defects fixed on other branches: remove each case once its fix is merged.
-
-    Each names its exact case; everything else the fuzzer finds is a defect of this branch.
-    """
-
-    def ignore(finding: Finding) -> bool:
-        scenario = window.document.scenario
-        sim = window.simulation.sim
-        radii = [scenario.robot_defaults.radius] + [r.radius for r in scenario.robots if r.radius is not None]
-        if sim is not None and sim.n_robots:
-            radii.append(float(sim.radius.max()))
-        # issue 17, defect 11: a huge robot (its radius times the zoom: a sprite of tens of thousands of pixels)
-        # makes QPainter warn
-        if finding.kind == "qt-warning" and finding.text.startswith("QPainter::") \
-                and max(radii) * window.view.pixels_per_metre > 5000:
-            return True
-        # issue 17, defect 11: the Robot Behaviour dialog keeps a stale robot index after the simulation was
-        # rebuilt with fewer robots (File ▸ New, Open, Start Again)
-        if finding.kind == "exception" and finding.text.startswith("IndexError") \
-                and ("self.manual[robot]" in finding.detail or "Simulation.drive" in finding.detail
-                     or "in drive" in finding.detail or "in go_to" in finding.detail):
-            return True
-        # issue 17, defect 11: a self-intersecting polygon fails every refresh; ρ0 = 0 divides by zero (a
-        # ZeroDivisionError, or NumPy's RuntimeWarning, an error under the test suite's filterwarnings)
-        if finding.kind == "exception" and ("TopologyException" in finding.text
-                                            or (finding.text.startswith(("ZeroDivisionError", "RuntimeWarning"))
-                                                and 0.0 in (scenario.field.rho0, scenario.field.robot_rho0))):
-            return True
-        # issue 17, defect 11: the editor accepts what the file format refuses ("the editor accepts only what
-        # the file format accepts, with the same message"): an entry typed or a world resized out of bounds, a
-        # target drawn inside an obstacle, a speed of 0
-        return finding.kind == "refused"
-
-    return ignore
-
-
 def scenario_folder() -> Path:
     from robpath.gui.app import default_scenario_path
 
@@ -144,21 +100,17 @@ def scenario_folder() -> Path:
 
 class Fuzzer:
     """``Fuzzer(window, seed, workdir)``; ``run(actions, check_every)`` does ``actions`` random actions and after
-    every ``check_every`` (and at the end) saves the document and loads it back. ``ignore(finding) -> bool``
-    may set aside findings that are known and fixed elsewhere."""
+    every ``check_every`` (and at the end) saves the document and loads it back."""
 
-    def __init__(self, window, seed: int, workdir: Path, ignore=None, trace=None):
+    def __init__(self, window, seed: int, workdir: Path, trace=None):
         self.window = window
         self.trace = trace                    # a text file: every action as it is done (to find a crash)
-        self.known_limits = True              # False: no KNOWN_* limit, no stale-dialog guard (to see if still needed)
         self.rng = random.Random(seed)
         self.seed = seed
         self.workdir = Path(workdir)
         self.workdir.mkdir(parents=True, exist_ok=True)
         self.findings: list[Finding] = []
-        self.ignored: list[Finding] = []
         self.stats = FuzzStats()
-        self.ignore = ignore or (lambda finding: False)
         self.current = "start"
         self.log: list[str] = []
         self._broken = self.workdir / "broken.yaml"
@@ -207,7 +159,7 @@ class Fuzzer:
         _, act = self.rng.choices(self._choices, weights=self._weights)[0]
         self.current = f"#{k} {act.__name__}"
         began, memory = time.perf_counter(), self.resident_mb()
-        before = len(self.findings), len(self.ignored)
+        before = len(self.findings)
         try:
             detail = act()
         except Exception as err:        # an exception of the fuzzer's own call (not through Qt) counts the same
@@ -220,9 +172,8 @@ class Fuzzer:
         if self.trace is not None:
             self.trace.write(self.current + "\n")
             self.trace.flush()
-        for found, start in zip((self.findings, self.ignored), before):     # name the whole action in its findings
-            for finding in found[start:]:
-                finding.action = self.current
+        for finding in self.findings[before:]:              # name the whole action in its findings
+            finding.action = self.current
         self.stats.actions += 1
         self.stats.by_kind[act.__name__] = self.stats.by_kind.get(act.__name__, 0) + 1
         grown = self.resident_mb() - memory
@@ -237,7 +188,7 @@ class Fuzzer:
             self.window.show()
 
     def _report(self, finding: Finding):
-        (self.ignored if self.ignore(finding) else self.findings).append(finding)
+        self.findings.append(finding)
 
     def _on_exception(self, kind, value, tb):
         lines = traceback.format_exception(kind, value, tb)
@@ -365,9 +316,6 @@ class Fuzzer:
         focus = QApplication.focusWidget()
         targets = [w for w in (self.window.view, self.window.view.viewport(), self.window, focus)
                    if w is not None and w.isVisible()]
-        if self._manual_dialog_is_stale():           # see _manual_dialog_is_stale: no key may reach the dialog
-            dialog = self.window.live_actions.manual_dialog
-            targets = [w for w in targets if w is not dialog and not dialog.isAncestorOf(w)]
         target = self.rng.choice(targets)
         QTest.keyClick(target, key, mods)
         return f"{key.name}+{mods.name if hasattr(mods, 'name') else int(mods)} to {target.objectName()}"
@@ -402,15 +350,8 @@ class Fuzzer:
         return repr(text)
 
     def _number_text(self, box) -> str:
-        if self.known_limits and box.objectName() in ROBOT_RADIUS_FIELDS and isinstance(box, QDoubleSpinBox) \
-                and box.maximum() <= 1e3:
-            # Issue 17, defect 11 (fixed on another branch; remove this exception once merged): a robot radius of
-            # 1000 m makes the robot sprite 40,000 px wide: QPainter warns, and the window takes 10 GB and a
-            # minute. Until then robot radii stay below KNOWN_RADIUS_LIMIT.
-            return self.rng.choice(("0", "0.001", "0.25", "2.5", "-1", "abc", "", f"{KNOWN_RADIUS_LIMIT:g}"))
         if isinstance(box, (QDoubleSpinBox, QSpinBox)) and self.rng.random() < 0.5:
-            extent = KNOWN_EXTENT_LIMIT if self.known_limits else math.inf
-            low, high = max(box.minimum(), -extent), min(box.maximum(), extent)
+            low, high = box.minimum(), box.maximum()
             value = self.rng.choice((low, high, low + (high - low) * self.rng.random() ** 6,
                                      self.rng.uniform(max(low, -50), min(high, 50))))
             return f"{value:.3f}" if isinstance(box, QDoubleSpinBox) else str(int(value))
@@ -445,24 +386,12 @@ class Fuzzer:
             QTest.keyClicks(dialog.id_edit, text)
             QTest.keyClick(dialog.id_edit, Qt.Key.Key_Return)
             return f"id {text!r}"
-        if choice < 0.9 and not self._manual_dialog_is_stale():
+        if choice < 0.9:
             key = self.rng.choice((Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_Up, Qt.Key.Key_Down))
             QTest.keyClick(dialog, key)
             return key.name
         dialog.close()
         return "closed"
-
-    def _manual_dialog_is_stale(self) -> bool:
-        """Issue 17, defect 11 (fixed on another branch; remove this once merged): the Robot Behaviour dialog keeps
-        the index of a robot that the rebuilt simulation no longer has, and the IndexError it raises in its
-        keyPressEvent crashes PySide 6.12 (a segmentation fault, not an exception). While that is so, no key is
-        sent to the dialog (its buttons raise a plain exception, which the fuzzer reports and sets aside)."""
-        dialog = self.window.live_actions.manual_dialog
-        if not self.known_limits or dialog is None or dialog.robot < 0:
-            return False
-        sim = self.window.simulation.sim
-        robots = sim.n_robots if sim is not None else len(self.window.controller.expanded_robots()[0])
-        return dialog.robot >= robots
 
     # --- dialogs ------------------------------------------------------------------------------------------------
     def _answer_modal(self):

@@ -7,7 +7,7 @@ Qt warning, no hang, and the document saves and loads back equal after every seq
 import pytest
 
 from robpath.gui.app import default_scenario_path
-from robpath.gui.fuzz import Fuzzer, known_elsewhere
+from robpath.gui.fuzz import Fuzzer
 from robpath.io import load_scenario
 
 SEEDS = (0, 1, 2, 3)
@@ -19,7 +19,7 @@ CHECK_EVERY = 50
 def test_random_actions_raise_nothing_and_the_document_round_trips(window, dialog_log, tmp_path, seed):
     window.document.reset(load_scenario(default_scenario_path()), None)
     window.view.fit_world()
-    fuzzer = Fuzzer(window, seed, tmp_path / "fuzz", ignore=known_elsewhere(window))
+    fuzzer = Fuzzer(window, seed, tmp_path / "fuzz")
     findings = fuzzer.run(ACTIONS, CHECK_EVERY)
     report = "\n\n".join(f"{f.kind} at {f.action}: {f.text}\n{f.detail}" for f in findings[:5])
     assert findings == [], f"{len(findings)} findings (seed {seed}); the first:\n{report}"

@@ -33,7 +33,7 @@ from robpath.engine.conflicts import ConflictNet, Transition
 from robpath.engine.geometry import ObstacleGeometry, ObstacleIndex, length, max_moved
 from robpath.engine.metrics import Metrics
 from robpath.engine.report import metrics_dict
-from robpath.engine.simulation import NEIGHBOUR_SKIN, Simulation, target_kinds
+from robpath.engine.simulation import NEIGHBOUR_SKIN, Simulation, TargetKinds, target_kinds
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
 
@@ -151,14 +151,14 @@ class WorldBatch(Simulation):
             all_arrived=bool(np.all(arrived[reachable])) and bool(reachable.any()))
 
     # ------------------------------------------------------------- per-world overrides
-    def _target_kinds(self) -> tuple[np.ndarray, np.ndarray]:
+    def _target_kinds(self) -> TargetKinds:
         """Each world's targets are spaced and open as a lone run finds them: every world holds the same targets
         at the same places, so they are found for world 0 and tiled (worlds never see each other's targets)."""
         if self._kinds is None:
             t = self.n_targets_per_world
             one = target_kinds(self.target_pos[:t], self.target_radius[:t],
                                self.target_index[self.starts[0]:self.starts[1]], float(self.radius.max(initial=0.0)))
-            self._kinds = tuple(np.tile(kind, self.n_worlds) for kind in one)
+            self._kinds = TargetKinds(*(np.tile(kind, self.n_worlds) for kind in one))
         return self._kinds
 
     def rng_for(self, rows: np.ndarray) -> _RowStreams:

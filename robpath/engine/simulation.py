@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -111,12 +112,12 @@ class Simulation:
         self.target_radius = np.array([t.radius for t in scenario.targets], DTYPE)
         index_of = {tid: k for k, tid in enumerate(self.target_ids)}
         self.target_index = np.array([index_of.get(r.target, -1) for r in robots], np.intp)
-        self._kinds: tuple[np.ndarray, np.ndarray] | None = None   # _target_kinds(), found again when they change
+        self._kinds: TargetKinds | None = None        # _target_kinds(), found again when the targets change
         # the clearance cap needs to see everything within one step's reach, whatever the sensor range
         self.step_reach = 2 * self.max_speed * self.dt + 1e-6
         self.safety_range = np.maximum(self.sensor_range, self.step_reach)
-        check_robot_pairs(self._initial_pos, self._pair_list_reach(self.robot_pair_reach()) + NEIGHBOUR_SKIN)
         self.technique = make_technique(self.technique_name)
+        check_robot_pairs(self._initial_pos, self._pair_list_reach(self.robot_pair_reach()) + NEIGHBOUR_SKIN)
         self.notes: list[str] = []
         self._heading_unit: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None   # (headings, cos, sin)
         self._obstacle_velocity: np.ndarray | None = None    # (M, 2) [m/s] this step's, None: no obstacle moves
@@ -921,9 +922,8 @@ class Simulation:
         beyond = np.maximum(rho - length(d[:, 0], d[:, 1]), f.length_scale)
         return np.where(own, past, np.where(post, np.minimum(rho, beyond), rho))
 
-    def _target_kinds(self) -> tuple[np.ndarray, np.ndarray]:
-        """((T,) spaced, (T,) open) bool: ``parking.spaced_targets`` and ``parking.open_targets`` of this run's
-        targets (``target_kinds``), found once and again when they change."""
+    def _target_kinds(self) -> TargetKinds:
+        """``target_kinds`` of this run's targets, found once and again when they change."""
         if self._kinds is None:
             self._kinds = target_kinds(self.target_pos, self.target_radius, self.target_index,
                                        float(self.radius.max(initial=0.0)))
@@ -931,12 +931,15 @@ class Simulation:
 
     def _bound_for_spaced(self, target_index: np.ndarray) -> np.ndarray:
         """(len(target_index),) bool: the entries that name a spaced target (−1, no target, is not spaced)."""
-        return (target_index >= 0) & self._target_kinds()[0].take(np.maximum(target_index, 0))
+        return (target_index >= 0) & self._target_kinds().spaced.take(np.maximum(target_index, 0))
 
     def _bound_for_open(self, target_index: np.ndarray) -> np.ndarray:
         """(len(target_index),) bool: the entries that name an open target, one that every order of parking
-        leaves open: a spaced target, or a packed one in a row or a ring (``parking.open_targets``)."""
-        return (target_index >= 0) & self._target_kinds()[1].take(np.maximum(target_index, 0))
+        leaves open: a spaced target, or a packed one in a row or a ring (``parking.open_targets``); with a
+        technique whose parked robots step aside (``Technique.parked_make_way``), any target of one robot."""
+        kinds = self._target_kinds()
+        open_ = kinds.single if self.technique.parked_make_way else kinds.open
+        return (target_index >= 0) & open_.take(np.maximum(target_index, 0))
 
     def _surroundings(self) -> Surroundings:
         """What a technique may read of the run at any moment (``Surroundings``)."""
@@ -1020,10 +1023,19 @@ def _without_sources(edges: np.ndarray | None, sources: np.ndarray) -> np.ndarra
     return edges.compress(~sources.take(edges[0]), axis=1)
 
 
+class TargetKinds(NamedTuple):
+    """(T,) bool each: the targets that are spaced (``parking.spaced_targets``), open (``parking.open_targets``)
+    and for one robot at most (single)."""
+
+    spaced: np.ndarray
+    open: np.ndarray
+    single: np.ndarray
+
+
 def target_kinds(target_pos: np.ndarray, target_radius: np.ndarray, target_index: np.ndarray,
-                 robot_radius: float) -> tuple[np.ndarray, np.ndarray]:
-    """((T,) spaced, (T,) open) bool of the targets at ``target_pos`` (T, 2) [m] with ``target_radius`` (T,) [m]
-    for the robots bound for them, ``target_index`` (N,) (−1: none), the largest of radius ``robot_radius`` [m]."""
+                 robot_radius: float) -> TargetKinds:
+    """The kinds of the targets at ``target_pos`` (T, 2) [m] with ``target_radius`` (T,) [m] for the robots bound
+    for them, ``target_index`` (N,) (−1: none), the largest of radius ``robot_radius`` [m]."""
     per_target = np.bincount(target_index.compress(target_index >= 0), minlength=len(target_pos))
-    return (spaced_targets(target_pos, target_radius, per_target, robot_radius),
-            open_targets(target_pos, target_radius, per_target, robot_radius))
+    return TargetKinds(spaced_targets(target_pos, target_radius, per_target, robot_radius),
+                       open_targets(target_pos, target_radius, per_target, robot_radius), per_target <= 1)

@@ -71,8 +71,8 @@ def test_circle_swap_is_about_as_fast_as_straight_lines_allow():
     assert m["last_arrival_s"] <= 2.0 * straight
     assert m["path_ratio_mean"] <= 1.3
     ring, lattice = Simulation(circle_world(40).scenario), Simulation(doorway_world(6).scenario)
-    assert ring._target_kinds()[1].all() and not ring._target_kinds()[0].any()
-    assert not lattice._target_kinds()[1].any()
+    assert ring._target_kinds().open.all() and not ring._target_kinds().spaced.any()
+    assert not lattice._target_kinds().open.any()
 
 
 def test_measure_counts_contact_episodes_and_the_deepest_overlap():
@@ -226,7 +226,7 @@ def test_a_moving_robot_pushes_one_bound_for_a_spaced_target_with_a_bounded_fact
     for packed, expected in ((False, 1.0), (True, 30.0)):
         sim = _two_robots_passing(packed)
         assert not sim.arrived.any()
-        assert bool(sim._target_kinds()[0][0]) is not packed
+        assert bool(sim._target_kinds().spaced[0]) is not packed
         _, rho_g, _ = sim._goal_frame()
         assert rho_g[0] == pytest.approx(30.0)
         scaled = sim._goal_distance_past(np.array([0]), np.array([1]), rho_g)
@@ -330,3 +330,20 @@ def test_the_bundled_circle_is_the_benchmark_s_circle_of_50():
                                generated.target_pos[generated.target_index], atol=1e-9)
     assert bundled.scenario.field == generated.scenario.field and bundled.scenario.sim == generated.scenario.sim
     assert bundled.scenario.robot_defaults == generated.scenario.robot_defaults
+
+
+def test_with_parked_robots_that_step_aside_every_target_of_one_robot_is_open():
+    """``wavefront``'s parked robots step aside for a robot they block, so no order of parking walls a robot out
+    for good, and its robots bound for the doorway's lattice of targets steer as robots bound for spaced ones:
+    two groups of 8 swap through the door in 88.5 s (measured), all home, no contact. When they steered as
+    robots bound for a lattice do, the groups jammed in the door and 3 of 16 got home."""
+    world = doorway_world(8)
+    scenario = replace(world.scenario, technique="wavefront")
+    sim = Simulation(scenario)
+    assert sim._bound_for_open(sim.target_index).all()
+    assert not Simulation(world.scenario)._bound_for_open(sim.target_index).any()       # modified-escape
+    sim, track, longest = run_checked(scenario)
+    assert sim.all_arrived, f"{int(sim.arrived.sum())}/{sim.n_robots} home"
+    m = measure(track, sim.target_pos[sim.target_index], sim.radius, sim.dt, sim.target_radius[sim.target_index],
+                sim.index)
+    assert m["contacts"] == 0 and m["path_ratio_mean"] <= 2.5 and longest <= wait_bound(sim.conflicts)

@@ -121,6 +121,9 @@ class Technique:
     #: whether the robot–robot repulsion gets the scenario's rotational term (``field.robot_vortex``); a technique
     #: whose own steering already decides the side robots pass on turns it off
     robot_vortex: ClassVar[bool] = True
+    #: whether robots parked on their targets step aside for a robot they block: then no order of parking walls a
+    #: robot out of its target for good, and every target of one robot is open (``docs/crowds.md`` §12)
+    parked_make_way: ClassVar[bool] = False
 
     def __init__(self) -> None:
         self.mode = np.zeros(0, np.int8)

@@ -70,6 +70,7 @@ class Wavefront(ModifiedEscape):
                "wavefront field per target, shapes and maps included): its only minimum is the target")
     repulsion = "modified"
     robot_vortex = False     # KEEP_RIGHT already sends robots past each other on their right
+    parked_make_way = True   # _make_way: a parked robot that blocks a robot's way steps aside
 
     def __init__(self) -> None:
         super().__init__()

@@ -295,6 +295,22 @@ def test_a_robot_cornered_in_a_pocket_of_the_maze_gets_out_and_home():
     assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
 
 
+def test_robots_parked_side_by_side_across_a_corridor_s_mouth_make_way():
+    """Seven agents of a maze run (``maze-mouth.yaml``): a4 and a21 are parked side by side on the goals at the top
+    of a two-cell corridor and close it; a10 and a28 come up it, bound left along the corridor above. Within
+    1.25 m neither finds a spot that opens the way and is no nearer the goals of the robots asking (the spots up
+    in the corridor above are nearer: they would be in the way again), so nobody stepped aside and three agents
+    stood there for the 300 s left of the run. With steps of up to 2 m, a21 steps 1.5 m up and to the right,
+    past a4, and the left of the mouth opens: every agent is home in 799 steps (measured)."""
+    sim = Simulation(load_scenario(DATA / "maze-mouth.yaml"))
+    for _ in range(3000):
+        sim.step()
+        if sim.all_arrived:
+            break
+    assert sim.all_arrived, [sim.ids[i] for i in range(sim.n_robots) if not sim.arrived[i]]
+    assert sim.metrics.robot_obstacle == 0 and sim.metrics.robot_robot == 0
+
+
 def pocket_world():
     """A one-lane corridor (y 2.5..3.5, too narrow for two robots side by side) from x = 3 to x = 9, with a pocket
     above it at x 5.4..6.6 (up to y 4.5) just wide enough for one robot. b is parked on its target under the

@@ -49,7 +49,7 @@ MAKE_WAY_REACH = 1.0   # [m] rim to rim: a parked robot this near a robot asking
 PASS_MARGIN = 0.25     # [m] standing robots are this much larger when asking whether a robot gets past them: a gap
                        # that leaves 0.18 m on either side is too narrow, their repulsion holds a robot still in it
 WINDOW_HALF = 2.5      # [m] half-width of the square round a parked robot in which the way past it is looked for
-SPOT_STEPS = (0.25, 0.5, 0.75, 1.0, 1.25)  # [m] how far a parked robot may step aside, the shortest tried first
+SPOT_STEPS = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)  # [m] how far a parked robot may step aside, the shortest tried first
 SPOT_DIRECTIONS = 12   # directions tried for each step
 SPOT_CLEARANCE = 0.05  # [m] the least rim clearance to walls and robots at the spot a parked robot steps to
 SPOT_AHEAD = 0.0       # [m] a spot may be at most this much nearer the asking robot's target (static field) than

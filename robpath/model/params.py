@@ -34,11 +34,11 @@ class FieldParams:
     robot_rho0 : influence distance between robots [m], rim to rim
     robot_vortex : weight of the rotational part of the robot–robot repulsion (its push turned 90° to the
       right of a robot heading at the other), so that robots pass on the same side; 0 gives the paper's field
-    robot_bounded_push : True: in the modified form, a robot not parked pushes a robot bound for a spaced target
+    robot_bounded_push : True: in the modified form, a robot not parked pushes a robot bound for an open target
       with ρ_g no larger than L_g or the push's reach ρ0,r + r_i + r_j, whichever is smaller, so the factor is at
-      most 1 (``docs/crowds.md`` §9, §10); False gives the paper's factor (ρ_g / L_g)^n
-    robot_horizon : look-ahead τ [s] of the reciprocal avoidance between robots bound for spaced targets
-      (``docs/crowds.md`` §11); 0 turns it off
+      most 1 (``docs/crowds.md`` §9, §10, §12); False gives the paper's factor (ρ_g / L_g)^n
+    robot_horizon : look-ahead τ [s] of the reciprocal avoidance between robots bound for open targets
+      (``docs/crowds.md`` §11, §12); 0 turns it off
     """
 
     delta: float = 1.0

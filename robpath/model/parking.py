@@ -66,9 +66,13 @@ def spaced_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: 
     (``rim_capacity``), so it is never spaced.
     """
     positions = np.asarray(positions, float).reshape(-1, 2)
-    radii = np.asarray(radii, float)
-    spaced = np.asarray(robots_per_target) <= 1
-    a, b, _ = _tight_pairs(positions, radii, robot_radius)
+    a, b, _ = _tight_pairs(positions, np.asarray(radii, float), robot_radius)
+    return _alone(np.asarray(robots_per_target), a, b)
+
+
+def _alone(robots_per_target: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(T,) bool: the targets for one robot at most that are in none of the tight pairs (a, b)."""
+    spaced = robots_per_target <= 1
     spaced[a] = False
     spaced[b] = False
     return spaced
@@ -84,14 +88,15 @@ def open_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: np
     and has at most two such neighbours, whose parked robots leave it a way in. A neighbour's robot parks
     anywhere in its circle, so at least D = |p_a − p_b| − R_b from the target's centre; a robot of radius r
     coming straight at the centre passes it only at an angle of asin(2r / D) or more from its direction. Each
-    neighbour closes a sector of twice that, and the two sectors must not close the whole circle. In a chain no order of parking walls a target in. In a lattice it does: a target whose four
-    neighbours fill first cannot be reached, so there the order in which robots arrive decides who gets home.
+    neighbour closes a sector of twice that, and the two sectors must not close the whole circle. In a chain no
+    order of parking walls a target in. In a lattice it does: a target whose four neighbours fill first cannot
+    be reached, so there the order in which robots arrive decides who gets home.
     """
     positions = np.asarray(positions, float).reshape(-1, 2)
     radii = np.asarray(radii, float)
     per_target = np.asarray(robots_per_target)
-    spaced = spaced_targets(positions, radii, per_target, robot_radius)
     a, b, distance = _tight_pairs(positions, radii, robot_radius)
+    spaced = _alone(per_target, a, b)
     n = len(positions)
     if len(a) == 0:
         return spaced

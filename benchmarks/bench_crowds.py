@@ -4,6 +4,7 @@
     python benchmarks/bench_crowds.py --quick --json   # the small worlds only, as JSON
     python benchmarks/bench_crowds.py --worlds circle-50,doorway-24 --no-orca
     python benchmarks/bench_crowds.py --variants --no-orca     # other seeds and sizes of the random swaps and doorway
+    python benchmarks/bench_crowds.py --technique wavefront    # RobPath with another technique (--no-conflicts: net off)
     python benchmarks/bench_crowds.py --plot docs/img/crowd_circle.png --worlds circle-100   # trajectories
 
 The same as ``robpath bench --crowds``. Each run stops when every robot is home or at ten times the longest
@@ -16,6 +17,7 @@ import argparse
 import json
 
 from robpath.engine.crowdbench import crowd_table, crowd_variants, crowd_worlds, run_crowds, run_orca, run_robpath
+from robpath.engine.techniques import technique_names
 
 
 def plot_trajectories(world, path: str, orca: bool = True) -> None:
@@ -56,6 +58,9 @@ def main() -> None:
     p.add_argument("--variants", action="store_true",
                    help="instead: the random swaps at eight more seeds and four neighbours of the doorway")
     p.add_argument("--no-orca", action="store_true")
+    p.add_argument("--technique", default=None, choices=technique_names(),
+                   help="RobPath's technique (default: the worlds' modified-escape)")
+    p.add_argument("--no-conflicts", action="store_true", help="RobPath with the Petri net off")
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE", help="instead: draw the first world's trajectories into FILE")
     args = p.parse_args()
@@ -66,7 +71,8 @@ def main() -> None:
         world = {w.name: w for w in crowd_worlds(True)}[names[0] if names else "circle-100"]
         plot_trajectories(world, args.plot, orca=not args.no_orca)
         return
-    rows = run_crowds(names, full=not args.quick, orca=not args.no_orca)
+    rows = run_crowds(names, full=not args.quick, orca=not args.no_orca, technique=args.technique,
+                      conflicts=False if args.no_conflicts else None)
     print(json.dumps(rows, indent=2) if args.json else crowd_table(rows))
 
 

@@ -300,7 +300,8 @@ LIVE_WINDOW_SIZE = "1280×800"
 
 
 def _bench_crowds(args) -> int:
-    """``robpath bench --crowds [NAMES]``: the crowd worlds, RobPath and (with pyrvo installed) ORCA."""
+    """``robpath bench --crowds [NAMES]``: the crowd worlds, RobPath (with ``--technique`` and ``--no-conflicts``)
+    and, with pyrvo installed, ORCA."""
     import json
     import sys
 
@@ -311,13 +312,14 @@ def _bench_crowds(args) -> int:
     unknown = [x for x in names or [] if x not in known]
     if unknown:
         raise RobpathError(f"--crowds: unknown world '{unknown[0]}'; known: {', '.join(known)}")
+    _check_technique(args.technique)
     try:
         import pyrvo  # noqa: F401
         orca = True
     except ImportError:
         orca = False
         print("ORCA left out: it needs the pyrvo package (pip install robpath[orca])", file=sys.stderr)
-    rows = run_crowds(names, orca=orca)
+    rows = run_crowds(names, orca=orca, technique=args.technique, conflicts=not args.no_conflicts)
     print(json.dumps(rows, indent=2) if args.json else crowd_table(rows))
     return EXIT_OK
 
@@ -427,8 +429,9 @@ def _add_bench_command(sub) -> None:
                    help="also measure the live window's frames per second (engine and painting), offscreen")
     p.add_argument("--frames", type=int, default=30, help="timed frames per size with --gui")
     p.add_argument("--crowds", nargs="?", const="all", default=None, metavar="WORLDS",
-                   help="instead: the crowd worlds (circle swaps, blocks, doorway, random swaps), RobPath beside "
-                        "ORCA, measured from recorded positions; optionally a comma-separated list of world names")
+                   help="instead: the crowd worlds (circle swaps, blocks, doorway, random swaps), RobPath (with "
+                        "--technique and --no-conflicts) beside ORCA, measured from recorded positions; optionally "
+                        "a comma-separated list of world names")
     p.set_defaults(func=_cmd_bench)
 
 

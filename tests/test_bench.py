@@ -117,3 +117,34 @@ def test_cli_bench_crowds_runs_a_world_beside_orca_and_refuses_unknown_names():
     bad = subprocess.run([sys.executable, "-m", "robpath", "bench", "--crowds", "circle-7"],
                          capture_output=True, text=True, cwd=REPO, timeout=300)
     assert bad.returncode == 2 and "unknown world 'circle-7'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_cli_bench_crowds_steps_robpath_with_the_technique_and_net_asked_for():
+    """``--technique`` and ``--no-conflicts`` were silently ignored by ``--crowds``: the rows now say what RobPath
+    stepped, read from the run itself, and a technique that does not exist is a clear error."""
+    run = subprocess.run([sys.executable, "-m", "robpath", "bench", "--crowds", "circle-50", "--technique",
+                          "wavefront", "--no-conflicts", "--json"],
+                         capture_output=True, text=True, cwd=REPO, timeout=600)
+    assert run.returncode == 0, run.stderr
+    rows = json.loads(run.stdout)
+    ours = rows[0]
+    assert (ours["engine"], ours["technique"], ours["conflicts"]) == ("robpath", "wavefront", False)
+    assert ours["arrived"] == ours["robots"] == 50 and ours["contacts"] == 0
+    assert all(r["technique"] is None and r["conflicts"] is None for r in rows[1:])       # ORCA, if installed
+    bad = subprocess.run([sys.executable, "-m", "robpath", "bench", "--crowds", "circle-50", "--technique", "nope"],
+                         capture_output=True, text=True, cwd=REPO, timeout=300)
+    assert bad.returncode == 2 and "--technique" in bad.stderr and "nope" in bad.stderr
+    assert "Traceback" not in bad.stderr
+
+
+def test_the_crowd_table_names_the_technique_and_the_net_of_each_row():
+    from robpath.engine.crowdbench import crowd_table
+
+    row = {"world": "circle-50", "arrived": 50, "robots": 50, "last_arrival_s": 70.0, "contacts": 0,
+           "deepest_overlap_m": 0.0, "path_ratio_mean": 1.2, "path_ratio_max": 1.5, "ms_per_step": 2.0}
+    table = crowd_table([{**row, "engine": "robpath", "technique": "wavefront", "conflicts": False},
+                         {**row, "engine": "orca", "technique": None, "conflicts": None}])
+    head, ours, orca = table.splitlines()
+    assert "technique" in head and "net" in head
+    assert "wavefront" in ours and " off " in ours
+    assert "wavefront" not in orca and " off " not in orca

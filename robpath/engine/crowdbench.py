@@ -232,6 +232,8 @@ def run_robpath(scenario: Scenario, max_steps: int | None = None, on_step=None) 
     goal = sim.target_pos[sim.target_index]
     out = measure(np.array(track), goal, sim.radius, sim.dt, sim.target_radius[sim.target_index], sim.index)
     out["ms_per_step"] = round(float(np.median(times)) * 1e3, 3)
+    out["technique"] = sim.technique_name
+    out["conflicts"] = sim.conflicts is not None
     out["engine_collisions"] = sim.metrics.robot_robot + sim.metrics.robot_obstacle
     out["_track"] = np.array(track)
     return out
@@ -273,14 +275,17 @@ def run_orca(scenario: Scenario, max_steps: int | None = None) -> dict:
             break
     out = measure(np.array(track), goal, radius, dt, target_radius, ref.index)
     out["ms_per_step"] = round(float(np.median(times)) * 1e3, 3)
+    out["technique"] = out["conflicts"] = None          # RobPath's settings: not ORCA's
     out["_track"] = np.array(track)
     return out
 
 
-def run_crowds(names: list[str] | None = None, full: bool = True, orca: bool = True, progress=None) -> list[dict]:
-    """One row per (world, engine): the world's name, the engine ("robpath" or "orca") and ``measure``'s
-    numbers. ``names`` picks worlds (None: all of ``crowd_worlds(full)``), those of ``crowd_variants`` too;
-    unknown names raise ValueError."""
+def run_crowds(names: list[str] | None = None, full: bool = True, orca: bool = True, progress=None,
+               technique: str | None = None, conflicts: bool | None = None) -> list[dict]:
+    """One row per (world, engine): the world's name, the engine ("robpath" or "orca"), ``measure``'s numbers
+    and, for RobPath, the technique and whether the Petri net was on. ``names`` picks worlds (None: all of
+    ``crowd_worlds(full)``), those of ``crowd_variants`` too; unknown names raise ValueError. ``technique`` and
+    ``conflicts`` replace the worlds' own (modified-escape, the net on) in RobPath's runs."""
     worlds = crowd_worlds(full=True) if names else crowd_worlds(full)
     by_name = {w.name: w for w in worlds + (crowd_variants() if names else [])}
     if names:
@@ -290,11 +295,16 @@ def run_crowds(names: list[str] | None = None, full: bool = True, orca: bool = T
         worlds = [by_name[x] for x in names]
     rows = []
     for w in worlds:
-        runs = [("robpath", run_robpath)] + ([("orca", run_orca)] if orca else [])
-        for engine, run in runs:
+        ours = w.scenario
+        if technique is not None:
+            ours = replace(ours, technique=technique)
+        if conflicts is not None:
+            ours = replace(ours, conflicts=replace(ours.conflicts, enabled=conflicts))
+        runs = [("robpath", run_robpath, ours)] + ([("orca", run_orca, w.scenario)] if orca else [])
+        for engine, run, scenario in runs:
             if progress is not None:
                 progress(f"{w.name}: {engine}")
-            out = run(w.scenario)
+            out = run(scenario)
             out.pop("_track")
             rows.append({"world": w.name, "engine": engine, **out})
     return rows
@@ -303,13 +313,16 @@ def run_crowds(names: list[str] | None = None, full: bool = True, orca: bool = T
 def crowd_table(rows: list[dict]) -> str:
     """The rows as a plain-text table."""
     w = max([12] + [len(r["world"]) for r in rows])
-    head = (f"{'world':<{w}} {'engine':<8} {'home':>9} {'last s':>8} {'contacts':>8} {'deepest m':>9} "
-            f"{'path mean':>9} {'path max':>8} {'ms/step':>8}")
+    t = max([9] + [len(r.get("technique") or "") for r in rows])
+    head = (f"{'world':<{w}} {'engine':<8} {'technique':<{t}} {'net':<3} {'home':>9} {'last s':>8} {'contacts':>8} "
+            f"{'deepest m':>9} {'path mean':>9} {'path max':>8} {'ms/step':>8}")
     lines = [head]
     for r in rows:
         last = "-" if r["last_arrival_s"] is None else f"{r['last_arrival_s']:.1f}"
         mean = "-" if r["path_ratio_mean"] is None else f"{r['path_ratio_mean']:.2f}"
         worst = "-" if r["path_ratio_max"] is None else f"{r['path_ratio_max']:.2f}"
-        lines.append(f"{r['world']:<{w}} {r['engine']:<8} {r['arrived']:>4}/{r['robots']:<4} {last:>8} "
-                     f"{r['contacts']:>8} {r['deepest_overlap_m']:>9.3f} {mean:>9} {worst:>8} {r['ms_per_step']:>8.2f}")
+        net = {True: "on", False: "off"}.get(r.get("conflicts"), "-")
+        lines.append(f"{r['world']:<{w}} {r['engine']:<8} {r.get('technique') or '-':<{t}} {net:<3} "
+                     f"{r['arrived']:>4}/{r['robots']:<4} {last:>8} {r['contacts']:>8} {r['deepest_overlap_m']:>9.3f} "
+                     f"{mean:>9} {worst:>8} {r['ms_per_step']:>8.2f}")
     return "\n".join(lines)

@@ -129,3 +129,26 @@ def test_the_canvas_keeps_its_width_when_the_summary_shows_itself_at_the_end(win
     qtbot.waitUntil(dock.isVisible)
     QApplication.processEvents()
     assert window.view.width() == canvas_width
+
+
+def test_opening_another_scenario_or_a_new_one_forgets_the_last_run_s_numbers(window, ui, qtbot, monkeypatch):
+    """The summary kept the circle's "Every robot arrived, 50 of 50" beside a freshly opened six-robot scenario
+    that had not started: it forgot its numbers only when a simulation was built, not when one was dropped."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    open_through_the_menu(window, ui, monkeypatch, SCENARIOS / "conflict_head_on.yaml")
+    run_to_the_end(window, ui, qtbot, faster=5)
+    dock = window.findChild(QDockWidget, "runSummaryDock")
+    arrived = window.findChild(QLabel, "summary_arrivedLabel")
+    assert dock.report is not None and arrived.text() == "2 of 2"
+    open_through_the_menu(window, ui, monkeypatch, SCENARIOS / "rooms.yaml")
+    assert window.simulation.sim is None
+    assert dock.report is None and arrived.text() == "—"
+    assert not window.findChild(QDockWidget, "runSummaryDock").copy_button.isEnabled()
+    run_to_the_end(window, ui, qtbot, faster=6)
+    assert dock.report is not None
+    window.activateWindow()
+    QTest.keyClick(window.view, Qt.Key.Key_N, Qt.KeyboardModifier.ControlModifier)         # File ▸ New
+    assert window.document.path is None and window.simulation.sim is None
+    assert dock.report is None and arrived.text() == "—"

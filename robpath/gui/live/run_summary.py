@@ -94,7 +94,8 @@ class RunSummaryDock(QDockWidget):
                      separator=True)              # the run's panels, below the drawing options
         simulation = window.simulation
         simulation.finished.connect(self.on_finished)
-        simulation.rebuilt.connect(self.clear)
+        simulation.rebuilt.connect(self.clear)           # Start Again, an edit of the robots
+        simulation.discarded.connect(self.clear)         # New, Open: no run of this scenario yet
 
     def label(self, key: str) -> QLabel:
         return self._labels[key]

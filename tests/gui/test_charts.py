@@ -79,3 +79,28 @@ def test_a_hidden_dock_records_but_draws_nothing(window, ui, qtbot):
     assert dock.redraws == 0 and dock.curves == {} and len(dock.history) == ctl.tick_count
     ui.trigger("showChartsAction")                  # shown mid-run: the whole history so far
     assert len(dock.curves["arrived"].getData()[0]) == ctl.tick_count
+
+
+def test_new_empties_the_charts_and_their_axes_start_again(window, ui, qtbot):
+    """After New the curves were empty, but the axes kept the last run's span of time and conflicts."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    window.document.reset(crossing())
+    dock = window.findChild(QDockWidget, "chartsDock")
+    ui.trigger("showChartsAction")
+    ui.trigger("fasterAction")
+    with qtbot.waitSignal(window.simulation.finished, timeout=RUN_MS):
+        ui.trigger("startAction")
+    arrivals, _, conflicts = dock.plots
+    assert arrivals.viewRange()[0][1] > 5 and conflicts.viewRange()[1][1] >= 1
+    window.activateWindow()
+    QTest.keyClick(window.view, Qt.Key.Key_N, Qt.KeyboardModifier.ControlModifier)         # File ▸ New
+    assert window.simulation.sim is None and len(dock.history) == 0
+    for plot in dock.plots:
+        assert plot.viewRange()[0][1] <= 1.1, plot.viewRange()
+    assert conflicts.viewRange()[1][1] <= 1.1
+    window.document.reset(crossing())                       # and the next run's axes follow it again
+    with qtbot.waitSignal(window.simulation.finished, timeout=RUN_MS):
+        ui.trigger("startAction")
+    assert arrivals.viewRange()[0][1] > 5 and conflicts.viewRange()[1][1] >= 1

@@ -99,9 +99,9 @@ class ChartsDock(QDockWidget):
                      "Arrivals, minimum clearance and conflicts over the run's simulated time")
         self.visibilityChanged.connect(self._on_visibility)
         self.simulation.stepped.connect(self.on_stepped)
-        self.simulation.rebuilt.connect(self.reset)
+        self.simulation.rebuilt.connect(self.reset)         # Start Again, an edit of the robots
+        self.simulation.discarded.connect(self.reset)       # New, Open
         self.simulation.stateChanged.connect(self._on_state)
-        self.simulation.statusChanged.connect(self._forget_discarded)
 
     # --- data ---------------------------------------------------------------------------------------------------
     def on_stepped(self, _step: int):
@@ -121,10 +121,6 @@ class ChartsDock(QDockWidget):
         self._sim = self.simulation.sim
         if self.curves:
             self.redraw()
-
-    def _forget_discarded(self):
-        if self.simulation.sim is None and self._sim is not None:
-            self.reset()
 
     def _on_state(self, running: bool):
         if not running and self.curves and self.isVisible():
@@ -188,3 +184,8 @@ class ChartsDock(QDockWidget):
         clearance = self.history.column("clearance")
         finite = clearance[np.isfinite(clearance)]
         self.plots[1].setYRange(0, float(finite.max()) if len(finite) else 1.0, padding=0.05)
+        if len(t) == 0:             # no run yet: not the last run's span of time and counts
+            self.plots[0].setXRange(0, 1, padding=0.05)
+            self.plots[2].setYRange(0, 1, padding=0.05)
+            self.plots[0].enableAutoRange(x=True)           # a set range turns following the data off
+            self.plots[2].enableAutoRange(y=True)

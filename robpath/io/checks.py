@@ -17,6 +17,7 @@ from robpath.errors import ScenarioError
 from robpath.io.schema import did_you_mean
 from robpath.io.yamlnodes import LineMap, Source, child_path, describe, item_path
 from robpath.model import RobotGroup, RobotSpec, Scenario
+from robpath.model.placement import room_refusal
 from robpath.model.shapes import obstacle_region
 
 MAX_GROUP_COUNT = 1_000_000    # robots in one group; beyond this, placement alone would exhaust memory
@@ -258,8 +259,7 @@ def _check_grid_room(scenario: Scenario, index: int, group: RobotGroup, slack: f
     free = room.area / ((x1 - x0) * (y1 - y0))
     if free == 0 or group.count / free > MAX_GRID_CELLS:
         raise src.error(item_path("robots", index),
-                        f"expected room for {group.count} robots of radius {radius:g} in area {list(group.area)}, "
-                        f"found {room.area:.3g} m² of free room in it; enlarge the area or lower the count",
+                        room_refusal(group, radius, f"found {room.area:.3g} m² of free room in it"),
                         at_key=True)
 
 

@@ -80,10 +80,8 @@ def _place_group(entry: RobotGroup, index: int, prefix: str, scenario: Scenario,
         rng = np.random.default_rng([scenario.sim.seed, index])
         xy = _random_positions(entry, template.radius, regions, scenario, existing, rng)
     if len(xy) < entry.count:
-        raise ScenarioError(
-            f"expected room for {entry.count} robots of radius {template.radius:g} in area "
-            f"{list(entry.area)}, found room for {len(xy)}; enlarge the area or lower the count",
-            path=f"robots[{index}]")
+        raise ScenarioError(room_refusal(entry, template.radius, f"found room for {len(xy)}"),
+                            path=f"robots[{index}]")
     xy = xy[: entry.count]
     # the nearest target of each robot without one, found here for the whole group at once
     targets = [template.target] * len(xy) if template.target is not None or not scenario.targets \
@@ -170,6 +168,14 @@ def room_bound(box, radius: float) -> float:
     return math.floor(bound) if math.isfinite(bound) else math.inf
 
 
+def room_refusal(group: RobotGroup, radius: float, found: str) -> str:
+    """The message that refuses ``group`` for want of room: what it asks for, ``found`` (how much room there is),
+    and what to do. The area in millimetres: it is often dragged in the window, with sixteen digits."""
+    area = ", ".join(f"{v:.3f}".rstrip("0").rstrip(".") for v in group.area)
+    return (f"expected room for {group.count} robots of radius {radius:g} in area [{area}], {found}; "
+            f"enlarge the area or lower the count")
+
+
 def _check_room(group: RobotGroup, radius: float, scenario: Scenario, taken: _Taken, index: int) -> None:
     """Refuse at once a group that cannot fit, whatever the placement: more robots than room_bound allows in
     the part of its area where a centre may lie, counting the robots already there (as large or larger)."""
@@ -182,10 +188,8 @@ def _check_room(group: RobotGroup, radius: float, scenario: Scenario, taken: _Ta
     there = taken.inside(box, radius) if box[0] <= box[2] and box[1] <= box[3] else 0
     if group.count + there > bound:
         already = f" beside the {there} robots already there" if there else ""
-        raise ScenarioError(
-            f"expected room for {group.count} robots of radius {radius:g} in area {list(group.area)}, but at most "
-            f"{max(int(bound) - there, 0)} can fit there{already}; enlarge the area or lower the count",
-            path=f"robots[{index}]")
+        raise ScenarioError(room_refusal(group, radius, f"but at most {max(int(bound) - there, 0)} can fit "
+                                                        f"there{already}"), path=f"robots[{index}]")
 
 
 def _with_defaults(robot: RobotSpec, scenario: Scenario) -> RobotSpec:
@@ -277,26 +281,44 @@ def _usable(xy, radius, regions, scenario, existing) -> np.ndarray:
 
 
 def _grid_positions(group: RobotGroup, radius, regions, scenario, existing) -> np.ndarray:
-    """Cell centres filled row by row (bottom row first, left to right), skipping cells that overlap anything."""
+    """Cell centres filled row by row (bottom row first, left to right), skipping cells that overlap anything.
+
+    Square cells first, as few columns as the count needs, more until enough cells are free; then the densest
+    lattice the spacing allows, whose cells may be oblong (four columns 0.76 m apart and five rows 0.66 m apart
+    hold 20 robots that no square lattice holds)."""
     x0, y0, x1, y1 = group.area
     w, h = x1 - x0, y1 - y0
     min_spacing = max(2 * radius * SPACING_SLACK, 1e-6)
-    cols = max(1, math.ceil(math.sqrt(group.count * w / h)))
+    densest = (max(1, math.floor(w / min_spacing + 1e-9)), max(1, math.floor(h / min_spacing + 1e-9)))
     best = np.empty((0, 2))
-    while True:
-        spacing = w / cols
-        if spacing < min_spacing or cols * max(1, math.floor(h / spacing)) > GRID_MAX_CELLS * group.count:
-            return best
-        rows = max(1, math.floor(h / spacing + 1e-9))
-        cx = x0 + (np.arange(cols) + 0.5) * spacing
+    for cols, rows in _lattices(group.count, w, h, min_spacing, densest):
+        if rows * cols < group.count:
+            continue
+        cx = x0 + (np.arange(cols) + 0.5) * (w / cols)
         cy = y0 + (np.arange(rows) + 0.5) * (h / rows)
         xy = np.stack(np.meshgrid(cx, cy, indexing="xy"), axis=-1).reshape(-1, 2)
-        if rows * cols >= group.count:
-            xy = xy[_usable(xy, radius, regions, scenario, existing)]
-            if len(xy) >= group.count:
-                return xy[: group.count]
-            best = xy if len(xy) > len(best) else best
+        xy = xy[_usable(xy, radius, regions, scenario, existing)]
+        if len(xy) >= group.count:
+            return xy[: group.count]
+        best = xy if len(xy) > len(best) else best
+    return best
+
+
+def _lattices(count: int, w: float, h: float, min_spacing: float, densest: tuple[int, int]):
+    """(cols, rows) of the lattices ``_grid_positions`` tries, sparsest first: square cells from the near-square
+    guess, refined while they stay min_spacing wide and GRID_MAX_CELLS per robot, then ``densest``."""
+    cols = max(1, math.ceil(math.sqrt(count * w / h)))
+    while True:
+        spacing = w / cols
+        if spacing < min_spacing or cols * max(1, math.floor(h / spacing)) > GRID_MAX_CELLS * count:
+            break
+        rows = max(1, math.floor(h / spacing + 1e-9))
+        yield cols, rows
+        if (cols, rows) == densest:
+            return
         cols += max(1, cols // 8)
+    if densest[0] * densest[1] <= GRID_MAX_CELLS * count:
+        yield densest
 
 
 def _random_positions(group: RobotGroup, radius, regions, scenario, existing, rng) -> np.ndarray:

@@ -120,3 +120,24 @@ def test_a_radius_so_small_that_its_square_underflows_places_like_a_mass_point()
     text = ("{version: 1, world: {width: 90, height: 70}, robot_defaults: {radius: 3.3e-242},"
             " robots: [{group: grid, count: 3, area: [2, 22, 40, 30]}, {group: random, count: 3, area: [50, 5, 80, 20]}]}")
     assert len(expand_robots(parse_scenario(text))) == 6
+
+
+def test_a_grid_fits_where_only_a_lattice_of_oblong_cells_holds_it():
+    """20 robots of radius 0.3 dragged over 3.05 × 3.30 m in the window were refused with "found room for 0":
+    the grid tried square cells only, from 5 columns (0.61 m, under the 0.63 m a robot needs) upward. Four columns
+    0.76 m apart and five rows 0.66 m apart hold them."""
+    area = (0.5082352941176471, 4.218352941176471, 3.55764705882353, 7.521882352941177)
+    scenario = Scenario(world=World(8, 8, True), robots=(RobotGroup("grid", 20, area, radius=0.3),))
+    robots = expand_robots(scenario)
+    xy = np.array([r.position for r in robots])
+    assert len(robots) == 20 and _min_gap(robots) >= 0.6 * 0.05
+    assert len(np.unique(xy[:, 0].round(6))) == 4 and len(np.unique(xy[:, 1].round(6))) == 5
+    assert (xy >= np.array(area[:2])).all() and (xy <= np.array(area[2:])).all()
+
+
+def test_a_refused_area_is_named_in_millimetres_not_in_sixteen_digits():
+    area = (0.5082352941176471, 4.218352941176471, 1.55764705882353, 5.221882352941177)
+    scenario = Scenario(world=World(8, 8), robots=(RobotGroup("grid", 9, area, radius=0.3),))
+    with pytest.raises(ScenarioError) as err:
+        expand_robots(scenario)
+    assert "[0.508, 4.218, 1.558, 5.222]" in str(err.value), str(err.value)

@@ -7,7 +7,6 @@ either one ``RobotSpec`` or a whole ``RobotGroup``).
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import replace
 
@@ -91,7 +90,6 @@ def add_robots_in_area(scenario: Scenario, kind: str, count: int, area, as_group
     x0, y0, x1, y1 = (float(v) for v in area)
     box = (min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1))
     group = RobotGroup(kind=kind, count=int(count), area=box)
-    _check_capacity(scenario, group)
     with_group = scenario.with_(robots=scenario.robots + (group,))
     expanded = expand_robots(with_group)          # raises when the area is too small
     if as_group:
@@ -100,28 +98,6 @@ def add_robots_in_area(scenario: Scenario, kind: str, count: int, area, as_group
     ids = next_ids(robot_ids_in_use(scenario), "r", len(placed))
     robots = tuple(RobotSpec(id=rid, position=r.position, heading=group.heading) for rid, r in zip(ids, placed))
     return scenario.with_(robots=scenario.robots + robots)
-
-
-HEX_PACKING = math.pi / (2 * math.sqrt(3))   # the densest packing of equal discs covers this fraction of a plane
-
-
-def _check_capacity(scenario: Scenario, group: RobotGroup):
-    """Refuse at once an area that could not hold the discs even packed hexagonally.
-
-    Random placement only gives up after many rounds of dart throwing (seconds for a thousand robots); this bound
-    answers the obvious cases immediately.
-    """
-    radius = scenario.robot_defaults.radius if group.radius is None else group.radius
-    if radius <= 0:
-        return
-    x0, y0, x1, y1 = group.area
-    w = max(0.0, min(x1, scenario.world.width - radius) - max(x0, radius)) + 2 * radius
-    h = max(0.0, min(y1, scenario.world.height - radius) - max(y0, radius)) + 2 * radius
-    most = int(HEX_PACKING * w * h / (math.pi * radius ** 2))
-    if group.count > most:
-        raise ScenarioError(f"expected room for {group.count} robots of radius {radius:g} in area "
-                            f"{[round(v, 3) for v in group.area]}, found room for at most {most}; "
-                            f"enlarge the area or lower the count")
 
 
 def add_target(scenario: Scenario, x: float, y: float, radius: float = 1.0) -> Scenario:

@@ -169,8 +169,28 @@ def room_bound(box, radius: float) -> float:
 
 
 def room_refusal(group: RobotGroup, radius: float, found: str) -> str:
-    """The message that refuses ``group`` for want of room: what it asks for, ``found`` (how much room there is),
-    and what to do. The area in millimetres: it is often dragged in the window, with sixteen digits."""
+    """The message that refuses ``group`` for want of room: what it asks for, how much room there is, and what
+    to do. The area to the millimetre: it is often dragged in the window, with sixteen digits.
+
+    Parameters
+    ----------
+    group : RobotGroup
+        The group refused.
+    radius : float [m]
+        Its robots' radius, the defaults' where the group names none.
+    found : str
+        How much room there is, in words.
+
+    Returns
+    -------
+    str
+        The message.
+
+    Examples
+    --------
+    >>> room_refusal(RobotGroup("grid", 9, (0.5082352941, 4.2, 1.5576470588, 5.0)), 0.3, "found room for 4")
+    'expected room for 9 robots of radius 0.3 in area [0.508, 4.2, 1.558, 5], found room for 4; enlarge the area or lower the count'
+    """
     area = ", ".join(f"{v:.3f}".rstrip("0").rstrip(".") for v in group.area)
     return (f"expected room for {group.count} robots of radius {radius:g} in area [{area}], {found}; "
             f"enlarge the area or lower the count")

@@ -78,7 +78,7 @@ def main(argv=None) -> int:
     from robpath.io.map_import import import_map
     from robpath.io.occupancy import write_pgm
     from robpath.model import RobotGroup, Target
-    from robpath.model.parking import rim_capacity
+    from robpath.model.parking import room_capacity
 
     os.makedirs(args.out, exist_ok=True)
     write_pgm(os.path.join(args.out, "office.pgm"), slam_image(args.seed))
@@ -88,10 +88,10 @@ def main(argv=None) -> int:
                      "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
     out = os.path.join(args.out, "office-scenario.yaml")
     scenario = import_map(yaml_path, out, robot_radius=0.2)
-    # robots start in the two left rooms and go to the far right rooms, to targets with room on their rims for
-    # every robot sent there
+    # robots start in the two left rooms and go to the far right rooms, to targets with room for every robot sent
+    # there
     radius = 0.2
-    while rim_capacity(radius, 0.2) < args.robots - args.robots // 2:
+    while room_capacity(radius, 0.2) < args.robots - args.robots // 2:
         radius += 0.1
     targets = (Target(id="east-top", position=(26.5, 19.5), radius=round(radius, 1)),
                Target(id="east-bottom", position=(27.0, 6.5), radius=round(radius, 1)))

@@ -152,13 +152,19 @@ class WorldBatch(Simulation):
 
     # ------------------------------------------------------------- per-world overrides
     def _target_kinds(self) -> TargetKinds:
-        """Each world's targets are spaced and open as a lone run finds them: every world holds the same targets
-        at the same places, so they are found for world 0 and tiled (worlds never see each other's targets)."""
+        """Each world's targets are spaced, open and for one robot as a lone run finds them. Every world holds the
+        same targets at the same places, but how many robots each takes differs where the robots are placed at
+        random and go to their nearest targets, so each world's are found on its own (worlds never see each
+        other's targets)."""
         if self._kinds is None:
             t = self.n_targets_per_world
-            one = target_kinds(self.target_pos[:t], self.target_radius[:t],
-                               self.target_index[self.starts[0]:self.starts[1]], float(self.radius.max(initial=0.0)))
-            self._kinds = TargetKinds(*(np.tile(kind, self.n_worlds) for kind in one))
+            radius = float(self.radius.max(initial=0.0))
+            worlds = []
+            for k in range(self.n_worlds):
+                index = self.target_index[self.starts[k]:self.starts[k + 1]]
+                worlds.append(target_kinds(self.target_pos[:t], self.target_radius[:t],
+                                           np.where(index >= 0, index - k * t, -1), radius))
+            self._kinds = TargetKinds(*(np.concatenate(kind) for kind in zip(*worlds)))
         return self._kinds
 
     def rng_for(self, rows: np.ndarray) -> _RowStreams:

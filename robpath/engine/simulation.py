@@ -47,6 +47,8 @@ SPACED_VORTEX_SHARE = 0.5  # without the avoidance, the share of field.robot_vor
                           # an open target (§10, §12)
 AVOIDING_VORTEX_SHARE = 0.25  # with the avoidance, the share of field.robot_vortex that turns such a robot (§11)
 AVOIDANCE_SHARE = 0.5     # the share of the reciprocal avoidance a robot takes against one that avoids too (§11)
+SETTLE_WINDOW = 20        # [steps] a robot inside a target it shares parks once it has come no nearer the centre ...
+SETTLE_GAIN = 0.05        # [m] ... by this much for that long: the target fills from its centre, not its rim
 PROJECTION_SWEEPS = 8     # averaged projections onto the contacts' half-planes (Cimmino's method)
 
 
@@ -152,6 +154,8 @@ class Simulation:
         self.turn_rate = np.zeros(n, DTYPE)
         self.arrived = np.zeros(n, bool)
         self.arrival_step = np.full(n, -1, np.int64)
+        self._settle_best = np.full(n, np.inf)           # [m] nearest to the centre of a shared target, inside it
+        self._settle_since = np.zeros(n, np.int64)       # steps since that last came SETTLE_GAIN nearer
         self.manual = np.zeros(n, bool)
         self.manual_command = np.zeros((n, 2), DTYPE)   # (v [m/s], ω [rad/s]) of hand-driven robots
         self.enabled = np.ones(n, bool)                 # False: the robot takes no command (a lost real robot)
@@ -694,8 +698,9 @@ class Simulation:
         has = self.target_index >= 0
         k = np.maximum(self.target_index, 0)          # no boolean-mask gathers: this runs every step
         d = self.target_pos.take(k, axis=0) - self.pos
-        within = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= self.target_radius.take(k) ** 2
-        new = ~self.arrived & ~self.manual & has & within
+        d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+        within = has & (d2 <= self.target_radius.take(k) ** 2)
+        new = ~self.arrived & ~self.manual & within & ~self._settling(k, d2, within)
         if new.any():
             allowed = self.technique.may_arrive(self._surroundings())     # asked only when a robot is in reach
             if allowed is not None:
@@ -707,6 +712,28 @@ class Simulation:
             self.vel[new] = 0.0
             for i in np.flatnonzero(new):
                 events.append(Event(self.step_count, "arrived", int(i), self.target_ids[self.target_index[i]]))
+
+    def _settling(self, k: np.ndarray, d2: np.ndarray, within: np.ndarray) -> np.ndarray:
+        """(N,) bool: robots inside a target that several robots share (``k`` (N,) their target indices, ``d2``
+        (N,) their squared distances to its centre [m²], ``within`` (N,) bool whether they are inside it) that are
+        still coming nearer its centre, and do not park yet.
+
+        A robot parks once it has come no SETTLE_GAIN nearer the centre for SETTLE_WINDOW steps (robots parked
+        deeper, or an obstacle, hold it), or lies within its own radius of the centre. A robot that parked where it
+        entered walled the rim off for those still coming: twenty robots sent to one target on a map got eight
+        home (``docs/model.md`` §3.3). A target of one robot is reached on entering it, as in the paper."""
+        kinds = self._target_kinds()
+        inside = within & ~self.arrived & ~kinds.single.take(k)
+        if not inside.any():
+            self._settle_best.fill(np.inf)
+            self._settle_since.fill(0)
+            return inside
+        d = np.sqrt(d2)
+        gained = d < self._settle_best - SETTLE_GAIN
+        self._settle_best = np.where(inside, np.where(gained, d, self._settle_best), np.inf)
+        self._settle_since = np.where(inside & ~gained, self._settle_since + 1, 0)
+        centre = d <= np.minimum(self.radius, self.target_radius.take(k))
+        return inside & ~centre & (self._settle_since < SETTLE_WINDOW)
 
     @property
     def robot_tree(self) -> cKDTree:

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 from robpath.io.yamlnodes import LineMap, Source, child_path, compose, item_path
 from robpath.model.entities import RobotGroup, RobotSpec
-from robpath.model.parking import rim_capacity, rim_room_radius
+from robpath.model.parking import room_capacity, room_radius
 from robpath.model.scenario import Scenario
 
 
@@ -40,13 +40,13 @@ def scenario_warnings(scenario: Scenario, robots: Sequence[RobotSpec] | None = N
     found = []
     for index, target in enumerate(scenario.targets):
         radii = sent.get(target.id, [])
-        needed = rim_room_radius(radii)
+        needed = room_radius(radii)
         if needed > target.radius:
             mean = sum(radii) / len(radii)
             err = src.error(child_path(item_path("targets", index), "radius"),
-                            f"warning: target {target.id!r} (radius {target.radius:g} m) has room on its rim for "
-                            f"about {rim_capacity(target.radius, mean)} robots of radius {mean:g} m, and "
-                            f"{len(radii)} are sent to it; the rest will not get in. Make its radius at least "
+                            f"warning: target {target.id!r} (radius {target.radius:g} m) has room for about "
+                            f"{room_capacity(target.radius, mean)} robots of radius {mean:g} m, and "
+                            f"{len(radii)} are sent to it; the last may not get in. Make its radius at least "
                             f"{needed:.2f} m, or send some robots elsewhere")
             found.append(str(err))
     return found

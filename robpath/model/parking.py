@@ -1,10 +1,14 @@
-"""How many robots a target can take: arrived robots park where they enter its circle, so a target fills from its
-rim, and once the rim is full the robots still coming find no way in.
+"""How many robots a target can take, and which targets are spaced and open.
 
-Each parked robot takes about 1.7 diameters of the rim (it stops on entering, and the next one needs a gap to pass
-it), so a target of radius R takes about 2πR / (3.4 r) robots of radius r. The factor sits between what runs show:
-a 1 m target takes 5 to 7 robots of 0.25 m out of 31 sent (2πR / 3.4r = 7), and the 9 m target of ``swarm.yaml``
-takes all 81 robots of 0.2 m sent to it (83).
+Robots sharing a target settle toward its centre before they park (``Simulation._settling``): each goes on
+inside the circle until it stops coming nearer the centre (robots parked deeper hold it), so the target fills
+from the middle. They park where they stop, not packed tight, and ROOM_FILL of (R / r)² is room for them, R the
+target's radius and r the robots'. Measured: 30 robots of 0.25 m sent from one side of an open world all got into
+targets of 2.0 and 2.5 m (0.47 and 0.30 of (R / r)²), 100 into 4.0, 4.5 and 6.0 m (0.39, 0.31, 0.17), slowly,
+the last after 6,200 to 7,000 steps, while 1.6 m (0.73) left 2 of 30 out for 12,000 steps; in the SLAM office of
+``tools/make_slam_map.py`` targets of 1.5 m (0.28, for 20 robots of 0.2 m) left 8 of 40 out for 20,000 steps and
+2.0 m (0.2) took all 40 in 3,683. When robots parked where they entered, a target filled from its rim and took
+about 2πR / (3.4 r) of them.
 
 Targets for one robot each can be packed too: when the robots parked on two neighbouring targets leave a gap
 narrower than a robot, the parked robots are a wall, and a target whose neighbours fill first cannot be reached
@@ -21,22 +25,28 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-RIM_PER_ROBOT = 3.4          # rim length a parked robot takes, in robot radii
+ROOM_FILL = 0.2              # the share of (R / r)² the robots sharing a target of radius R fill
+RIM_PER_ROBOT = 3.4          # rim length a robot parked on the rim took, in robot radii
 
 
-def rim_room_radius(robot_radii: Sequence[float]) -> float:
-    """[m] the smallest target radius whose rim has room for robots of these radii (0 for none, and for one: a
-    lone robot arrives as its centre enters the circle, from any side, so any radius takes it)."""
+def room_radius(robot_radii: Sequence[float]) -> float:
+    """[m] the smallest target radius with room for robots of these radii (0 for none, and for one: a lone robot
+    arrives as its centre enters the circle, so any radius takes it): by their areas, √(Σ r² / ROOM_FILL), or by
+    the rim they took when they parked on it, RIM_PER_ROBOT · Σ r / 2π, whichever is smaller. Settling only leaves
+    the rim freer, so a rim with room for them all still takes them; beyond about 17 robots their areas ask less."""
     if len(robot_radii) <= 1:
         return 0.0
-    return RIM_PER_ROBOT * float(sum(robot_radii)) / (2 * math.pi)
+    by_area = math.sqrt(sum(r * r for r in robot_radii) / ROOM_FILL)
+    by_rim = RIM_PER_ROBOT * float(sum(robot_radii)) / (2 * math.pi)
+    return min(by_area, by_rim)
 
 
-def rim_capacity(target_radius: float, robot_radius: float) -> int:
-    """About how many robots of ``robot_radius`` [m] park on the rim of a target of ``target_radius`` [m]."""
+def room_capacity(target_radius: float, robot_radius: float) -> int:
+    """About how many robots of ``robot_radius`` [m] a target of ``target_radius`` [m] takes (``room_radius``)."""
     if robot_radius <= 0:
         return 1 << 30
-    return int(2 * math.pi * target_radius / (RIM_PER_ROBOT * robot_radius))
+    return max(int(ROOM_FILL * (target_radius / robot_radius) ** 2),
+               int(2 * math.pi * target_radius / (RIM_PER_ROBOT * robot_radius)))
 
 
 def _tight_pairs(positions: np.ndarray, radii: np.ndarray, robot_radius: float):
@@ -62,8 +72,8 @@ def spaced_targets(positions: np.ndarray, radii: np.ndarray, robots_per_target: 
     robot parked on any other target.
 
     positions (T, 2) [m], radii (T,) [m], robots_per_target (T,) int, robot_radius [m] the largest robot's
-    (``_tight_pairs`` says when robots pass). A target shared by several robots fills from its rim
-    (``rim_capacity``), so it is never spaced.
+    (``_tight_pairs`` says when robots pass). A target shared by several robots is never spaced: its robots
+    park all over it (``room_capacity``).
     """
     positions = np.asarray(positions, float).reshape(-1, 2)
     a, b, _ = _tight_pairs(positions, np.asarray(radii, float), robot_radius)

@@ -303,6 +303,8 @@ class RefRobot:
     sensor_range: float
     goal: tuple[float, float] | None
     goal_radius: float = 0.0
+    parked: bool | None = None      # the engine's word, when it has one: a robot inside a target it shares goes on
+                                    # toward the centre before it parks (docs/model.md §3.3)
 
 
 @dataclass
@@ -325,6 +327,8 @@ def wrap(theta: float) -> float:
 def arrived(robot: RefRobot) -> bool:
     if robot.goal is None:
         return True
+    if robot.parked is not None:
+        return robot.parked
     return math.hypot(robot.goal[0] - robot.pos[0], robot.goal[1] - robot.pos[1]) <= robot.goal_radius
 
 

@@ -61,9 +61,9 @@ def test_bundled_worlds_batched_equal_alone(name, technique, steps):
 def test_generated_worlds_batched_equal_alone():
     # a benchmark world (polygons, the net), a crowd placed at random, a dead end whose escape flips coins
     _check_batch_equals_alone(bench_scenario(10, seed=4), [3, 7], None, 300)
-    reports = _check_batch_equals_alone(crowd_scenario(12, seed=1), [0, 1, 2], None, 400)
+    reports = _check_batch_equals_alone(crowd_scenario(12, seed=1), [0, 1, 2], None, 600)
     assert len({r["steps"] for r in reports}) == 3, "the worlds should stop at different steps"
-    assert max(r["steps"] for r in reports) < 400
+    assert max(r["steps"] for r in reports) < 600
     reports = _check_batch_equals_alone(dead_end(11).scenario, list(range(6)), "modified-escape", 1500)
     assert len({r["per_robot"][0]["path_length"] for r in reports}) > 1, "the seeds should make a difference"
 

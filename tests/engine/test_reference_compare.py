@@ -16,9 +16,11 @@ TOL = 1e-9
 
 def reference_world_at(scenario: Scenario, sim: Simulation) -> ref.RefWorld:
     world = ref.world_of(scenario)
-    for robot, p, h in zip(world.robots, sim.pos, sim.heading):
+    for robot, p, h, parked in zip(world.robots, sim.pos, sim.heading, sim.arrived):
         robot.pos = (float(p[0]), float(p[1]))
         robot.heading = float(h)
+        if sim.step_count:          # before the first step nothing has parked yet: inside a target is home
+            robot.parked = bool(parked)
     return world
 
 

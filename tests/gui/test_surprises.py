@@ -238,7 +238,7 @@ def test_a_clicked_target_is_sized_for_the_robots_it_draws(window, ui):
     ui.trigger("placeTargetAction")
     ui.click((34.0, 15.0))
     (target,) = window.document.scenario.targets
-    assert target.radius > 4.0                                 # 31 robots of 0.25 m: about 4.2 m of rim
+    assert target.radius > 3.1                                 # 31 robots of 0.25 m: 0.2 of (R / r)² at 3.1 m
     assert scenario_warnings(window.document.scenario) == []
     assert window.findChild(QLabel, "warningLabel").isHidden()
 

@@ -1,23 +1,31 @@
-"""A target's rim room, by hand."""
+"""A target's room for the robots sent to it, and which targets are spaced and open, by hand."""
 
 import math
 
 import numpy as np
 import pytest
 
-from robpath.model.parking import RIM_PER_ROBOT, rim_capacity, rim_room_radius
+from robpath.model.parking import RIM_PER_ROBOT, ROOM_FILL, room_capacity, room_radius
 
 
-def test_the_rim_room_of_hand_worked_cases():
-    # 31 robots of 0.25 m need 31 * 3.4 * 0.25 = 26.35 m of rim: a radius of 26.35 / 2π = 4.194 m
-    assert rim_room_radius([0.25] * 31) == pytest.approx(26.35 / (2 * math.pi))
-    assert rim_capacity(1.0, 0.25) == 7                  # 2π / 0.85 = 7.39
-    assert rim_capacity(9.0, 0.2) == 83                  # swarm.yaml's t-low takes its 81
-    assert rim_room_radius([]) == 0.0
-    assert rim_room_radius([0.3]) == 0.0                 # a lone robot enters anywhere: no rim to share
-    assert rim_room_radius([0.3, 0.3]) == pytest.approx(2 * 3.4 * 0.3 / (2 * math.pi))
-    r = rim_room_radius([0.3] * 40)
-    assert rim_capacity(r + 1e-9, 0.3) == 40 and RIM_PER_ROBOT == 3.4
+def test_the_room_of_a_shared_target_by_hand():
+    # robots sharing a target settle toward its centre: 31 robots of 0.25 m fill 0.2 of (R / r)² at
+    # R = 0.25 · √(31 / 0.2) = 3.112 m, less than the 31 · 3.4 · 0.25 / 2π = 4.194 m of rim they took when they
+    # parked on it
+    assert room_radius([0.25] * 31) == pytest.approx(0.25 * math.sqrt(31 / 0.2))
+    # five robots ask less of the rim: 5 · 3.4 · 0.25 / 2π = 0.676 m, against 1.25 m by their areas
+    assert room_radius([0.25] * 5) == pytest.approx(5 * 3.4 * 0.25 / (2 * math.pi))
+    assert room_capacity(1.0, 0.25) == 7                 # by the rim: 2π / 0.85 = 7.39 (by area: 0.2 · 16 = 3.2)
+    assert room_capacity(9.0, 0.2) == 405                # by area: swarm.yaml's t-low takes its 81 with room to spare
+    assert room_radius([]) == 0.0
+    assert room_radius([0.3]) == 0.0                     # a lone robot enters anywhere: no room to share
+    assert room_radius([0.3, 0.5]) == pytest.approx(3.4 * 0.8 / (2 * math.pi))
+    assert room_radius([0.5] * 40) == pytest.approx(math.sqrt(40 * 0.25 / 0.2))     # by their areas
+    for k in (2, 5, 16, 17, 18, 40, 1000):
+        r = room_radius([0.3] * k)
+        assert room_capacity(r + 1e-9, 0.3) >= k, k
+    assert ROOM_FILL == 0.2 and RIM_PER_ROBOT == 3.4
+    assert room_capacity(1.0, 0.0) > 10 ** 9             # mass points: no limit
 
 
 # Robots of 1.5 m on targets of 0.5 m, as in the crowd benchmark: two targets 5 m apart leave their parked robots

@@ -99,6 +99,10 @@ class ModifiedEscape(Technique):
         self.followed_bounds = np.zeros((n, 4))       # [m] its bounding box when last seen
         self.cycle_limit = np.zeros(n, np.int64)      # [steps] length of a follow cycle before it fails
         self.farthest = np.zeros(n)                   # [m] farthest from the hit point in this cycle
+        self.best_point = np.zeros((n, 2))            # [m] where this cycle last came GAIN_MARGIN nearer the target
+        self.best_rho = np.full(n, np.inf)            # [m] the target distance there
+        self.best_step = np.zeros(n, np.int64)        # the step it came there
+        self.from_best = np.zeros(n)                  # [m] farthest from best_point since
         self.prev_tangent = np.zeros((n, 2))
         self.failed_cycles = np.zeros(n, np.int64)
         self.walk_left = np.zeros(n, np.int64)        # [steps] remaining in the random walk
@@ -198,6 +202,10 @@ class ModifiedEscape(Technique):
         steps = CYCLE_PERIMETERS * perimeter / speed
         self.cycle_limit[idx] = np.maximum(CYCLE_MIN_STEPS, np.ceil(steps)).astype(np.int64)
         self.farthest[idx] = 0.0
+        self.best_point[idx] = ctx.pos[idx]
+        self.best_rho[idx] = ctx.rho_g[idx]
+        self.best_step[idx] = ctx.step_count
+        self.from_best[idx] = 0.0
         self.prev_tangent[idx] = self.follow_dir[idx, None] * tangent
         self.idle[idx] = 0
         self.misaligned[idx] = 0
@@ -230,6 +238,12 @@ class ModifiedEscape(Technique):
         self.followed_bounds[on_obstacle] = self._bounds[self._wall_obstacle[on_obstacle]]
         away = length(*(ctx.pos - self.hit_point).T)
         self.farthest = np.where(follow, np.maximum(self.farthest, away), self.farthest)
+        nearer = follow & (ctx.rho_g < self.best_rho - GAIN_MARGIN)
+        self.best_point[nearer] = ctx.pos[nearer]
+        self.best_rho[nearer] = ctx.rho_g[nearer]
+        self.best_step[nearer] = ctx.step_count
+        from_best = length(*(ctx.pos - self.best_point).T)
+        self.from_best = np.where(nearer, 0.0, np.where(follow, np.maximum(self.from_best, from_best), self.from_best))
         closer = ctx.rho_g < self.hit_distance - self.leave_margin
         goal_free = ctx.to_goal[:, 0] * self._wall_normal[:, 0] + ctx.to_goal[:, 1] * self._wall_normal[:, 1] > 0
         leave = seen & closer & goal_free
@@ -237,7 +251,12 @@ class ModifiedEscape(Technique):
 
         follow &= ~(leave | lost)
         too_long = ctx.step_count - self.follow_start > self.cycle_limit
-        back = (self.farthest > RETURN_AWAY) & (away < RETURN_NEAR)
+        # back where it began, or back where it last came nearer the target CYCLE_MIN_STEPS ago: round a block of
+        # a map (one obstacle, with the whole map's perimeter for a cycle limit) a robot circled for thousands of
+        # steps; sooner, it may be coming back out of a dead-end corridor, as wall following does in a maze
+        looped = (self.from_best > RETURN_AWAY) & (from_best < RETURN_NEAR) \
+            & (ctx.step_count - self.best_step > CYCLE_MIN_STEPS)
+        back = ((self.farthest > RETURN_AWAY) & (away < RETURN_NEAR)) | looped
         # blocked on the wall (by robots, mostly): going round the other way is the cheaper bet
         blocked = self.idle >= PROGRESS_WINDOW
         # round the robots parked on its own target, a robot keeps going: every lap passes every gap among them;

@@ -538,6 +538,35 @@ class ObstacleIndex:
         return ObstaclePairs(robot.compress(keep), owner.compress(keep), dist.compress(keep),
                              nearest.compress(keep, axis=0), normal.compress(keep, axis=0), inside)
 
+    def cap_contacts(self, pos: np.ndarray, reach: np.ndarray):
+        """The speed cap's contacts that ``pairs`` leaves out: every edge within ``reach`` (N,) [m] of each robot
+        centre other than its obstacle's nearest, as (robot (E,), obstacle (E,), distance (E,) [m] from the centre
+        to the edge's capsule, normal (E, 2) unit vector away from it).
+
+        ``pairs`` gives one point per obstacle, which the repulsion wants, but at a concave corner the other edge
+        is as near: a robot following one wall of a U into its inner corner stepped 4 cm into the other one. The
+        edges of a polygon that holds the robot's centre are left out: their normals point inward, and the way
+        out is ``pairs``' own.
+        """
+        segments, polygons = self._candidates(pos)
+        empty = np.empty(0, np.intp)
+        if len(segments.robot) == 0:
+            return empty, empty, np.empty(0), np.empty((0, 2))
+        q = pos.take(segments.robot, axis=0)
+        diff = q - segment_nearest(q, segments.a, segments.b)
+        centre = length(diff[:, 0], diff[:, 1])
+        dist = centre - segments.cap
+        other = np.ones(len(dist), bool)
+        other[_nearest_of_each(dist, segments)] = False
+        rows = np.flatnonzero(other & (dist <= reach.take(segments.robot)))
+        robot, owner = segments.robot.take(rows), segments.owner.take(rows)
+        in_robot, in_obstacle = self._solid_containing(pos, polygons)
+        if len(in_robot):
+            n_obs = self.geometry.n_obstacles
+            outside = ~np.isin(robot * n_obs + owner, in_robot * n_obs + in_obstacle)
+            rows, robot, owner = rows.compress(outside), robot.compress(outside), owner.compress(outside)
+        return robot, owner, dist.take(rows), unit_rows(diff.take(rows, axis=0), centre.take(rows))
+
     def _solid_containing(self, pos: np.ndarray, c: "_PolygonCandidates") -> tuple[np.ndarray, np.ndarray]:
         """(robot, obstacle) for every polygon obstacle that contains the robot centre (even-odd rule)."""
         if len(self.solid_ids) == 0:
@@ -615,9 +644,13 @@ def _nearest_per_pair(pos, c: _SegmentCandidates):
     if len(c.robot) == 0:
         return c.robot, c.owner, foot
     diff = q - foot
-    dist = length(diff[:, 0], diff[:, 1]) - c.cap
+    pick = _nearest_of_each(length(diff[:, 0], diff[:, 1]) - c.cap, c)
+    return c.robot.take(pick), c.owner.take(pick), foot.take(pick, axis=0)
+
+
+def _nearest_of_each(dist: np.ndarray, c: _SegmentCandidates) -> np.ndarray:
+    """The candidate rows (one per (robot, obstacle) group of ``c``, the first of ties) with the least ``dist``."""
     group_min = np.minimum.reduceat(dist, c.starts)
     is_min = np.flatnonzero(dist == np.repeat(group_min, c.counts))
     group = c.group.take(is_min)
-    pick = is_min[np.concatenate(([True], group[1:] != group[:-1]))]     # np.r_ costs ~10 µs more
-    return c.robot.take(pick), c.owner.take(pick), foot.take(pick, axis=0)
+    return is_min[np.concatenate(([True], group[1:] != group[:-1]))]     # np.r_ costs ~10 µs more

@@ -410,9 +410,10 @@ class MapAwareIndex:
                              normal.take(order, axis=0), inside)
 
     def cap_contacts(self, pos: np.ndarray, reach: np.ndarray):
-        """The maps' extra contacts for the speed cap: every occupied cell within ``reach`` (N,) [m] of each robot
-        as (robot (P,), obstacle (P,), distance (P,), normal (P, 2)). The repulsion keeps one term per map."""
-        parts = [(np.empty(0, np.intp), np.empty(0, np.intp), np.empty(0), np.empty((0, 2)))]
+        """The extra contacts for the speed cap: the shapes' (``ObstacleIndex.cap_contacts``) and every occupied
+        cell of a map within ``reach`` (N,) [m] of each robot, as (robot (P,), obstacle (P,), distance (P,),
+        normal (P, 2)). The repulsion keeps one term per map."""
+        parts = [self.shapes.cap_contacts(pos, reach)]
         for k, raster in self.geometry.rasters:
             robot, dist, normal = raster.cells_within(pos, reach)
             parts.append((robot, np.full(len(robot), k, np.intp), dist, normal))

@@ -572,10 +572,10 @@ class Simulation:
         o_obstacle = obs.obstacle.take(sensed_obs)
         o_normal = obs.normal.take(sensed_obs, axis=0)
         o_clear = sensed.obstacle_clearance.take(sensed_obs)
-        cap_contacts = getattr(self.index, "cap_contacts", None)
-        if cap_contacts is not None:
-            # a map gives one pair (its nearest cell); the cap needs every cell a step could reach
-            m_robot, m_obstacle, m_dist, m_normal = cap_contacts(self.pos, self.radius + self.step_reach)
+        # an obstacle gives one pair (its nearest point, a map its nearest cell); the cap needs every edge and cell
+        # a step could reach: the other wall of a concave corner, the next cell
+        m_robot, m_obstacle, m_dist, m_normal = self.index.cap_contacts(self.pos, self.radius + self.step_reach)
+        if len(m_robot):
             o_robot = np.concatenate([o_robot, m_robot])
             o_obstacle = np.concatenate([o_obstacle, m_obstacle])
             o_normal = np.concatenate([o_normal, m_normal])

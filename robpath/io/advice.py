@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 from robpath.io.yamlnodes import LineMap, Source, child_path, compose, item_path
 from robpath.model.entities import RobotGroup, RobotSpec
-from robpath.model.parking import room_capacity, room_radius
+from robpath.model.parking import ROUND_OFF, room_capacity, room_radius
 from robpath.model.scenario import Scenario
 
 
@@ -41,7 +41,7 @@ def scenario_warnings(scenario: Scenario, robots: Sequence[RobotSpec] | None = N
     for index, target in enumerate(scenario.targets):
         radii = sent.get(target.id, [])
         needed = room_radius(radii)
-        if needed > target.radius:
+        if needed > target.radius * (1 + ROUND_OFF):          # √(20 · 0.04 / 0.2) is 2.0000000000000004
             mean = sum(radii) / len(radii)
             err = src.error(child_path(item_path("targets", index), "radius"),
                             f"warning: target {target.id!r} (radius {target.radius:g} m) has room for about "

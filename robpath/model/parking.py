@@ -27,6 +27,7 @@ from scipy.spatial import cKDTree
 
 ROOM_FILL = 0.2              # the share of (R / r)² the robots sharing a target of radius R fill
 RIM_PER_ROBOT = 3.4          # rim length a robot parked on the rim took, in robot radii
+ROUND_OFF = 1e-9             # relative slack when a radius or a count is compared with what it needs
 
 
 def room_radius(robot_radii: Sequence[float]) -> float:
@@ -45,8 +46,9 @@ def room_capacity(target_radius: float, robot_radius: float) -> int:
     """About how many robots of ``robot_radius`` [m] a target of ``target_radius`` [m] takes (``room_radius``)."""
     if robot_radius <= 0:
         return 1 << 30
-    return max(int(ROOM_FILL * (target_radius / robot_radius) ** 2),
-               int(2 * math.pi * target_radius / (RIM_PER_ROBOT * robot_radius)))
+    room = max(ROOM_FILL * (target_radius / robot_radius) ** 2,
+               2 * math.pi * target_radius / (RIM_PER_ROBOT * robot_radius))
+    return int(room * (1 + ROUND_OFF))      # 20 robots of 0.2 m fit 2 m, not 19.99999999999999 of them
 
 
 def _tight_pairs(positions: np.ndarray, radii: np.ndarray, robot_radius: float):

@@ -177,3 +177,26 @@ def test_a_robot_stuck_at_the_mouth_of_a_gate_between_parked_robots_gets_through
             break
     assert sim.all_arrived, f"still {np.hypot(*(sim.pos[0] - (16.0, 72.0))):.1f} m from its goal"
     assert sim.metrics.robot_robot == 0
+
+
+def test_the_cap_holds_a_robot_off_both_walls_of_a_concave_corner():
+    """Figs. 6-7 with n = 3 (the dead-ends sweep, seeds 0 and 6): a robot following the walls into the inner
+    corner of the start enclosure stepped 0.042 m into its floor, 0.07 m deep in the end. The cap took one
+    contact per obstacle, its nearest point, here on the other wall of the same U, and the step along that wall
+    went into the floor."""
+    from robpath.model import LObstacle, Scenario, SimParams, Target, World
+
+    # an L: a bar on the left (x 3–3.5) and one at the bottom (y 3–3.5), the inner corner at (3.5, 3.5); the
+    # robot's nearest point is on the left bar, 50 µm off, and the bottom bar is 100 µm below it
+    r = 0.25
+    start = (3.5 + r + 5e-5, 3.5 + r + 1e-4)
+    scenario = Scenario(world=World(10.0, 10.0), obstacles=(LObstacle(id="l", center=(5.0, 5.0), size=(4.0, 4.0)),),
+                        robots=(RobotSpec("r1", start, heading=-90.0, target="t", radius=r),),
+                        targets=(Target("t", (8.0, 8.0)),), sim=SimParams(dt=0.05))
+    sim = Simulation(scenario)
+    sim.drive(0, 1.0, 0.0)                   # straight down into the bottom bar, 0.05 m a step
+    for _ in range(5):
+        sim.step()
+        pairs = sim.index.pairs(sim.pos, sim.radius + 1.0)
+        assert (pairs.distance - r).min() >= 0, f"{(pairs.distance - r).min():.2e} m to the L"
+    assert sim.metrics.robot_obstacle == 0

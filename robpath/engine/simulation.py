@@ -721,9 +721,10 @@ class Simulation:
         A robot parks once it has come no SETTLE_GAIN nearer the centre for SETTLE_WINDOW steps (robots parked
         deeper, or an obstacle, hold it), or lies within its own radius of the centre. A robot that parked where it
         entered walled the rim off for those still coming: twenty robots sent to one target on a map got eight
-        home (``docs/model.md`` §3.3). A target of one robot is reached on entering it, as in the paper."""
+        home (``docs/model.md`` §3.3). A target of one robot is reached on entering it, as in the paper, and so is
+        every target with ``sim.settle: false``."""
         kinds = self._target_kinds()
-        inside = within & ~self.arrived & ~kinds.single.take(k)
+        inside = within & ~self.arrived & ~kinds.single.take(k) & self.scenario.sim.settle
         if not inside.any():
             self._settle_best.fill(np.inf)
             self._settle_since.fill(0)

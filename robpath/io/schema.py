@@ -517,6 +517,7 @@ SIM_KEYS = (
     Key("dt", POSITIVE),
     Key("max_steps", POSITIVE_INT),
     Key("seed", NON_NEGATIVE_INT),
+    Key("settle", BOOLEAN),
 )
 CONFLICT_KEYS = (
     Key("enabled", BOOLEAN),

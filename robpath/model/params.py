@@ -56,14 +56,16 @@ class FieldParams:
 
 @dataclass(frozen=True)
 class SimParams:
-    """Simulation clock and randomness (``sim:``).
+    """Simulation clock, randomness and arrival (``sim:``).
 
-    dt : step [s]; max_steps : headless step budget; seed : seed of every random choice
+    dt : step [s]; max_steps : headless step budget; seed : seed of every random choice; settle : robots that share
+    a target go on toward its centre before they park (False: they park where they enter it, as in the paper)
     """
 
     dt: float = 0.05
     max_steps: int = 20000
     seed: int = 0
+    settle: bool = True
 
 
 @dataclass(frozen=True)

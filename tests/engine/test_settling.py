@@ -100,3 +100,20 @@ def test_a_target_sized_by_its_room_takes_every_robot_sent_to_it():
             break
     assert sim.all_arrived, f"{int(sim.arrived.sum())} of 30 home in 6,000 steps"
     assert sim.metrics.robot_robot == 0
+
+
+def test_with_settle_off_robots_park_where_they_enter_as_in_the_paper(tmp_path):
+    from dataclasses import replace
+
+    from robpath.io import load_scenario, save_scenario
+
+    robots = tuple(RobotSpec(f"r{k}", (2.0, 2.0 + 2.0 * k), target="t") for k in range(4))
+    scenario = Scenario(world=World(30.0, 10.0), robots=robots, targets=(Target("t", (20.0, 5.0), radius=4.0),),
+                        sim=SimParams(max_steps=4000, settle=False))
+    path = tmp_path / "paper.yaml"
+    save_scenario(scenario, path)
+    assert "settle: false" in path.read_text() and load_scenario(path).sim.settle is False
+    sim = Simulation(load_scenario(path))
+    entered, parked = _entered_and_parked(sim, 4000)
+    assert sim.all_arrived and (parked == entered).all()
+    assert replace(scenario.sim, settle=True) == SimParams(max_steps=4000)          # on by default

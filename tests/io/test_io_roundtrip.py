@@ -188,7 +188,7 @@ def test_every_section_is_written_explicitly_in_the_format_order():
     assert data["field"] == {"delta": 1.0, "m": 2.0, "alpha": 1.0, "rho0": 2.0, "n": 2.0, "length_scale": 1.0,
                              "robot_alpha": 1.0, "robot_rho0": 1.0, "robot_vortex": 4.0,
                              "robot_bounded_push": True, "robot_horizon": 1.5}
-    assert data["sim"] == {"dt": 0.05, "max_steps": 20000, "seed": 0}
+    assert data["sim"] == {"dt": 0.05, "max_steps": 20000, "seed": 0, "settle": True}
     assert data["conflicts"] == {"enabled": True, "priority": "closer-to-target", "horizon": 2.0, "margin": 0.5,
                                  "give_way": True}
 

@@ -409,3 +409,18 @@ def test_a_narrow_window_never_cuts_the_run_readout_short(window, qtbot):
     window.resize(1600, 760)
     qtbot.waitUntil(lambda: not window.findChild(QLabel, "cursorLabel").isHidden())
     assert not window.findChild(QLabel, "countsLabel").isHidden()
+
+
+def test_a_clicked_target_sized_for_exactly_its_robots_is_not_a_tenth_larger(window, ui):
+    """20 robots of 0.3 m need √(20 · 0.09 / 0.2) = 3 m, 3.0000000000000004 in floating point: the editor said
+    "radius 3.1 m"."""
+    from robpath.model.entities import RobotGroup
+    from robpath.model.params import RobotDefaults
+
+    scenario = Scenario(name="twenty", world=World(40.0, 30.0, True), robot_defaults=RobotDefaults(radius=0.3),
+                        robots=(RobotGroup(kind="grid", count=20, area=(2.0, 2.0, 14.0, 28.0)),))
+    opened(window, scenario)
+    ui.trigger("placeTargetAction")
+    ui.click((34.0, 15.0))
+    (target,) = window.document.scenario.targets
+    assert target.radius == 3.0

@@ -13,7 +13,7 @@ from robpath.gui.editor import edits
 from robpath.gui.editor.canvas import EditorScene
 from robpath.gui.editor.document import ScenarioDocument
 from robpath.model.entities import RobotGroup, RobotSpec
-from robpath.model.parking import room_radius
+from robpath.model.parking import ROUND_OFF, room_radius
 from robpath.model.placement import expand_robots
 from robpath.model.shapes import clear_discs, obstacle_region
 
@@ -106,7 +106,7 @@ class EditorController(QObject):
         except ScenarioError:
             robots = ()
         sent = [r.radius for r in robots if r.target == new.id]
-        needed = math.ceil(room_radius(sent) * 10) / 10           # [m] rounded up to a tenth
+        needed = math.ceil(room_radius(sent) * 10 * (1 - ROUND_OFF)) / 10     # [m] up to a tenth
         if needed > new.radius:
             after = edits.add_target(s, x, y, radius=needed)         # sized for the robots it will draw
         if self.document.push(after, "Place target") and needed > new.radius:

@@ -182,20 +182,26 @@ class AssignTargetDialog(QDialog):
         return True, dialog.target.currentData()
 
 
-# (FieldParams attribute, label, minimum, maximum, decimals, suffix) of the Parameters dialog
+# (FieldParams attribute, label, minimum, maximum, decimals, suffix) of the Parameters dialog, in the file's order
 FIELD_ROWS = (
     ("delta", "Attractive gain δ", 0.0, 1e4, 3, " 1/s"),
+    ("m", "Attraction exponent m", 0.01, 10.0, 2, ""),
     ("alpha", "Obstacle repulsive gain α", 0.0, 1e6, 3, ""),
     ("rho0", "Obstacle influence ρ0", 0.0, 1e3, 3, " m"),
     ("n", "Target-factor exponent n", 0.0, 20.0, 2, ""),
     ("length_scale", "Length scale L_g", 1e-3, 1e4, 3, " m"),
     ("robot_alpha", "Robot repulsive gain α", 0.0, 1e6, 3, ""),
     ("robot_rho0", "Robot influence ρ0", 0.0, 1e3, 3, " m"),
+    ("robot_vortex", "Rotational weight between robots", 0.0, 100.0, 2, ""),
+    ("robot_horizon", "Avoidance horizon τ (0: off)", 0.0, 60.0, 2, " s"),
 )
+# (FieldParams attribute, label) of its switches
+FIELD_SWITCHES = (("robot_bounded_push", "Bounded push between moving robots"),)
 
 
 class ParametersDialog(QDialog):
-    """The potential-field parameters (δ, α, ρ0, n, L_g, robot α, robot ρ0) of the scenario."""
+    """The potential-field parameters of the scenario: the paper's (δ, m, α, ρ0, n, L_g, robot α, robot ρ0) and the
+    crowd terms (the rotational weight, the avoidance horizon, the bounded push; ``docs/crowds.md``)."""
 
     def __init__(self, parent, field_params):
         super().__init__(parent)
@@ -210,11 +216,19 @@ class ParametersDialog(QDialog):
             box.setValue(float(getattr(field_params, name)))
             self.boxes[name] = box
             form.addRow(label, box)
+        self.switches: dict[str, QCheckBox] = {}
+        for name, label in FIELD_SWITCHES:
+            check = QCheckBox(label, objectName=f"parameter_{name}Check")
+            check.setChecked(bool(getattr(field_params, name)))
+            self.switches[name] = check
+            form.addRow(check)
         add_ok_cancel(self, form)
 
     def params(self):
         names = {f.name for f in fields(self._params)}
-        return replace(self._params, **{k: box.value() for k, box in self.boxes.items() if k in names})
+        values = {k: box.value() for k, box in self.boxes.items()}
+        values.update({k: check.isChecked() for k, check in self.switches.items()})
+        return replace(self._params, **{k: v for k, v in values.items() if k in names})
 
     @classmethod
     def ask(cls, parent, field_params):

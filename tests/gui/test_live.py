@@ -406,3 +406,29 @@ def test_live_patches_keep_moving_obstacles_where_they_are():
     assert obstacle_centre(sim, "cart") == pytest.approx(where) and "rock" not in sim.geometry.ids
     assert engine_sync.plan_sync(scenario, scenario.with_(field=replace(scenario.field, n=3.0))).field
     assert engine_sync.plan_sync(scenario, scenario.with_(robots=scenario.robots[:1])).rebuild
+
+
+def test_the_parameters_dialog_edits_the_crowd_terms_too(window):
+    """The rotational weight, the avoidance horizon, the bounded push and the attraction exponent were in the file
+    only: the dialog showed the paper's seven parameters."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QCheckBox, QDoubleSpinBox
+
+    from robpath.gui.dialogs import ParametersDialog
+
+    field = window.document.scenario.field
+    dialog = ParametersDialog(window, field)
+    dialog.show()                   # laid out: a click lands on the check box, not on a widget of no size
+    for name, typed in (("robot_vortex", "2"), ("robot_horizon", "0"), ("m", "1")):
+        box = dialog.findChild(QDoubleSpinBox, f"parameter_{name}Spin")
+        assert box.value() == getattr(field, name)
+        box.setFocus()
+        box.selectAll()
+        QTest.keyClicks(box, typed)
+    push = dialog.findChild(QCheckBox, "parameter_robot_bounded_pushCheck")
+    assert push.isChecked() == field.robot_bounded_push
+    QTest.mouseClick(push, Qt.MouseButton.LeftButton)
+    assert dialog.params() == replace(field, robot_vortex=2.0, robot_horizon=0.0, m=1.0,
+                                      robot_bounded_push=not field.robot_bounded_push)
+    dialog.close()

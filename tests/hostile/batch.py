@@ -11,7 +11,6 @@ import contextlib
 import io
 import json
 import os
-import resource
 import sys
 import time
 from pathlib import Path
@@ -19,6 +18,7 @@ from pathlib import Path
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from cases import all_cases, materialise  # noqa: E402
+from ceiling import own_peak_mb  # noqa: E402
 
 
 def main(kind: str, folder: str) -> None:
@@ -39,7 +39,7 @@ def main(kind: str, folder: str) -> None:
                 traceback.print_exc(file=err)
                 code = f"crash: {type(crash).__name__}"
         seconds = time.perf_counter() - start
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+        peak = own_peak_mb()
         print(json.dumps({"name": case.name, "returncode": code, "stdout": out.getvalue()[-20000:],
                           "stderr": err.getvalue()[-20000:], "seconds": seconds, "peak_mb": peak}), flush=True)
 

@@ -2,7 +2,9 @@
 
 The ceiling is an address-space limit (``RLIMIT_AS``) set in the child before it starts, so a regression that
 allocates by the world's area or by the square of a crowd fails at once with MemoryError instead of swapping the
-machine. The peak resident memory comes from the child's own resource usage (``os.wait4``).
+machine. ``Outcome.peak_mb`` comes from the child's resource usage (``os.wait4``), which on Linux keeps the
+peak of the forked process before its exec, this pytest process's size; a child reports its own with
+``own_peak_mb``.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ class Outcome:
     stdout: str
     stderr: str
     seconds: float
-    peak_mb: float             # the child's peak resident memory
+    peak_mb: float             # the child's peak resident memory, at least its parent's at fork
 
 
 def run_limited(argv: list[str], ceiling_mb: float = DEFAULT_CEILING_MB, timeout: float = 60.0,
@@ -66,6 +68,20 @@ def run_limited(argv: list[str], ceiling_mb: float = DEFAULT_CEILING_MB, timeout
     if seconds >= timeout:
         err += f"\n(killed after {timeout:g} s)"
     return Outcome(proc.returncode, "".join(streams["out"]), err, seconds, usage.ru_maxrss / 1024.0)
+
+
+def own_peak_mb() -> float:
+    """[MB] this process's peak resident memory since it started its program (``VmHWM``). ``ru_maxrss`` keeps the
+    peak of the process before its exec: a child forked from a pytest process of 615 MB reported 615 MB of its
+    own, and failed a 600 MB bound on a machine where pytest had grown that large."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def child_env() -> dict:

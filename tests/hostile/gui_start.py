@@ -4,11 +4,11 @@ steps took and the longest turn of the event loop (a freeze shows there). ``pyth
 from __future__ import annotations
 
 import json
-import resource
 import sys
 import tempfile
 import time
 
+from ceiling import own_peak_mb
 from PySide6.QtCore import QSettings
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QApplication
@@ -40,7 +40,7 @@ def main(path: str) -> None:
         window.simulation.pause()
         window.document.undo_stack.setClean()
         print(json.dumps({"steps": steps, "seconds": seconds, "longest_turn": longest,
-                          "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0}))
+                          "peak_mb": own_peak_mb()}))
 
 
 if __name__ == "__main__":

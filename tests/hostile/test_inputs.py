@@ -36,7 +36,7 @@ def test_every_case_is_handled_as_expected_under_the_ceiling(kind, tmp_path):
     failures = [f"{case.name}: {'; '.join(problems)}" for case, row in zip(cases, rows)
                 if (problems := check(case, row))]
     assert not failures, "\n".join(failures)
-    assert outcome.peak_mb < ceiling
+    assert max(row.peak_mb for row in rows) < ceiling      # the batch's own peak, not its parent's at fork
 
 
 def test_a_reader_that_goes_away_ends_the_run_quietly(tmp_path):

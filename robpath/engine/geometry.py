@@ -553,10 +553,17 @@ class ObstacleIndex:
         if len(segments.robot) == 0:
             return empty, empty, np.empty(0), np.empty((0, 2))
         q = pos.take(segments.robot, axis=0)
-        diff = q - segment_nearest(q, segments.a, segments.b)
+        ab = segments.b - segments.a
+        aq = q - segments.a
+        len2 = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
+        t = (aq[:, 0] * ab[:, 0] + aq[:, 1] * ab[:, 1]) / np.where(len2 > TINY, len2, 1.0)
+        # an edge whose nearest point is an end: the neighbouring edge, or the obstacle's nearest point, holds the
+        # robot off that corner already, and a second contact there only slows robots rounding convex corners
+        beside = (len2 > TINY) & (t > 0.0) & (t < 1.0)
+        diff = aq - scale_rows(np.clip(t, 0.0, 1.0), ab)
         centre = length(diff[:, 0], diff[:, 1])
         dist = centre - segments.cap
-        other = np.ones(len(dist), bool)
+        other = beside.copy()
         other[_nearest_of_each(dist, segments)] = False
         rows = np.flatnonzero(other & (dist <= reach.take(segments.robot)))
         robot, owner = segments.robot.take(rows), segments.owner.take(rows)

@@ -200,3 +200,21 @@ def test_the_cap_holds_a_robot_off_both_walls_of_a_concave_corner():
         pairs = sim.index.pairs(sim.pos, sim.radius + 1.0)
         assert (pairs.distance - r).min() >= 0, f"{(pairs.distance - r).min():.2e} m to the L"
     assert sim.metrics.robot_obstacle == 0
+
+
+def test_a_robot_sliding_along_an_edge_past_a_convex_corner_is_not_slowed():
+    """The other edge of a convex corner reaches the robot only at its end, which the near edge holds the robot off
+    already: taken as a contact of its own, it capped a robot sliding past the corner, and changed the doorways."""
+    from robpath.model import RectObstacle, Scenario, SimParams, Target, World
+
+    r = 0.25
+    # the box's bottom-left corner at (4, 4); the robot 1 cm below its bottom edge, 5 cm short of the corner's x
+    start = (4.0 + 0.05, 4.0 - r - 0.01)
+    scenario = Scenario(world=World(10.0, 10.0), obstacles=(RectObstacle(id="box", center=(5.0, 5.0), size=(2.0, 2.0)),),
+                        robots=(RobotSpec("r1", start, heading=180.0, target="t", radius=r),),
+                        targets=(Target("t", (1.0, 1.0)),), sim=SimParams(dt=0.05))
+    sim = Simulation(scenario)
+    sim.drive(0, 1.0, 0.0)                   # along the edge, past the corner, at full speed
+    sim.step()
+    assert sim.speed[0] == 1.0 and sim.pos[0, 0] == pytest.approx(4.0)
+    assert sim.metrics.robot_obstacle == 0

@@ -288,12 +288,33 @@ def segment_nearest(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     >>> segment_nearest(np.array([[1.0, 2.0]]), np.array([[0.0, 0.0]]), np.array([[4.0, 0.0]])).tolist()
     [[1.0, 0.0]]
     """
+    t = segment_parameter(q, a, b)
+    np.clip(t, 0.0, 1.0, out=t)
+    return a + scale_rows(t, b - a)
+
+
+def segment_parameter(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Where the points q project onto the lines through segments [a, b], elementwise.
+
+    Parameters
+    ----------
+    q, a, b : ndarray, shape (P, 2)
+        Points and segment end points [m].
+
+    Returns
+    -------
+    ndarray, shape (P,)
+        t with a + t·(b − a) the projection: 0 at a, 1 at b, unclipped; 0 for a zero-length segment.
+
+    Examples
+    --------
+    >>> segment_parameter(np.array([[1.0, 2.0], [6.0, 0.0]]), np.zeros((2, 2)), np.array([[4.0, 0.0]] * 2)).tolist()
+    [0.25, 1.5]
+    """
     ab = b - a
     aq = q - a
     len2 = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
-    t = (aq[:, 0] * ab[:, 0] + aq[:, 1] * ab[:, 1]) / np.where(len2 > TINY, len2, 1.0)
-    np.clip(t, 0.0, 1.0, out=t)
-    return a + scale_rows(t, ab)
+    return (aq[:, 0] * ab[:, 0] + aq[:, 1] * ab[:, 1]) / np.where(len2 > TINY, len2, 1.0)
 
 
 DENSE_MAX_CELLS = 1 << 20     # a uniform grid of more cells than this is kept sparse instead ...
@@ -553,14 +574,12 @@ class ObstacleIndex:
         if len(segments.robot) == 0:
             return empty, empty, np.empty(0), np.empty((0, 2))
         q = pos.take(segments.robot, axis=0)
-        ab = segments.b - segments.a
-        aq = q - segments.a
-        len2 = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
-        t = (aq[:, 0] * ab[:, 0] + aq[:, 1] * ab[:, 1]) / np.where(len2 > TINY, len2, 1.0)
-        # an edge whose nearest point is an end: the neighbouring edge, or the obstacle's nearest point, holds the
-        # robot off that corner already, and a second contact there only slows robots rounding convex corners
-        beside = (len2 > TINY) & (t > 0.0) & (t < 1.0)
-        diff = aq - scale_rows(np.clip(t, 0.0, 1.0), ab)
+        t = segment_parameter(q, segments.a, segments.b)
+        # an edge whose nearest point is an end (a zero-length one has nothing else): the neighbouring edge, or the
+        # obstacle's nearest point, holds the robot off that corner already, and a second contact there only
+        # slows robots rounding convex corners
+        beside = (t > 0.0) & (t < 1.0)
+        diff = q - segments.a - scale_rows(np.clip(t, 0.0, 1.0), segments.b - segments.a)
         centre = length(diff[:, 0], diff[:, 1])
         dist = centre - segments.cap
         other = beside.copy()

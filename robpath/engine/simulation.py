@@ -716,7 +716,8 @@ class Simulation:
     def _settling(self, k: np.ndarray, d2: np.ndarray, within: np.ndarray) -> np.ndarray:
         """(N,) bool: robots inside a target that several robots share (``k`` (N,) their target indices, ``d2``
         (N,) their squared distances to its centre [m²], ``within`` (N,) bool whether they are inside it) that are
-        still coming nearer its centre, and do not park yet.
+        still coming nearer its centre, and do not park yet. Called once a step, from ``_arrive``: it keeps each
+        robot's nearest distance and the steps since it last gained.
 
         A robot parks once it has come no SETTLE_GAIN nearer the centre for SETTLE_WINDOW steps (robots parked
         deeper, or an obstacle, hold it), or lies within its own radius of the centre. A robot that parked where it

@@ -309,9 +309,8 @@ def _grid_positions(group: RobotGroup, radius, regions, scenario, existing) -> n
     x0, y0, x1, y1 = group.area
     w, h = x1 - x0, y1 - y0
     min_spacing = max(2 * radius * SPACING_SLACK, 1e-6)
-    densest = (max(1, math.floor(w / min_spacing + 1e-9)), max(1, math.floor(h / min_spacing + 1e-9)))
     best = np.empty((0, 2))
-    for cols, rows in _lattices(group.count, w, h, min_spacing, densest):
+    for cols, rows in _lattices(group.count, w, h, min_spacing):
         if rows * cols < group.count:
             continue
         cx = x0 + (np.arange(cols) + 0.5) * (w / cols)
@@ -324,9 +323,11 @@ def _grid_positions(group: RobotGroup, radius, regions, scenario, existing) -> n
     return best
 
 
-def _lattices(count: int, w: float, h: float, min_spacing: float, densest: tuple[int, int]):
+def _lattices(count: int, w: float, h: float, min_spacing: float):
     """(cols, rows) of the lattices ``_grid_positions`` tries, sparsest first: square cells from the near-square
-    guess, refined while they stay min_spacing wide and GRID_MAX_CELLS per robot, then ``densest``."""
+    guess, refined while they stay min_spacing wide and GRID_MAX_CELLS per robot, then the densest lattice,
+    min_spacing apart each way."""
+    densest = (max(1, math.floor(w / min_spacing + 1e-9)), max(1, math.floor(h / min_spacing + 1e-9)))
     cols = max(1, math.ceil(math.sqrt(count * w / h)))
     while True:
         spacing = w / cols

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from robpath.engine.report import run_to_end
 from robpath.engine.simulation import SETTLE_GAIN, SETTLE_WINDOW, Simulation
 from robpath.io.map_import import import_map
 from robpath.model import RobotGroup, RobotSpec, Scenario, SimParams, Target, World
@@ -77,10 +78,7 @@ def test_twenty_robots_sent_to_one_target_on_a_map_all_get_in(tmp_path):
                               targets=(Target("t1", (26.94, 5.69), 3.3),))
     sim = Simulation(scenario)
     assert sim.technique_name == "wavefront"
-    for _ in range(4000):
-        sim.step()
-        if sim.all_arrived:
-            break
+    run_to_end(sim, 4000)
     assert sim.all_arrived, f"{int(sim.arrived.sum())} of 20 home"
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
 
@@ -94,10 +92,7 @@ def test_a_target_sized_by_its_room_takes_every_robot_sent_to_it():
     scenario = Scenario(world=World(80.0, 40.0), robots=(RobotGroup("grid", 30, (2.0, 2.0, 9.2, 9.2), target="t"),),
                         targets=(Target("t", (60.0, 20.0), radius),), sim=SimParams(max_steps=6000))
     sim = Simulation(scenario)
-    for _ in range(6000):
-        sim.step()
-        if sim.all_arrived:
-            break
+    run_to_end(sim, 6000)
     assert sim.all_arrived, f"{int(sim.arrived.sum())} of 30 home in 6,000 steps"
     assert sim.metrics.robot_robot == 0
 

@@ -47,6 +47,8 @@ SPACED_VORTEX_SHARE = 0.5  # without the avoidance, the share of field.robot_vor
                           # an open target (§10, §12)
 AVOIDING_VORTEX_SHARE = 0.25  # with the avoidance, the share of field.robot_vortex that turns such a robot (§11)
 AVOIDANCE_SHARE = 0.5     # the share of the reciprocal avoidance a robot takes against one that avoids too (§11)
+MAKE_WAY_GAP = 1.0        # [m] a robot giving way this near the robot it waits for and a parked robot ...
+HELD_UP_SHARE = 0.5       # ... while that one moves at under this share of its planned speed makes way for it (§13)
 SETTLE_WINDOW = 20        # [steps] a robot inside a target it shares parks once it has come no nearer the centre ...
 SETTLE_GAIN = 0.05        # [m] ... by this much for that long: the target fills from its centre, not its rim
 PROJECTION_SWEEPS = 8     # averaged projections onto the contacts' half-planes (Cimmino's method)
@@ -355,7 +357,7 @@ class Simulation:
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
         contacts = self._cap_contacts(sensed, _without_sources(give_way, avoiding))
         capped = self._directional_cap(speed, new_cos, new_sin, contacts)
-        planes = self._avoidance(sensed, avoiding, give_way)
+        planes = self._avoidance(sensed, avoiding, give_way, _planned_velocity(steer_by, speed))
         rows, allowed = self._nearest_allowed_velocity(steer_by, speed, contacts, planes,
                                                        active & (capped < HELD_SHARE * speed))
         if len(rows):
@@ -478,7 +480,8 @@ class Simulation:
             return 0.0
         return 2 * float(self.radius.max()) + 2 * float(self.max_speed.max()) * horizon
 
-    def _avoidance(self, sensed: "_Sensed", avoiding: np.ndarray, give_way: np.ndarray | None) -> HalfPlanes:
+    def _avoidance(self, sensed: "_Sensed", avoiding: np.ndarray, give_way: np.ndarray | None,
+                   planned: np.ndarray | None = None) -> HalfPlanes:
         """The half-planes of reciprocal avoidance of the robots ``avoiding`` (N,) bool, against every robot
         that could reach them within the horizon τ (``field.robot_horizon``) at top speed.
 
@@ -487,7 +490,8 @@ class Simulation:
         Petri net (``give_way`` (2, E), robot → robot it waits for, or None): a loser or a waiter keeps out of
         the way of the robots it waits for over τ, while they go on as if it were not waiting. Each pair's
         change is found once and shared by its two robots (their normals are opposite); the pairs are those
-        the step sensed with (``sensed.listed``).
+        the step sensed with (``sensed.listed``). A robot that makes way (``_makes_way``) avoids the velocity
+        the robot it waits for plans (``planned`` (N, 2) [m/s], or None for none) rather than the one it has.
         """
         if not avoiding.any():
             empty = np.empty(0, np.intp)
@@ -502,14 +506,43 @@ class Simulation:
         change, normal = least_change(-d_ij.take(keep, axis=0), vel_i - vel_j, radius,
                                       float(self.scenario.field.robot_horizon))
         waited = _waited_for(give_way, self.n_robots)
+        gap = dist.take(keep) - radius
         planes = []
         for me, other, my_vel, sign in ((i, j, vel_i, 1.0), (j, i, vel_j, -1.0)):
             share = np.where(avoiding.take(other), AVOIDANCE_SHARE, 1.0)
-            share[(waited[:, 0].take(me) == other) | (waited[:, 1].take(me) == other)] = 1.0
+            waits = (waited[:, 0].take(me) == other) | (waited[:, 1].take(me) == other)
+            share[waits] = 1.0
             mine = np.flatnonzero(avoiding.take(me))
-            planes.append(half_planes(me.take(mine), my_vel.take(mine, axis=0), change.take(mine),
-                                      sign * normal.take(mine, axis=0), share.take(mine)))
+            mine_change, mine_normal = change.take(mine), sign * normal.take(mine, axis=0)
+            if planned is not None and waits.any():
+                way = np.flatnonzero(self._makes_way(sensed, me, other, gap, waits, planned).take(mine))
+                k = mine.take(way)
+                mine_change[way], mine_normal[way] = least_change(
+                    self.pos.take(other.take(k), axis=0) - self.pos.take(me.take(k), axis=0),
+                    my_vel.take(k, axis=0) - planned.take(other.take(k), axis=0), radius.take(k),
+                    float(self.scenario.field.robot_horizon))
+            planes.append(half_planes(me.take(mine), my_vel.take(mine, axis=0), mine_change, mine_normal,
+                                      share.take(mine)))
         return HalfPlanes(*(np.concatenate(parts) for parts in zip(*planes)))
+
+    def _makes_way(self, sensed: "_Sensed", me: np.ndarray, other: np.ndarray, gap: np.ndarray,
+                   waits: np.ndarray, planned: np.ndarray) -> np.ndarray:
+        """(P,) bool: of the pairs (``me``, ``other``) (P,) with rim gaps ``gap`` (P,) [m], those in which me gives
+        way to other (``waits`` (P,) bool) and holds it up in a gate between parked robots: the two are within
+        MAKE_WAY_GAP, other moves at under HELD_UP_SHARE of the speed it plans (``planned`` (N, 2) [m/s]), and me
+        stands within MAKE_WAY_GAP of a parked robot (``docs/crowds.md`` §13).
+
+        Avoiding other's actual velocity, such a robot stood still in the gate: other, held up by it, hardly
+        moved, so there was nothing to avoid, and the two danced there for 70 s in the random swaps.
+        """
+        moving = length(self.vel[:, 0].take(other), self.vel[:, 1].take(other))
+        wants = length(planned[:, 0].take(other), planned[:, 1].take(other))
+        pi, pj = sensed.pairs
+        close = sensed.robot_clearance < MAKE_WAY_GAP
+        beside_parked = np.zeros(self.n_robots, bool)
+        beside_parked[pi.compress(close & self.arrived.take(pj))] = True
+        beside_parked[pj.compress(close & self.arrived.take(pi))] = True
+        return waits & (gap < MAKE_WAY_GAP) & (moving < HELD_UP_SHARE * wants) & beside_parked.take(me)
 
     def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
                                   held_back: np.ndarray):
@@ -532,7 +565,7 @@ class Simulation:
         none = np.empty(0, np.intp), steer_by[:0]
         if len(self.target_pos) == 0 or not (held_back.any() or len(planes.robot)):
             return none
-        wanted = unit_rows(steer_by, length(steer_by[:, 0], steer_by[:, 1])) * speed[:, None]
+        wanted = _planned_velocity(steer_by, speed)
         leaves = np.zeros(self.n_robots, bool)
         if len(planes.robot):
             outside = -(wanted[:, 0].take(planes.robot) * planes.normal[:, 0]
@@ -1029,6 +1062,11 @@ class _Sensed:
     robot_unit: np.ndarray         # (Q, 2) unit vector from j to i
     listed: tuple                  # (i, j, p_i − p_j, distance) of every pair within the pair list's reach, which
                                    # the reciprocal avoidance reaches as far as (``_pair_list_reach``)
+
+
+def _planned_velocity(steer_by: np.ndarray, speed: np.ndarray) -> np.ndarray:
+    """(N, 2) [m/s]: ``speed`` (N,) along ``steer_by`` (N, 2), the velocity each robot plans before the cap."""
+    return unit_rows(steer_by, length(steer_by[:, 0], steer_by[:, 1])) * speed[:, None]
 
 
 def _waited_for(give_way: np.ndarray | None, n: int) -> np.ndarray:

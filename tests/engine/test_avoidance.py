@@ -185,3 +185,57 @@ def test_two_robots_met_head_on_pass_each_other_on_their_right_without_a_contact
             assert sim.time <= 25.0
         else:
             assert sim.metrics.min_robot_clearance < 1e-5
+
+
+def _gate(parked_gap: float) -> tuple[Simulation, np.ndarray]:
+    """a gives way to b, 0.5 m ahead of it, which plans 2 m/s straight at a but stands still (a holds it up);
+    c stands parked on its own target ``parked_gap`` beside a. Returns the run and the planned velocities."""
+    robots = (RobotSpec("a", (20.0, 30.0), heading=0.0, target="ta"),
+              RobotSpec("b", (23.5, 30.0), heading=180.0, target="tb"),
+              RobotSpec("c", (20.0, 33.0 + parked_gap), target="tc"))
+    targets = (Target("ta", (60.0, 30.0), 0.5), Target("tb", (-12.0, 30.0), 0.5),
+               Target("tc", (20.0, 33.0 + parked_gap), 0.5))
+    sim = Simulation(Scenario(
+        world=World(80.0, 60.0, walls=False), sim=SimParams(dt=0.25), conflicts=ConflictParams(enabled=True),
+        robots=robots, targets=targets,
+        robot_defaults=RobotDefaults(radius=1.5, max_speed=2.0, max_turn_rate=360.0, sensor_range=15.0)))
+    sim.arrived[2] = True
+    planned = np.zeros((3, 2))
+    planned[1] = (-2.0, 0.0)
+    return sim, planned
+
+
+def _stands_still_allowed(p, robot: int) -> bool:
+    return bool(np.all(p.allow[p.robot == robot] >= 0.0))
+
+
+def test_a_robot_giving_way_beside_a_parked_robot_makes_way_for_the_robot_it_holds_up():
+    """In the random swaps two robots met in a one-lane gate between parked robots: the loser avoided its
+    winner's velocity, and the winner, held up by the loser, hardly moved, so the loser stood in the gate and the
+    two danced there for 70 s (seed 11). Beside a parked robot (0.6 m), the loser now avoids the velocity its
+    winner plans: standing still is left out, backing away at full speed is allowed."""
+    sim, planned = _gate(parked_gap=0.6)
+    avoiding, give_way = np.array([True, True, False]), np.array([[0], [1]])
+    sensed = sim._sense()
+    assert _stands_still_allowed(sim._avoidance(sensed, avoiding, give_way), 0)
+    made_way = sim._avoidance(sensed, avoiding, give_way, planned)
+    assert not _stands_still_allowed(made_way, 0)
+    mine = made_way.robot == 0
+    back = np.array([-2.0, 0.0])
+    assert np.all(-(made_way.normal[mine] @ back) <= made_way.allow[mine] + 1e-9)
+    # b's own half-plane is as before: only the one giving way makes way
+    assert _stands_still_allowed(made_way, 1) == _stands_still_allowed(sim._avoidance(sensed, avoiding, give_way), 1)
+
+
+@pytest.mark.parametrize("case", ["no parked robot near", "not held up", "not giving way"])
+def test_a_robot_makes_way_only_when_it_holds_up_the_robot_it_gives_way_to_beside_a_parked_robot(case):
+    sim, planned = _gate(parked_gap=5.0 if case == "no parked robot near" else 0.6)
+    give_way = np.array([[0], [1]]) if case != "not giving way" else np.empty((2, 0), np.intp)
+    if case == "not held up":
+        sim.vel[1] = planned[1] * 0.6
+    avoiding = np.array([True, True, False])
+    sensed = sim._sense()
+    before = sim._avoidance(sensed, avoiding, give_way)
+    after = sim._avoidance(sensed, avoiding, give_way, planned)
+    assert np.array_equal(before.robot, after.robot)
+    assert np.allclose(before.allow, after.allow) and np.allclose(before.normal, after.normal)

@@ -172,7 +172,7 @@ def test_a_robot_parked_on_a_spaced_target_pushes_as_a_post_in_a_gate():
         assert scaled[0] == pytest.approx(expected, abs=0.05)
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("seed", [1, 2, 11])
 def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly(seed):
     """The random swaps of the crowd benchmark, every robot home by 120 s without a contact. At seed 1 the last
     robot was home at 313 s when the robots parked on the lattice pushed with the full factor (ρ_g/L_g)², hundreds
@@ -181,7 +181,10 @@ def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly(seed):
     whole factor and the cap held robots pressed into a contact still; with the factor bounded and such robots
     sliding along the contact (§9), by about 88 s; with §10, by 75 s (seed 1) and 71.5 s (seed 2), with mean
     paths of 1.44 and 1.39 times the straight line. With the reciprocal avoidance of §11, by 64.5 and 70.2 s, with
-    mean paths of 1.20 and 1.17: the paths are checked to be within 1.3."""
+    mean paths of 1.20 and 1.17: the paths are checked to be within 1.3. At seed 11 the last robot was home at
+    121 s: it gave way in a one-lane gate between two parked robots to a robot it held up there, and the two
+    danced for 70 s; a robot that makes way for the robot it holds up there (§13) is home by 63.5 s, and every
+    robot of the three seeds by 90 s."""
     from robpath.engine.crowdbench import random_swap_world
 
     sim = Simulation(random_swap_world(100, seed=seed).scenario)
@@ -190,10 +193,11 @@ def test_random_swaps_pass_the_gates_of_the_parked_lattice_quickly(seed):
         sim.step()
         if sim.all_arrived:
             break
-    assert sim.all_arrived and sim.time <= 120.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
+    assert sim.all_arrived and sim.time <= 90.0, f"{int(sim.arrived.sum())}/100 home at {sim.time:.0f} s"
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
     straight = np.hypot(*(sim.target_pos[sim.target_index] - start).T)
-    assert float(np.mean(sim.metrics.path_length / straight)) <= 1.3
+    moved = straight > 0            # as the benchmark measures: a robot may draw its own start for its goal
+    assert float(np.mean(sim.metrics.path_length[moved] / straight[moved])) <= 1.3
 
 
 def _two_robots_passing(packed: bool) -> Simulation:

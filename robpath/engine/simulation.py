@@ -530,19 +530,21 @@ class Simulation:
         """(P,) bool: of the pairs (``me``, ``other``) (P,) with rim gaps ``gap`` (P,) [m], those in which me gives
         way to other (``waits`` (P,) bool) and holds it up in a gate between parked robots: the two are within
         MAKE_WAY_GAP, other moves at under HELD_UP_SHARE of the speed it plans (``planned`` (N, 2) [m/s]), and me
-        stands within MAKE_WAY_GAP of a parked robot (``docs/crowds.md`` §13).
+        stands within MAKE_WAY_GAP of a parked robot and of no obstacle (``docs/crowds.md`` §13).
 
         Avoiding other's actual velocity, such a robot stood still in the gate: other, held up by it, hardly
-        moved, so there was nothing to avoid, and the two danced there for 70 s in the random swaps.
+        moved, so there was nothing to avoid, and the two danced there for 70 s in the random swaps. Among walls
+        backing away cost more than it saved: the corridor swap and the maps' agents lost by it.
         """
         moving = length(self.vel[:, 0].take(other), self.vel[:, 1].take(other))
         wants = length(planned[:, 0].take(other), planned[:, 1].take(other))
         pi, pj = sensed.pairs
         close = sensed.robot_clearance < MAKE_WAY_GAP
-        beside_parked = np.zeros(self.n_robots, bool)
-        beside_parked[pi.compress(close & self.arrived.take(pj))] = True
-        beside_parked[pj.compress(close & self.arrived.take(pi))] = True
-        return waits & (gap < MAKE_WAY_GAP) & (moving < HELD_UP_SHARE * wants) & beside_parked.take(me)
+        in_gate = np.zeros(self.n_robots, bool)
+        in_gate[pi.compress(close & self.arrived.take(pj))] = True
+        in_gate[pj.compress(close & self.arrived.take(pi))] = True
+        in_gate[sensed.obstacles.robot.compress(sensed.obstacle_clearance < MAKE_WAY_GAP)] = False
+        return waits & (gap < MAKE_WAY_GAP) & (moving < HELD_UP_SHARE * wants) & in_gate.take(me)
 
     def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
                                   held_back: np.ndarray):

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from robpath.engine.avoidance import half_planes, least_change
 from robpath.engine.simulation import Simulation
-from robpath.model import ConflictParams, RobotSpec, Scenario, SimParams, Target, World
+from robpath.model import ConflictParams, RectObstacle, RobotSpec, Scenario, SimParams, Target, World
 from robpath.model.params import RobotDefaults
 
 
@@ -187,17 +187,19 @@ def test_two_robots_met_head_on_pass_each_other_on_their_right_without_a_contact
             assert sim.metrics.min_robot_clearance < 1e-5
 
 
-def _gate(parked_gap: float) -> tuple[Simulation, np.ndarray]:
+def _gate(parked_gap: float, wall: bool = False) -> tuple[Simulation, np.ndarray]:
     """a gives way to b, 0.5 m ahead of it, which plans 2 m/s straight at a but stands still (a holds it up);
-    c stands parked on its own target ``parked_gap`` beside a. Returns the run and the planned velocities."""
+    c stands parked on its own target ``parked_gap`` beside a; with ``wall``, a wall 0.5 m behind a. Returns the
+    run and the planned velocities."""
     robots = (RobotSpec("a", (20.0, 30.0), heading=0.0, target="ta"),
               RobotSpec("b", (23.5, 30.0), heading=180.0, target="tb"),
               RobotSpec("c", (20.0, 33.0 + parked_gap), target="tc"))
     targets = (Target("ta", (60.0, 30.0), 0.5), Target("tb", (-12.0, 30.0), 0.5),
                Target("tc", (20.0, 33.0 + parked_gap), 0.5))
+    obstacles = (RectObstacle(id="w", center=(17.0, 30.0), size=(2.0, 10.0)),) if wall else ()
     sim = Simulation(Scenario(
         world=World(80.0, 60.0, walls=False), sim=SimParams(dt=0.25), conflicts=ConflictParams(enabled=True),
-        robots=robots, targets=targets,
+        robots=robots, targets=targets, obstacles=obstacles,
         robot_defaults=RobotDefaults(radius=1.5, max_speed=2.0, max_turn_rate=360.0, sensor_range=15.0)))
     sim.arrived[2] = True
     planned = np.zeros((3, 2))
@@ -227,9 +229,11 @@ def test_a_robot_giving_way_beside_a_parked_robot_makes_way_for_the_robot_it_hol
     assert _stands_still_allowed(made_way, 1) == _stands_still_allowed(sim._avoidance(sensed, avoiding, give_way), 1)
 
 
-@pytest.mark.parametrize("case", ["no parked robot near", "not held up", "not giving way"])
+@pytest.mark.parametrize("case", ["no parked robot near", "a wall near too", "not held up", "not giving way"])
 def test_a_robot_makes_way_only_when_it_holds_up_the_robot_it_gives_way_to_beside_a_parked_robot(case):
-    sim, planned = _gate(parked_gap=5.0 if case == "no parked robot near" else 0.6)
+    """Among walls backing away cost more than it saved (the corridor swap, the maps' agents), so a wall within
+    1 m turns the rule off as well."""
+    sim, planned = _gate(parked_gap=5.0 if case == "no parked robot near" else 0.6, wall=case == "a wall near too")
     give_way = np.array([[0], [1]]) if case != "not giving way" else np.empty((2, 0), np.intp)
     if case == "not held up":
         sim.vel[1] = planned[1] * 0.6

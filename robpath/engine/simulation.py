@@ -490,7 +490,7 @@ class Simulation:
         Petri net (``give_way`` (2, E), robot → robot it waits for, or None): a loser or a waiter keeps out of
         the way of the robots it waits for over τ, while they go on as if it were not waiting. Each pair's
         change is found once and shared by its two robots (their normals are opposite); the pairs are those
-        the step sensed with (``sensed.listed``). A robot that makes way (``_makes_way``) avoids the velocity
+        the step sensed with (``sensed.listed``). A robot that makes way (``_makes_way``, ``_in_gate``) avoids the velocity
         the robot it waits for plans (``planned`` (N, 2) [m/s], or None for none) rather than the one it has.
         """
         if not avoiding.any():
@@ -507,6 +507,7 @@ class Simulation:
                                       float(self.scenario.field.robot_horizon))
         waited = _waited_for(give_way, self.n_robots)
         gap = dist.take(keep) - radius
+        in_gate = self._in_gate(sensed) if planned is not None and len(waited) and (waited >= 0).any() else None
         planes = []
         for me, other, my_vel, sign in ((i, j, vel_i, 1.0), (j, i, vel_j, -1.0)):
             share = np.where(avoiding.take(other), AVOIDANCE_SHARE, 1.0)
@@ -514,8 +515,8 @@ class Simulation:
             share[waits] = 1.0
             mine = np.flatnonzero(avoiding.take(me))
             mine_change, mine_normal = change.take(mine), sign * normal.take(mine, axis=0)
-            if planned is not None and waits.any():
-                way = np.flatnonzero(self._makes_way(sensed, me, other, gap, waits, planned).take(mine))
+            if in_gate is not None and waits.any():
+                way = np.flatnonzero(self._makes_way(me, other, gap, waits & in_gate.take(me), planned).take(mine))
                 k = mine.take(way)
                 mine_change[way], mine_normal[way] = least_change(
                     self.pos.take(other.take(k), axis=0) - self.pos.take(me.take(k), axis=0),
@@ -525,26 +526,31 @@ class Simulation:
                                       share.take(mine)))
         return HalfPlanes(*(np.concatenate(parts) for parts in zip(*planes)))
 
-    def _makes_way(self, sensed: "_Sensed", me: np.ndarray, other: np.ndarray, gap: np.ndarray,
-                   waits: np.ndarray, planned: np.ndarray) -> np.ndarray:
-        """(P,) bool: of the pairs (``me``, ``other``) (P,) with rim gaps ``gap`` (P,) [m], those in which me gives
-        way to other (``waits`` (P,) bool) and holds it up in a gate between parked robots: the two are within
-        MAKE_WAY_GAP, other moves at under HELD_UP_SHARE of the speed it plans (``planned`` (N, 2) [m/s]), and me
-        stands within MAKE_WAY_GAP of a parked robot and of no obstacle (``docs/crowds.md`` §13).
+    def _makes_way(self, me: np.ndarray, other: np.ndarray, gap: np.ndarray, waits: np.ndarray,
+                   planned: np.ndarray) -> np.ndarray:
+        """(P,) bool: of the pairs (``me``, ``other``) (P,) with rim gaps ``gap`` (P,) [m] in which me gives way to
+        other in a gate (``waits`` (P,) bool, ``_in_gate``), those in which me holds other up: the two are within
+        MAKE_WAY_GAP, and other moves at under HELD_UP_SHARE of the speed it plans (``planned`` (N, 2) [m/s];
+        ``docs/crowds.md`` §13).
 
         Avoiding other's actual velocity, such a robot stood still in the gate: other, held up by it, hardly
-        moved, so there was nothing to avoid, and the two danced there for 70 s in the random swaps. Among walls
-        backing away cost more than it saved: the corridor swap and the maps' agents lost by it.
+        moved, so there was nothing to avoid, and the two danced there for 70 s in the random swaps.
         """
         moving = length(self.vel[:, 0].take(other), self.vel[:, 1].take(other))
         wants = length(planned[:, 0].take(other), planned[:, 1].take(other))
+        return waits & (gap < MAKE_WAY_GAP) & (moving < HELD_UP_SHARE * wants)
+
+    def _in_gate(self, sensed: "_Sensed") -> np.ndarray:
+        """(N,) bool: the robots within MAKE_WAY_GAP of a parked robot and of no obstacle, where a robot makes way
+        (§13). Among walls backing away cost more than it saved: the corridor swap and the maps' agents lost by
+        it."""
         pi, pj = sensed.pairs
         close = sensed.robot_clearance < MAKE_WAY_GAP
         in_gate = np.zeros(self.n_robots, bool)
         in_gate[pi.compress(close & self.arrived.take(pj))] = True
         in_gate[pj.compress(close & self.arrived.take(pi))] = True
         in_gate[sensed.obstacles.robot.compress(sensed.obstacle_clearance < MAKE_WAY_GAP)] = False
-        return waits & (gap < MAKE_WAY_GAP) & (moving < HELD_UP_SHARE * wants) & in_gate.take(me)
+        return in_gate
 
     def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
                                   held_back: np.ndarray):

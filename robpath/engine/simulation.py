@@ -490,8 +490,9 @@ class Simulation:
         Petri net (``give_way`` (2, E), robot → robot it waits for, or None): a loser or a waiter keeps out of
         the way of the robots it waits for over τ, while they go on as if it were not waiting. Each pair's
         change is found once and shared by its two robots (their normals are opposite); the pairs are those
-        the step sensed with (``sensed.listed``). A robot that makes way (``_makes_way``, ``_in_gate``) avoids the velocity
-        the robot it waits for plans (``planned`` (N, 2) [m/s], or None for none) rather than the one it has.
+        the step sensed with (``sensed.listed``). A robot that makes way (``_makes_way``, ``_in_gate``) avoids
+        the velocity the robot it waits for plans (``planned`` (N, 2) [m/s], or None for none) rather than the one
+        it has.
         """
         if not avoiding.any():
             empty = np.empty(0, np.intp)
@@ -507,7 +508,7 @@ class Simulation:
                                       float(self.scenario.field.robot_horizon))
         waited = _waited_for(give_way, self.n_robots)
         gap = dist.take(keep) - radius
-        in_gate = self._in_gate(sensed) if planned is not None and len(waited) and (waited >= 0).any() else None
+        in_gate = self._in_gate(sensed) if planned is not None and (waited >= 0).any() else None
         planes = []
         for me, other, my_vel, sign in ((i, j, vel_i, 1.0), (j, i, vel_j, -1.0)):
             share = np.where(avoiding.take(other), AVOIDANCE_SHARE, 1.0)

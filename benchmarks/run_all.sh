@@ -25,4 +25,5 @@ run "$PY" -m robpath bench --robots 1000,10000 --steps 10 --load "${orca[@]}"
 run "$PY" benchmarks/profile_step.py --robots 10000 --steps 10
 run "$PY" benchmarks/bench_conflicts.py --sizes 1000 10000 --steps 20
 run "$PY" benchmarks/bench_escape.py --scenes 40
+run "$PY" benchmarks/bench_doorway_paths.py
 run "$PY" benchmarks/bench_gui.py --robots 1000 --frames 10

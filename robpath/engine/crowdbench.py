@@ -92,17 +92,18 @@ def blocks_world(per_group: int = 25) -> CrowdWorld:
                       _scenario(f"crowd: blocks, {n} robots", (2 * c, 2 * c), start + c, goal + c, blocks))
 
 
-def doorway_world(per_side: int = 12, door: float = 10.0) -> CrowdWorld:
+def doorway_world(per_side: int = 12, door: float = 10.0, spacing: float = SPACING) -> CrowdWorld:
     """Two groups swap sides of a room through one door in the dividing wall (walls are explicit obstacles, so
-    ORCA sees them too)."""
+    ORCA sees them too). The robots of a side start, and park, on a lattice ``spacing`` apart (the default leaves
+    a 2 m gap between robots parked side by side, narrower than a robot)."""
     cols = 3
     rows = int(math.ceil(per_side / cols))
-    height = max(40.0, rows * SPACING + 2 * SPACING)
-    width = 2 * (cols * SPACING + 3 * SPACING) + 2.0
+    height = max(40.0, rows * spacing + 2 * spacing)
+    width = 2 * (cols * spacing + 3 * spacing) + 2.0
     mid = width / 2
     t = 1.0                                     # wall thickness [m]
-    ys = height / 2 + SPACING * (np.arange(rows) - (rows - 1) / 2)
-    xs = mid - 2 * SPACING - SPACING * np.arange(cols)
+    ys = height / 2 + spacing * (np.arange(rows) - (rows - 1) / 2)
+    xs = mid - 2 * spacing - spacing * np.arange(cols)
     left = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)[:per_side]
     right = left * (-1, 1) + (width, 0)
     start = np.concatenate([left, right])

@@ -142,6 +142,17 @@ def test_spaced_targets_leave_room_for_a_robot_between_their_parked_robots():
     assert spaced_targets(positions[:1], np.full(1, 0.5), np.ones(1, int), 1.5).tolist() == [True]
 
 
+def test_a_doorway_with_targets_8_m_apart_has_spaced_targets():
+    """The doorway's lattice 5 m apart is packed, so its robots steer as robots bound for a lattice; 8 m apart
+    (``spacing``, the random swaps' spacing) its targets are spaced and its robots steer as for spaced targets."""
+    packed, spaced = doorway_world(6), doorway_world(6, spacing=8.0)
+    rows = np.unique([t.position[1] for t in spaced.scenario.targets])
+    assert np.allclose(np.diff(rows), 8.0)
+    for world, expected in ((packed, False), (spaced, True)):
+        sim = Simulation(world.scenario)
+        assert (sim._bound_for_spaced(sim.target_index) == expected).all(), world.name
+
+
 def _robot_beside_a_post(post_gap: float) -> Simulation:
     """A robot 30 m from its goal with a robot parked on another target 2 m to its side, and one more target
     ``post_gap`` [m] from the post's: the crowd benchmark's robots and targets."""

@@ -2,6 +2,7 @@
 
     python benchmarks/bench_doorway_paths.py                    # the crowd table's doorway-24
     python benchmarks/bench_doorway_paths.py --spacing 8        # targets 8 m apart: spaced, not packed
+    python benchmarks/bench_doorway_paths.py --one-way          # the left group alone, nobody coming the other way
     python benchmarks/bench_doorway_paths.py --door 9 --per-side 14 --technique wavefront
 
 The run is ``crowdbench.run_robpath``'s, and so is the mean path (robots home, up to arrival). Each step's
@@ -24,9 +25,11 @@ BANDS = (0.0, 3.0, 6.0, 8.0, 12.0, np.inf)     # [m] from the dividing wall's ce
 PLACES = ("P1", "P2 moving", "P3 conflict", "P4 winner", "P5 checking", "P6 waiting", "P4 loser")
 
 
-def breakdown(per_side: int, door: float, spacing: float, technique: str | None) -> dict:
+def breakdown(per_side: int, door: float, spacing: float, technique: str | None, one_way: bool = False) -> dict:
     world = doorway_world(per_side, door, spacing)
     scenario = world.scenario if technique is None else replace(world.scenario, technique=technique)
+    if one_way:                         # the left group's robots come first, each with its own target
+        scenario = replace(scenario, robots=scenario.robots[:per_side], targets=scenario.targets[:per_side])
     modes, places = [], []
 
     def record(sim) -> None:
@@ -56,7 +59,7 @@ def breakdown(per_side: int, door: float, spacing: float, technique: str | None)
 
     band = np.digitize(off_wall, BANDS[1:-1])
     bands = [f"{lo:g}-{hi:g} m" for lo, hi in zip(BANDS[:-1], BANDS[1:])]
-    return {"world": world.name, "spacing": spacing, "door": door, "arrived": run["arrived"],
+    return {"world": world.name + (", the left group alone" if one_way else ""), "spacing": spacing, "door": door, "arrived": run["arrived"],
             "robots": run["robots"], "last_arrival_s": run["last_arrival_s"], "path": run["path_ratio_mean"],
             "by mode": split(np.array(modes)[:, rows], ("descending", "wall following", "random walk")),
             "by place": split(np.array(places)[:, rows], PLACES),
@@ -69,8 +72,9 @@ def main() -> None:
     p.add_argument("--door", type=float, default=10.0, help="door width [m]")
     p.add_argument("--spacing", type=float, default=SPACING, help="lattice spacing of starts and targets [m]")
     p.add_argument("--technique", choices=technique_names(), help="instead of the world's modified-escape")
+    p.add_argument("--one-way", action="store_true", help="only the left group, bound for the right side")
     a = p.parse_args()
-    out = breakdown(a.per_side, a.door, a.spacing, a.technique)
+    out = breakdown(a.per_side, a.door, a.spacing, a.technique, a.one_way)
     print(f"{out['world']}, targets {out['spacing']:g} m apart, door {out['door']:g} m: "
           f"{out['arrived']}/{out['robots']} home, last {out['last_arrival_s']} s, mean path {out['path']}")
     for key in ("by mode", "by place", "by distance from the dividing wall"):

@@ -18,6 +18,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from robpath.engine.conflicts import Place
 from robpath.engine.crowdbench import SPACING, doorway_world, run_robpath
 from robpath.engine.techniques import technique_names
 
@@ -38,7 +39,7 @@ def breakdown(per_side: int, door: float, spacing: float, technique: str | None,
         if net is None:                                           # the net turned off: everyone moves (P2)
             places.append(np.ones(len(sim.pos), np.int8))
             return
-        loser = (net.place == 3) & ~net.winner                  # P4 holds both robots of a record
+        loser = (net.place == Place.TASK4_NEGOTIATING) & ~net.winner     # P4 holds both robots of a record
         places.append(np.where(loser, len(PLACES) - 1, net.place))
 
     run = run_robpath(scenario, on_step=record)
@@ -59,8 +60,9 @@ def breakdown(per_side: int, door: float, spacing: float, technique: str | None,
 
     band = np.digitize(off_wall, BANDS[1:-1])
     bands = [f"{lo:g}-{hi:g} m" for lo, hi in zip(BANDS[:-1], BANDS[1:])]
-    return {"world": world.name + (", the left group alone" if one_way else ""), "spacing": spacing, "door": door, "arrived": run["arrived"],
-            "robots": run["robots"], "last_arrival_s": run["last_arrival_s"], "path": run["path_ratio_mean"],
+    name = world.name + (", the left group alone" if one_way else "")
+    return {"world": name, "spacing": spacing, "door": door, "arrived": run["arrived"], "robots": run["robots"],
+            "last_arrival_s": run["last_arrival_s"], "path": run["path_ratio_mean"],
             "by mode": split(np.array(modes)[:, rows], ("descending", "wall following", "random walk")),
             "by place": split(np.array(places)[:, rows], PLACES),
             "by distance from the dividing wall": split(band, bands)}

@@ -11,13 +11,12 @@ time, collisions (robot–obstacle / robot–robot), minimum clearance (obstacle
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from robpath.engine.report import run_to_end  # noqa: E402
+from robpath.engine.report import format_clearance, run_to_end  # noqa: E402
 from robpath.engine.simulation import Simulation  # noqa: E402
 from robpath.io import load_scenario  # noqa: E402
 
@@ -41,10 +40,6 @@ def demonstration_runs() -> list[tuple[str, str | None]]:
     return RUNS + [(p.stem, None) for p in sorted(SCENARIOS.glob("conflict_*.yaml"))]
 
 
-def _clearance(x: float) -> str:
-    if not math.isfinite(x):
-        return "—"
-    return f"{x:.3f}" if x >= 0.001 else f"{x:.1e}"
 
 
 def run_one(name: str, technique: str | None) -> dict:
@@ -66,7 +61,8 @@ def table(rows: list[dict]) -> str:
     for r in rows:
         lines.append(f"| {r['scenario']} | {r['technique']} | {r['robots']} | {r['arrived']} | {r['steps']} "
                      f"| {r['sim_time']:.2f} | {r['robot_obstacle']} / {r['robot_robot']} "
-                     f"| {_clearance(r['clear_obstacle'])} / {_clearance(r['clear_robot'])} | {r['wall']:.1f} |")
+                     f"| {format_clearance(r['clear_obstacle'])} / {format_clearance(r['clear_robot'])} "
+                     f"| {r['wall']:.1f} |")
     return "\n".join(lines)
 
 

@@ -160,8 +160,10 @@ def _non_negative_int(text: str) -> int:
 
 
 def _summary_table(r: dict) -> str:
+    from robpath.engine.report import format_clearance
+
     def fmt(x):
-        return "-" if x is None else f"{x:.3f}"
+        return format_clearance(x, missing="-")
     rows = [
         ("scenario", r["scenario"]), ("technique", r["technique"]), ("seed", r["seed"]),
         ("robots / targets / obstacles", f"{r['robots']} / {r['targets']} / {r['obstacles']}"),

@@ -32,6 +32,18 @@ def run_to_end(sim: Simulation, max_steps: int, on_step: Callable[[int], None] |
     return time.perf_counter() - start
 
 
+def format_clearance(x: float | None, missing: str = "—") -> str:
+    """A clearance [m] as people read it: three decimals, or two significant digits below a millimetre, where
+    three decimals would show robots at the contact floor (1 µm apart), or a small overlap, as 0.000.
+
+    >>> format_clearance(0.1234), format_clearance(1e-6), format_clearance(-4e-4), format_clearance(None)
+    ('0.123', '1.0e-06', '-4.0e-04', '—')
+    """
+    if x is None or not math.isfinite(x):
+        return missing
+    return f"{x:.3f}" if x == 0 or abs(x) >= 0.001 else f"{x:.1e}"
+
+
 def _finite(x: float) -> float | None:
     return None if not math.isfinite(x) else round(float(x), 6)
 

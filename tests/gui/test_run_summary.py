@@ -152,3 +152,12 @@ def test_opening_another_scenario_or_a_new_one_forgets_the_last_run_s_numbers(wi
     QTest.keyClick(window.view, Qt.Key.Key_N, Qt.KeyboardModifier.ControlModifier)         # File ▸ New
     assert window.document.path is None and window.simulation.sim is None
     assert dock.report is None and arrived.text() == "—"
+
+
+def test_the_summary_shows_a_micrometre_gap_and_a_small_overlap_as_they_are():
+    """Seen in the window: robots settled at the contact floor (1 µm) read "robot 0.000 m", which looks like a
+    contact, and an overlap of 0.4 mm would have read "-0.000 m"."""
+    from robpath.gui.live.run_summary import _WIDEST, summary_rows
+
+    report = dict(_WIDEST, min_clearance={"obstacle": -4e-4, "robot": 1e-6})
+    assert summary_rows(report)["clearance"] == "obstacle -4.0e-04 m · robot 1.0e-06 m"

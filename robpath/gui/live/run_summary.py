@@ -14,7 +14,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QFontMetrics
 from PySide6.QtWidgets import QApplication, QDockWidget, QFormLayout, QLabel, QPushButton, QWidget
 
-from robpath.engine.report import metrics_dict
+from robpath.engine.report import format_clearance, metrics_dict
 from robpath.gui.docks import install_dock
 
 # (key, label) of the rows, in order; the values are written by ``_rows``
@@ -31,7 +31,7 @@ def run_report(sim, scenario_name: str, wall_time: float = 0.0) -> dict:
 
 
 def _metres(x) -> str:
-    return EMPTY if x is None else f"{x:.3f} m"
+    return EMPTY if x is None else f"{format_clearance(x)} m"
 
 
 def summary_rows(report: dict) -> dict[str, str]:
@@ -51,10 +51,10 @@ def summary_rows(report: dict) -> dict[str, str]:
     }
 
 
-# a report with the widest values the rows show in practice (five-digit counts, negative clearances)
+# a report with the widest values the rows show in practice (five-digit counts, overlaps below a millimetre)
 _WIDEST = {"all_arrived": False, "arrived": 88888, "robots": 88888, "per_robot": [], "sim_time": 88888.88,
            "steps": 888888, "collisions": {"robot_obstacle": 8888, "robot_robot": 8888},
-           "path_length": {"mean": 8888.88, "max": 8888.88}, "min_clearance": {"obstacle": -0.888, "robot": -0.888},
+           "path_length": {"mean": 8888.88, "max": 8888.88}, "min_clearance": {"obstacle": -8.8e-4, "robot": -8.8e-4},
            "conflicts": {"detected": 88888, "negotiated": 88888, "waits": 8888}}
 
 

@@ -40,8 +40,6 @@ def demonstration_runs() -> list[tuple[str, str | None]]:
     return RUNS + [(p.stem, None) for p in sorted(SCENARIOS.glob("conflict_*.yaml"))]
 
 
-
-
 def run_one(name: str, technique: str | None) -> dict:
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     sim = Simulation(scenario, technique=technique)

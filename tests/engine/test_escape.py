@@ -252,3 +252,49 @@ def test_robots_held_in_place_beside_the_robots_parked_on_their_target_give_up_f
     sim = run(Simulation(replace(scenario, sim=replace(scenario.sim, seed=seed))), scenario.sim.max_steps)
     assert sim.all_arrived, f"{int(sim.arrived.sum())}/12 home after {sim.step_count} steps"
     assert sim.metrics.robot_robot == 0 and sim.metrics.robot_obstacle == 0
+
+
+def _wall_between(moving: bool = False, neighbour: tuple[float, float] | None = None) -> Scenario:
+    """A robot 10 m in front of a 14 m wall, its goal 15 m behind the wall; ``neighbour``: a second robot parked
+    there on its own target."""
+    from robpath.model import RobotSpec, SimParams, Target
+    from robpath.model.obstacles.base import VelocityMotion
+
+    wall = RectObstacle(id="wall", center=(15.0, 10.0), size=(1.0, 14.0),
+                        motion=VelocityMotion((0.0, 0.02)) if moving else None)
+    robots = [RobotSpec("r", (5.0, 10.0), heading=0.0, target="t")]
+    targets = [Target("t", (30.0, 10.0), 0.5)]
+    if neighbour is not None:
+        robots.append(RobotSpec("n", neighbour, target="u"))
+        targets.append(Target("u", neighbour, 0.5))
+    return Scenario(world=World(40.0, 20.0, walls=False), sim=SimParams(max_steps=3000), obstacles=(wall,),
+                    robots=tuple(robots), targets=tuple(targets))
+
+
+def _first_follow_step(scenario: Scenario, monkeypatch, rule: bool = True) -> int:
+    from robpath.engine.techniques import escape
+
+    if not rule:
+        monkeypatch.setattr(escape, "PRESSED_WINDOW", 10**9)
+    sim = Simulation(scenario)
+    for step in range(1, 1001):
+        sim.step()
+        if sim.mode[0] == MODE_WALL_FOLLOWING:
+            return step
+    raise AssertionError("never started to follow the wall")
+
+
+def test_a_lone_robot_held_on_a_wall_by_a_goal_behind_it_is_stuck_at_once(monkeypatch):
+    """The field's minimum in front of a wall is plain to see: a robot within ρ0 of it, its goal behind it, is
+    stuck after PRESSED_WINDOW steps without progress or gain, not after the W steps without progress the other
+    detectors wait (measured: step 163 against 215). The dead-end benchmark's robots take 375 steps, not 479."""
+    with_rule = _first_follow_step(_wall_between(), monkeypatch)
+    assert with_rule <= _first_follow_step(_wall_between(), monkeypatch, rule=False) - 40
+
+
+@pytest.mark.parametrize("case", ["moving wall", "robot near"])
+def test_a_robot_is_not_held_by_a_moving_wall_or_in_company(case, monkeypatch):
+    """A moving obstacle goes away, and in a crowd the robots hold a robot (a wall beside a door and the crowd
+    pressing through it): there the rule does not act, and the robot starts to follow when the W steps are up."""
+    scenario = _wall_between(moving=True) if case == "moving wall" else _wall_between(neighbour=(5.0, 14.0))
+    assert _first_follow_step(scenario, monkeypatch) == _first_follow_step(scenario, monkeypatch, rule=False)

@@ -3,8 +3,9 @@
 Every robot is in one of three modes, kept as arrays over robots:
 
 * **descending** — it steers by the potential-field force, like ``modified``.
-* **wall following** — entered when the robot is stuck (no net progress for W = PROGRESS_WINDOW active steps, no gain in
-  target distance for a long while, or a heading that stays against the force while the robot stands still).
+* **wall following** — entered when the robot is stuck (no net progress for W = PROGRESS_WINDOW active steps, no
+  gain in target distance for a long while, a heading that stays against the force while the robot stands still,
+  or, alone, held on a static obstacle by the pull of a goal behind it for PRESSED_WINDOW steps).
   It steers along the tangent of the nearest obstacle (its outward normal turned by ±90°) with a proportional
   term that holds the rim clearance at ½·ρ0, so it neither touches the wall nor loses it. The direction is the
   tangent closer to the target bearing; a seeded coin decides when both are about as close. It leaves
@@ -46,6 +47,12 @@ NO_GAIN_WINDOW = 160         # [steps] without beating the best target distance 
                              # the robot chatters along a crease far enough to keep resetting the progress anchor
 GAIN_MARGIN = 0.1            # [m]
 MISALIGNED_WINDOW = 30       # [steps] heading against the force (cos e ≤ 0) while standing still: stuck
+PRESSED_WINDOW = 8           # [steps] held within ρ0 of a static obstacle by the pull of a goal behind it, gaining
+                             # nothing: stuck. The field's minimum in front of a wall is plain to see, and the
+                             # other detectors wait W or NO_GAIN_WINDOW steps for it
+PRESSED_COS = -0.7           # the goal lies behind the obstacle: cos(goal direction, outward normal) below this
+PRESSED_ALONE = 10.0         # [m] rim to rim: only with no other robot this near. In a crowd the robots, not the
+                             # wall, hold a robot (a wall beside a door, the crowd pressing through it)
 CLEARANCE_SHARE = 0.5        # hold the rim clearance at this share of ρ0 while following a wall
 ROBOT_CLEARANCE = 0.3        # [m] the clearance held along standing robots: small, so a robot slips into the
                              # gaps of a crowd parked round a target instead of circling the whole crowd
@@ -79,6 +86,7 @@ class ModifiedEscape(Technique):
                "Bug2-like leave rule, random walk after repeated failures")
     repulsion = "modified"
     modes = tuple(zip(MODE_NAMES, ("#1f77b4", "#ff7f0e", "#d62728")))     # indexed by MODE_* value
+    held_on_walls = True     # the goal direction is the straight line: a wall with the goal behind it is a minimum
 
     def __init__(self) -> None:
         super().__init__()
@@ -112,6 +120,7 @@ class ModifiedEscape(Technique):
         self.best_distance = np.full(n, np.inf)       # [m] best target distance since descending began
         self.no_gain = np.zeros(n, np.int64)          # active steps since best_distance last improved
         self.misaligned = np.zeros(n, np.int64)
+        self.pressed = np.zeros(n, np.int64)          # active steps held against a static obstacle (PRESSED_*)
         self.leave_margin = np.full(n, LEAVE_MARGIN)  # [m] closer than at the hit point before leaving the wall
 
     def bind(self, around: Surroundings) -> None:
@@ -120,6 +129,8 @@ class ModifiedEscape(Technique):
 
     def _cache_geometry(self, around: Surroundings) -> None:
         g = around.geometry
+        self._moving = np.zeros(g.n_obstacles, bool)          # the obstacles that move (the border walls do not)
+        self._moving[:len(around.obstacle_shapes)] = [o.motion is not None for o in around.obstacle_shapes]
         self._ids = list(g.ids)
         self._bounds = g.bounds() if g.n_obstacles else np.zeros((0, 4))
         edge = np.hypot(*(g.b - g.a).T) + 2 * np.pi * g.cap
@@ -160,10 +171,28 @@ class ModifiedEscape(Technique):
         cos_h, sin_h = ctx.heading_unit
         against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
         self.misaligned = np.where(against & (ctx.stuck_steps > 0) & ~waiting, self.misaligned + act, 0)
+        held = self._pressed_on_wall(ctx) & ~gained & (ctx.stuck_steps > 0) & ~waiting
+        self.pressed = np.where(held, self.pressed + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
         return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
-                             | (self.misaligned >= MISALIGNED_WINDOW))
+                             | (self.misaligned >= MISALIGNED_WINDOW) | (self.pressed >= PRESSED_WINDOW))
+
+    def _pressed_on_wall(self, ctx: StepContext) -> np.ndarray:
+        """(N,) bool: robots within ρ0 of a static obstacle whose goal lies behind it, with no other robot within
+        PRESSED_ALONE of them: the field's pull holds them against the wall."""
+        k = self._wall_obstacle
+        near = (k >= 0) & (self._wall_clearance < ctx.field.rho0) & self.held_on_walls
+        if near.any():
+            near[near] = ~self._moving[k[near]]                    # a moving obstacle goes away: wait for it
+            goal = unit_rows(ctx.to_goal, length(ctx.to_goal[:, 0], ctx.to_goal[:, 1]))
+            near &= np.einsum("ij,ij->i", goal, self._wall_normal) < PRESSED_COS
+        rows = np.flatnonzero(near)
+        if len(rows) and ctx.n_robots > 1:
+            a, b, dist = ctx.robots_within(rows, PRESSED_ALONE + 2 * float(np.max(ctx.radius)))
+            crowded = dist - ctx.radius[a] - ctx.radius[b] < PRESSED_ALONE
+            near[a[crowded]] = False
+        return near
 
     def _escape(self, ctx: StepContext, stuck: np.ndarray) -> None:
         # wall following needs a wall; a robot stuck in the open (robots around it) walks at random instead
@@ -209,6 +238,7 @@ class ModifiedEscape(Technique):
         self.prev_tangent[idx] = self.follow_dir[idx, None] * tangent
         self.idle[idx] = 0
         self.misaligned[idx] = 0
+        self.pressed[idx] = 0
 
     def _widen_leave_margin(self, ctx: StepContext, idx: np.ndarray) -> None:
         """A robot found stuck again where its last follow episode began had left the wall inside the basin of
@@ -390,6 +420,7 @@ class ModifiedEscape(Technique):
         self.idle[mask] = 0
         self.no_gain[mask] = 0
         self.misaligned[mask] = 0
+        self.pressed[mask] = 0
         self.best_distance[mask] = np.inf
 
     def obstacles_changed(self, around: Surroundings) -> None:

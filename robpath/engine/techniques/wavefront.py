@@ -71,6 +71,7 @@ class Wavefront(ModifiedEscape):
     repulsion = "modified"
     robot_vortex = False     # KEEP_RIGHT already sends robots past each other on their right
     parked_make_way = True   # _make_way: a parked robot that blocks a robot's way steps aside
+    held_on_walls = False    # the goal direction goes round the walls, so none holds a robot with its goal behind it
 
     def __init__(self) -> None:
         super().__init__()

@@ -47,9 +47,9 @@ NO_GAIN_WINDOW = 160         # [steps] without beating the best target distance 
                              # the robot chatters along a crease far enough to keep resetting the progress anchor
 GAIN_MARGIN = 0.1            # [m]
 MISALIGNED_WINDOW = 30       # [steps] heading against the force (cos e ≤ 0) while standing still: stuck
-PRESSED_WINDOW = 8           # [steps] held within ρ0 of a static obstacle by the pull of a goal behind it, gaining
-                             # nothing: stuck. The field's minimum in front of a wall is plain to see, and the
-                             # other detectors wait W or NO_GAIN_WINDOW steps for it
+PRESSED_WINDOW = 8           # [steps] held within ρ0 of a static obstacle by the pull of a goal behind it, with
+                             # neither progress nor gain: stuck. The field's minimum in front of a wall is plain
+                             # to see, and the other detectors wait W or NO_GAIN_WINDOW steps for it
 PRESSED_COS = -0.7           # the goal lies behind the obstacle: cos(goal direction, outward normal) below this
 PRESSED_ALONE = 10.0         # [m] rim to rim: only with no other robot this near. In a crowd the robots, not the
                              # wall, hold a robot (a wall beside a door, the crowd pressing through it)
@@ -120,7 +120,7 @@ class ModifiedEscape(Technique):
         self.best_distance = np.full(n, np.inf)       # [m] best target distance since descending began
         self.no_gain = np.zeros(n, np.int64)          # active steps since best_distance last improved
         self.misaligned = np.zeros(n, np.int64)
-        self.pressed = np.zeros(n, np.int64)          # active steps held against a static obstacle (PRESSED_*)
+        self.pressed = np.zeros(n, np.int64)          # active steps held on a static obstacle (PRESSED_*)
         self.leave_margin = np.full(n, LEAVE_MARGIN)  # [m] closer than at the hit point before leaving the wall
 
     def bind(self, around: Surroundings) -> None:
@@ -171,18 +171,19 @@ class ModifiedEscape(Technique):
         cos_h, sin_h = ctx.heading_unit
         against = cos_h * ctx.force[:, 0] + sin_h * ctx.force[:, 1] <= 0
         self.misaligned = np.where(against & (ctx.stuck_steps > 0) & ~waiting, self.misaligned + act, 0)
-        held = self._pressed_on_wall(ctx) & ~gained & (ctx.stuck_steps > 0) & ~waiting
-        self.pressed = np.where(held, self.pressed + act, 0)
+        self.pressed = np.where(self._held_on_wall(ctx, act & ~gained & (ctx.stuck_steps > 0) & ~waiting),
+                                self.pressed + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
         return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
                              | (self.misaligned >= MISALIGNED_WINDOW) | (self.pressed >= PRESSED_WINDOW))
 
-    def _pressed_on_wall(self, ctx: StepContext) -> np.ndarray:
-        """(N,) bool: robots within ρ0 of a static obstacle whose goal lies behind it, with no other robot within
-        PRESSED_ALONE of them: the field's pull holds them against the wall."""
+    def _held_on_wall(self, ctx: StepContext, still: np.ndarray) -> np.ndarray:
+        """(N,) bool: the robots of ``still`` (neither progress nor gain this step) within ρ0 of a static obstacle
+        whose goal lies behind it, with no other robot within PRESSED_ALONE of them: the field's pull holds them
+        against the wall."""
         k = self._wall_obstacle
-        near = (k >= 0) & (self._wall_clearance < ctx.field.rho0) & self.held_on_walls
+        near = still & (k >= 0) & (self._wall_clearance < ctx.field.rho0) & self.held_on_walls
         if near.any():
             near[near] = ~self._moving[k[near]]                    # a moving obstacle goes away: wait for it
             goal = unit_rows(ctx.to_goal, length(ctx.to_goal[:, 0], ctx.to_goal[:, 1]))

@@ -175,25 +175,37 @@ class ModifiedEscape(Technique):
                                 self.pressed + act, 0)
 
         descending = act & (self.mode == MODE_DESCENDING)
+        pressed = descending & (self.pressed >= PRESSED_WINDOW)
+        if pressed.any():               # asked once the window is full: a robot in company is asked again a
+            company = self._in_company(ctx, pressed)            # window later
+            self.pressed[company] = 0
+            pressed &= ~company
         return descending & ((self.idle >= PROGRESS_WINDOW) | (self.no_gain >= NO_GAIN_WINDOW)
-                             | (self.misaligned >= MISALIGNED_WINDOW) | (self.pressed >= PRESSED_WINDOW))
+                             | (self.misaligned >= MISALIGNED_WINDOW) | pressed)
 
     def _held_on_wall(self, ctx: StepContext, still: np.ndarray) -> np.ndarray:
         """(N,) bool: the robots of ``still`` (neither progress nor gain this step) within ρ0 of a static obstacle
-        whose goal lies behind it, with no other robot within PRESSED_ALONE of them: the field's pull holds them
-        against the wall."""
+        whose goal lies behind it: the field's pull holds them against the wall."""
+        held = np.zeros(ctx.n_robots, bool)
+        if not self.held_on_walls:
+            return held
         k = self._wall_obstacle
-        near = still & (k >= 0) & (self._wall_clearance < ctx.field.rho0) & self.held_on_walls
-        if near.any():
-            near[near] = ~self._moving[k[near]]                    # a moving obstacle goes away: wait for it
-            goal = unit_rows(ctx.to_goal, length(ctx.to_goal[:, 0], ctx.to_goal[:, 1]))
-            near &= np.einsum("ij,ij->i", goal, self._wall_normal) < PRESSED_COS
-        rows = np.flatnonzero(near)
-        if len(rows) and ctx.n_robots > 1:
+        rows = np.flatnonzero(still & (k >= 0) & (self._wall_clearance < ctx.field.rho0))
+        rows = rows[~self._moving[k[rows]]]                         # a moving obstacle goes away: wait for it
+        to_goal = ctx.to_goal[rows]
+        goal = unit_rows(to_goal, length(to_goal[:, 0], to_goal[:, 1]))
+        held[rows[np.einsum("ij,ij->i", goal, self._wall_normal[rows]) < PRESSED_COS]] = True
+        return held
+
+    @staticmethod
+    def _in_company(ctx: StepContext, who: np.ndarray) -> np.ndarray:
+        """(N,) bool: the robots of ``who`` with another robot within PRESSED_ALONE of them, rim to rim."""
+        company = np.zeros(ctx.n_robots, bool)
+        rows = np.flatnonzero(who)
+        if ctx.n_robots > 1:
             a, b, dist = ctx.robots_within(rows, PRESSED_ALONE + 2 * float(np.max(ctx.radius)))
-            crowded = dist - ctx.radius[a] - ctx.radius[b] < PRESSED_ALONE
-            near[a[crowded]] = False
-        return near
+            company[a[dist - ctx.radius[a] - ctx.radius[b] < PRESSED_ALONE]] = True
+        return company
 
     def _escape(self, ctx: StepContext, stuck: np.ndarray) -> None:
         # wall following needs a wall; a robot stuck in the open (robots around it) walks at random instead

@@ -357,8 +357,9 @@ class Simulation:
         speed, omega, (new_cos, new_sin) = self._steer(steer_by, rho_g, active)
         contacts = self._cap_contacts(sensed, _without_sources(give_way, avoiding))
         capped = self._directional_cap(speed, new_cos, new_sin, contacts)
-        planes = self._avoidance(sensed, avoiding, give_way, _planned_velocity(steer_by, speed))
-        rows, allowed = self._nearest_allowed_velocity(steer_by, speed, contacts, planes,
+        planned = _planned_velocity(steer_by, speed)
+        planes = self._avoidance(sensed, avoiding, give_way, planned)
+        rows, allowed = self._nearest_allowed_velocity(planned, speed, contacts, planes,
                                                        active & (capped < HELD_SHARE * speed))
         if len(rows):
             # steering is row by row: only these robots steer again, the others' commands stand; the speed law
@@ -507,8 +508,8 @@ class Simulation:
         change, normal = least_change(-d_ij.take(keep, axis=0), vel_i - vel_j, radius,
                                       float(self.scenario.field.robot_horizon))
         waited = _waited_for(give_way, self.n_robots)
-        gap = dist.take(keep) - radius
         in_gate = self._in_gate(sensed) if planned is not None and (waited >= 0).any() else None
+        gap = dist.take(keep) - radius if in_gate is not None else None
         planes = []
         for me, other, my_vel, sign in ((i, j, vel_i, 1.0), (j, i, vel_j, -1.0)):
             share = np.where(avoiding.take(other), AVOIDANCE_SHARE, 1.0)
@@ -553,12 +554,12 @@ class Simulation:
         in_gate[sensed.obstacles.robot.compress(sensed.obstacle_clearance < MAKE_WAY_GAP)] = False
         return in_gate
 
-    def _nearest_allowed_velocity(self, steer_by: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
+    def _nearest_allowed_velocity(self, planned: np.ndarray, speed: np.ndarray, contacts, planes: HalfPlanes,
                                   held_back: np.ndarray):
         """(rows (R,), velocities (R, 2) [m/s]): for the robots bound for open targets that are ``held_back``
         (N,) bool (those the cap would slow a lot) or whose plan leaves one of their half-planes of avoidance
-        ``planes`` (``_avoidance``), the velocity nearest the planned one, ``speed`` (N,) along ``steer_by``
-        (N, 2), that keeps to every half-plane and that the directional cap allows toward every contact
+        ``planes`` (``_avoidance``), the velocity nearest the planned one (``planned`` (N, 2) [m/s], of length
+        ``speed`` (N,), ``_planned_velocity``), that keeps to every half-plane and that the directional cap allows toward every contact
         (``_cap_contacts``): −v·n ≤ allow for each, and no faster than the plan (``docs/crowds.md`` §10, §11).
 
         The cap scales a robot's whole speed by its tightest contact, so a robot whose steering points even a
@@ -571,14 +572,13 @@ class Simulation:
         lattice) the order in which robots park decides which targets stay reachable, and changing how robots pass
         there lost doorway robots, so robots bound for them steer as before (``docs/crowds.md`` §12).
         """
-        none = np.empty(0, np.intp), steer_by[:0]
+        none = np.empty(0, np.intp), planned[:0]
         if len(self.target_pos) == 0 or not (held_back.any() or len(planes.robot)):
             return none
-        wanted = _planned_velocity(steer_by, speed)
         leaves = np.zeros(self.n_robots, bool)
         if len(planes.robot):
-            outside = -(wanted[:, 0].take(planes.robot) * planes.normal[:, 0]
-                        + wanted[:, 1].take(planes.robot) * planes.normal[:, 1]) > planes.allow
+            outside = -(planned[:, 0].take(planes.robot) * planes.normal[:, 0]
+                        + planned[:, 1].take(planes.robot) * planes.normal[:, 1]) > planes.allow
             leaves[planes.robot.compress(outside)] = True
         rows = np.flatnonzero((held_back & self._bound_for_open(self.target_index)) | leaves)
         if len(rows) == 0:
@@ -594,7 +594,7 @@ class Simulation:
         mine = np.flatnonzero((slot.take(robot) >= 0) & (allow < speed.take(robot)))
         who = slot.take(robot.take(mine))
         nx, ny, allow = normal[:, 0].take(mine), normal[:, 1].take(mine), allow.take(mine)
-        v = wanted.take(rows, axis=0)
+        v = planned.take(rows, axis=0)
         for _ in range(PROJECTION_SWEEPS):
             excess = np.maximum(-(v[:, 0].take(who) * nx + v[:, 1].take(who) * ny) - allow, 0.0)
             if not excess.any():

@@ -13,7 +13,7 @@ import pytest
 from robpath.engine.avoidance import HalfPlanes
 from robpath.engine.conflicts import Place
 from robpath.engine.crowdbench import circle_world, doorway_world, measure
-from robpath.engine.simulation import Simulation
+from robpath.engine.simulation import Simulation, _planned_velocity
 from robpath.model import RobotSpec
 
 P4 = int(Place.TASK4_NEGOTIATING)
@@ -307,13 +307,13 @@ def test_a_robot_the_cap_holds_takes_the_nearest_velocity_its_contacts_allow():
     for packed in (False, True):
         sim = _two_robots_passing(packed)
         contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0))
-        rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, NO_PLANES, held)
+        rows, v = sim._nearest_allowed_velocity(_planned_velocity(steer_by, speed), speed, contacts, NO_PLANES, held)
         if packed:
             assert len(rows) == 0
         else:
             assert rows.tolist() == [0]
             assert v[0].tolist() == pytest.approx([math.sqrt(2.0), PRESSED_ALLOW], rel=1e-9)
-        rows, _ = sim._nearest_allowed_velocity(steer_by, speed, contacts, NO_PLANES, np.zeros(sim.n_robots, bool))
+        rows, _ = sim._nearest_allowed_velocity(_planned_velocity(steer_by, speed), speed, contacts, NO_PLANES, np.zeros(sim.n_robots, bool))
         assert len(rows) == 0
 
 
@@ -326,7 +326,7 @@ def test_the_nearest_allowed_velocity_in_a_corner_of_two_contacts():
     scenario = _two_robots_passing(False).scenario
     sim = Simulation(replace(scenario, robots=scenario.robots + (RobotSpec("e", (60.0, 60.0), target="to"),)))
     contacts, steer_by, speed, held = _pressed_against(sim, (0.0, 1.0), (1.0, 0.0))
-    rows, v = sim._nearest_allowed_velocity(steer_by, speed, contacts, NO_PLANES, held)
+    rows, v = sim._nearest_allowed_velocity(_planned_velocity(steer_by, speed), speed, contacts, NO_PLANES, held)
     first = math.sqrt(2.0) - PRESSED_ALLOW
     assert rows.tolist() == [0]
     assert np.all(v[0] >= PRESSED_ALLOW - 1e-12)

@@ -201,10 +201,8 @@ class ModifiedEscape(Technique):
     def _in_company(ctx: StepContext, who: np.ndarray) -> np.ndarray:
         """(N,) bool: the robots of ``who`` with another robot within PRESSED_ALONE of them, rim to rim."""
         company = np.zeros(ctx.n_robots, bool)
-        rows = np.flatnonzero(who)
-        if ctx.n_robots > 1:
-            a, b, dist = ctx.robots_within(rows, PRESSED_ALONE + 2 * float(np.max(ctx.radius)))
-            company[a[dist - ctx.radius[a] - ctx.radius[b] < PRESSED_ALONE]] = True
+        a, b, dist = ctx.robots_within(np.flatnonzero(who), PRESSED_ALONE + 2 * float(np.max(ctx.radius)))
+        company[a[dist - ctx.radius[a] - ctx.radius[b] < PRESSED_ALONE]] = True
         return company
 
     def _escape(self, ctx: StepContext, stuck: np.ndarray) -> None:

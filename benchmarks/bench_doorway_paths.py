@@ -19,7 +19,7 @@ from dataclasses import replace
 import numpy as np
 
 from robpath.engine.conflicts import Place
-from robpath.engine.crowdbench import SPACING, doorway_world, run_robpath
+from robpath.engine.crowdbench import SPACING, doorway_world, first_home, run_robpath
 from robpath.engine.techniques import technique_names
 
 BANDS = (0.0, 3.0, 6.0, 8.0, 12.0, np.inf)     # [m] from the dividing wall's centre line
@@ -46,9 +46,8 @@ def breakdown(per_side: int, door: float, spacing: float, technique: str | None,
     track = run["_track"]
     goal = np.array([t.position for t in scenario.targets])
     straight = np.hypot(*(goal - track[0]).T)
-    home = np.hypot(*(track - goal[None]).transpose(2, 0, 1)) <= np.array([t.radius for t in scenario.targets])
-    rows = np.flatnonzero(home.any(axis=0) & (straight > 0))
-    first = home.argmax(axis=0)
+    first = first_home(track, goal, np.array([t.radius for t in scenario.targets]))
+    rows = np.flatnonzero((first >= 0) & (straight > 0))
     steps = np.hypot(*np.diff(track, axis=0).transpose(2, 0, 1))                # (T, N)
     steps[np.arange(len(steps))[:, None] >= first[None, :]] = 0.0              # nothing after arrival
     share = steps[:, rows] / straight[rows]                                     # (T, R)

@@ -156,6 +156,13 @@ def crowd_variants() -> list[CrowdWorld]:
 
 
 # ----------------------------------------------------------------------------- measuring
+def first_home(track: np.ndarray, goal: np.ndarray, target_radius: np.ndarray) -> np.ndarray:
+    """(N,) the first frame of ``track`` (T + 1, N, 2) at which each robot is within its target radius of its
+    ``goal`` (N, 2), or −1 for a robot never home."""
+    home = np.hypot(*(track - goal[None]).transpose(2, 0, 1)) <= target_radius[None]
+    return np.where(home.any(axis=0), home.argmax(axis=0), -1)
+
+
 def measure(track: np.ndarray, goal: np.ndarray, radius: np.ndarray, dt: float, target_radius: np.ndarray,
             obstacle_index=None) -> dict:
     """What a run achieved, from its positions alone.
@@ -167,10 +174,8 @@ def measure(track: np.ndarray, goal: np.ndarray, radius: np.ndarray, dt: float, 
     robots home: the path up to arrival over the straight start-to-goal distance.
     """
     frames, n = track.shape[0], track.shape[1]
-    d_goal = np.hypot(*(track - goal[None]).transpose(2, 0, 1))
-    home = d_goal <= target_radius[None]
-    arrived = home.any(axis=0)
-    first = np.where(arrived, home.argmax(axis=0), -1)
+    first = first_home(track, goal, target_radius)
+    arrived = first >= 0
     steps = np.hypot(*np.diff(track, axis=0).transpose(2, 0, 1))          # (T, N)
     walked = np.concatenate([np.zeros((1, n)), np.cumsum(steps, axis=0)])
     straight = np.hypot(*(goal - track[0]).T)

@@ -12,7 +12,7 @@ import pytest
 
 from robpath.engine.avoidance import HalfPlanes
 from robpath.engine.conflicts import Place
-from robpath.engine.crowdbench import circle_world, doorway_world, measure
+from robpath.engine.crowdbench import circle_world, doorway_world, first_home, measure
 from robpath.engine.simulation import Simulation, _planned_velocity
 from robpath.model import RobotSpec
 
@@ -85,6 +85,15 @@ def test_measure_counts_contact_episodes_and_the_deepest_overlap():
     assert m["arrived"] == 2 and m["last_arrival_s"] == pytest.approx(2.0)
     # robot 1 walked 1.5 + 0.1 + 1.4 + 1.2 = 4.2 m for a 1.2 m straight line
     assert m["path_ratio_max"] == pytest.approx(4.2 / 1.2, abs=1e-3)
+
+
+def test_first_home_is_the_first_frame_within_the_target_radius_and_minus_one_for_never():
+    """Hand-worked: robot 0 enters its 0.5 m target at frame 2 and leaves it again; robot 1 never comes nearer
+    than 0.6 m."""
+    track = np.array([[[3.0, 0.0], [2.0, 0.0]], [[1.0, 0.0], [1.0, 0.0]], [[0.4, 0.0], [0.6, 0.0]],
+                      [[2.0, 0.0], [0.6, 0.0]]])
+    goal = np.zeros((2, 2))
+    assert first_home(track, goal, np.full(2, 0.5)).tolist() == [2, -1]
 
 
 def test_two_robots_pinned_together_do_not_renegotiate_for_ever():

@@ -432,3 +432,25 @@ def test_the_parameters_dialog_edits_the_crowd_terms_too(window):
     assert dialog.params() == replace(field, robot_vortex=2.0, robot_horizon=0.0, m=1.0,
                                       robot_bounded_push=not field.robot_bounded_push)
     dialog.close()
+
+
+def twelve_targets() -> Scenario:
+    """Twelve robots in a row, each to its own target: more targets than the nine target colours."""
+    return Scenario(name="twelve", world=World(60.0, 20.0, True),
+                    robots=tuple(RobotSpec(id=f"r{k}", position=(4.0 + 4.5 * k, 4.0), target=f"t{k + 1}")
+                                 for k in range(12)),
+                    targets=tuple(Target(id=f"t{k + 1}", position=(4.0 + 4.5 * k, 16.0), radius=1.0)
+                                  for k in range(12)))
+
+
+def test_the_target_key_names_every_target_a_colour_stands_for_and_each_entry_once(window, ui):
+    """With 12 targets and 9 colours, t10 is drawn in t1's colour. The key said "t1" before a run, "target 1"
+    during one, and listed "arrived" and "driven by hand" twice."""
+    ctl = opened(window, twelve_targets())
+    before = ctl.legend.text()
+    assert "t1, t10" in before and "t3, t12" in before and ">t4<" in before.replace("&nbsp;", "")
+    ui.trigger("colourByTargetAction")
+    ui.trigger("stepAction")
+    live = ctl.legend.text()
+    assert "t1, t10" in live and "t3, t12" in live and "target 1" not in live
+    assert live.count("arrived") == 1 and live.count("driven by hand") == 1

@@ -154,3 +154,15 @@ def test_drag_a_robot_moves_it_in_one_step(window, ui):
     assert window.undo_stack.count() == 2
     ui.trigger("undoAction")
     assert window.document.scenario.robots[0].position == pytest.approx((10, 10), abs=ui.pixel)
+
+
+def test_target_colours_cycle_and_the_key_names_the_targets_sharing_one():
+    """Hand-worked with nine target colours: targets 0, 9 and 18 share colour 1; −1 (no target) is grey, 0."""
+    from robpath.gui.editor.robots_item import target_colour, target_legend_names
+
+    assert target_colour(np.array([-1, 0, 8, 9, 18])).tolist() == [0, 1, 9, 1, 1]
+    assert target_legend_names(["a", "b"]) == ["a", "b"]
+    ids = [f"t{k}" for k in range(1, 21)]
+    names = target_legend_names(ids)
+    assert len(names) == 9
+    assert names[0] == "t1, t10, … (3)" and names[1] == "t2, t11, … (3)" and names[2] == "t3, t12"

@@ -18,7 +18,7 @@ from PySide6.QtWidgets import QApplication, QGraphicsPathItem, QGraphicsScene, Q
 
 from robpath.gui.editor.edits import OBSTACLE, ROBOT, TARGET
 from robpath.gui.editor.items import ObstacleItem, TargetItem, cosmetic_pen
-from robpath.gui.editor.robots_item import DEFAULT_PALETTE, RobotsItem
+from robpath.gui.editor.robots_item import DEFAULT_PALETTE, RobotsItem, target_colour
 from robpath.gui.editor.targets_item import TargetsItem
 from robpath.gui.editor.tools import SELECT, CanvasTool, ToolContext, registry
 from robpath.model.params import World
@@ -114,11 +114,10 @@ class EditorScene(QGraphicsScene):
                 self.set_world(scenario.world)
             for item in self._obstacle_items + self._target_items:
                 self.removeItem(item)
-            target_colour = {t.id: 1 + i % (len(self.palette) - 1) for i, t in enumerate(scenario.targets)}
             self._obstacle_items = [ObstacleItem((OBSTACLE, i), o, self.pixel_size)
                                     for i, o in enumerate(scenario.obstacles)]
             labels = len(scenario.targets) <= TARGET_LABEL_LIMIT
-            colours = [self.palette[target_colour[t.id]] for t in scenario.targets]
+            colours = [self.palette[target_colour(i)] for i in range(len(scenario.targets))]
             self._target_items = [TargetItem((TARGET, i), t, colour, labels)
                                   for i, (t, colour) in enumerate(zip(scenario.targets, colours))]
             self.targets_item.set_targets(scenario.targets, colours, labels)
@@ -128,7 +127,8 @@ class EditorScene(QGraphicsScene):
             pos = np.array([r.position for r in robots], dtype=float).reshape(n, 2)
             heading = np.radians(np.array([r.heading for r in robots], dtype=float))
             radius = np.array([r.radius for r in robots], dtype=float)
-            colour = np.array([target_colour.get(r.target, 0) for r in robots], dtype=np.intp)
+            slot = {t.id: i for i, t in enumerate(scenario.targets)}
+            colour = target_colour(np.array([slot.get(r.target, -1) for r in robots], dtype=np.intp))
             self.robot_entry = np.asarray(robot_entry, dtype=np.intp)
             self.robots_item.set_state(pos, heading, radius, colour)
             self.robots_item.set_labels([r.id for r in robots])

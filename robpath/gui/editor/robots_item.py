@@ -19,6 +19,7 @@ from PySide6.QtWidgets import QGraphicsItem
 # Index 0 is for robots without a target; the others cycle over targets.
 DEFAULT_PALETTE = ("#8a8f98", "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#e377c2",
                    "#8c564b", "#bcbd22")
+TARGET_COLOURS = len(DEFAULT_PALETTE) - 1     # target k is drawn in DEFAULT_PALETTE[target_colour(k)]
 MIN_PIXEL_RADIUS = 4.0      # [px] a robot never shrinks below this on screen, or a zoomed-out swarm vanishes
 RADIUS_STEP = 0.5           # [px] on-screen radii are rounded to this, so zooming reuses a handful of pixmaps
 PIXMAP_CACHE_LIMIT = 4096   # pixmaps kept; most are a few kB ...
@@ -29,6 +30,25 @@ SELECTION_RING_LIMIT = 2000  # selected robots drawn with a ring each; beyond th
 RIM_FRACTION = 0.12         # the rim's width, a share of the radius (at least a pixel)
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
 
+
+
+def target_colour(index):
+    """The palette index of target ``index`` (an int or an array; −1, no target, gives 0): the target colours
+    cycle, so with more targets than TARGET_COLOURS several targets share a colour."""
+    return np.where(np.asarray(index) >= 0, 1 + np.asarray(index) % TARGET_COLOURS, 0)
+
+
+def target_legend_names(ids: list[str]) -> list[str]:
+    """The key's name of each target colour in use, from the targets' ``ids`` in order: the id of its target, or
+    the first two ids of the targets that share it and how many do ("t1, t10, … (6)")."""
+    names = []
+    for slot in range(min(len(ids), TARGET_COLOURS)):
+        shared = ids[slot::TARGET_COLOURS]
+        if len(shared) == 1:
+            names.append(shared[0])
+        else:
+            names.append(", ".join(shared[:2]) + (f", … ({len(shared)})" if len(shared) > 2 else ""))
+    return names
 
 class PixmapCache(dict):
     """Pixmaps drawn once per key, emptied whole when full: PIXMAP_CACHE_LIMIT pixmaps or PIXMAP_CACHE_BYTES."""

@@ -51,7 +51,8 @@ def live_palette(colouring: str, target_palette, modes=()) -> tuple[list[str], l
     elif colouring == "mode":
         colours, names = [colour for _, colour in modes], [name for name, _ in modes]
     else:
-        colours, names = list(target_palette), ["no target"] + [f"target {k}" for k in range(1, len(target_palette))]
+        # the targets' own names are the live view's (``target_legend_names``): it knows the scenario
+        colours, names = list(target_palette), ["no target"] + [f"target colour {k}" for k in range(1, len(target_palette))]
     return colours + [ARRIVED_COLOUR, MANUAL_COLOUR], names + ["arrived", "driven by hand"]
 
 

@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QGraphicsView
 
 from robpath.engine.techniques.base import Technique
 from robpath.errors import RobpathError
-from robpath.gui.editor.robots_item import DEFAULT_PALETTE
+from robpath.gui.editor.robots_item import DEFAULT_PALETTE, target_colour, target_legend_names
 from robpath.gui.live.live_layers import Legend, OverlayItem, TrailsItem, colour_indices, live_palette
 
 COLOURINGS = ("state", "mode", "target", "connection")
@@ -127,14 +127,15 @@ class LiveView:
             if self.colouring == "state":
                 shown = shown[:-2] + shown[-1:]
             if self.colouring == "target":
-                shown = shown[:1 + len(self.document.scenario.targets)] + shown[-2:]
+                names = target_legend_names([t.id for t in self.document.scenario.targets])
+                shown = shown[:1] + [(c, n) for (c, _), n in zip(shown[1:], names)] + shown[-2:]
             if self.colouring == "connection":
                 shown = shown[:-2]
             self.legend.show_palette(LEGEND_TITLES[self.colouring], *zip(*shown))
         else:
             # before a run the editor colours the robots by target (see EditorScene.show_scenario)
-            ids = [t.id for t in self.document.scenario.targets][:len(DEFAULT_PALETTE) - 1]
-            self.legend.show_palette("Target", DEFAULT_PALETTE[:1 + len(ids)], ["nearest at start"] + ids)
+            names = target_legend_names([t.id for t in self.document.scenario.targets])
+            self.legend.show_palette("Target", DEFAULT_PALETTE[:1 + len(names)], ["nearest at start"] + names)
 
     def colours(self, sim, connection=None) -> np.ndarray:
         """(N,) palette index of every robot in the current colouring; ``connection`` : real robots' states."""
@@ -143,7 +144,7 @@ class LiveView:
             self.modes = sim.technique.modes
             self.apply_palette()
         if self.colouring == "target":
-            target_colours = np.where(sim.target_index >= 0, 1 + sim.target_index % (len(DEFAULT_PALETTE) - 1), 0)
+            target_colours = target_colour(sim.target_index)
         return colour_indices(sim, self.colouring, self._palette_size, target_colours, connection)
 
     def frame(self, sim, connection=None):

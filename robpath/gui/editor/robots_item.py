@@ -31,7 +31,6 @@ RIM_FRACTION = 0.12         # the rim's width, a share of the radius (at least a
 _FRAGMENT_FIELDS = 10       # QPainter::PixmapFragment is ten doubles: x y sx sy w h scaleX scaleY rotation opacity
 
 
-
 def target_colour(index):
     """The palette index of target ``index`` (an int or an array; −1, no target, gives 0): the target colours
     cycle, so with more targets than TARGET_COLOURS several targets share a colour."""
@@ -49,6 +48,7 @@ def target_legend_names(ids: list[str]) -> list[str]:
         else:
             names.append(", ".join(shared[:2]) + (f", … ({len(shared)})" if len(shared) > 2 else ""))
     return names
+
 
 class PixmapCache(dict):
     """Pixmaps drawn once per key, emptied whole when full: PIXMAP_CACHE_LIMIT pixmaps or PIXMAP_CACHE_BYTES."""

@@ -311,8 +311,7 @@ def _grid_positions(group: RobotGroup, radius, regions, scenario, existing) -> n
     min_spacing = max(2 * radius * SPACING_SLACK, 1e-6)
     best = np.empty((0, 2))
     for cols, rows in _lattices(group.count, w, h, min_spacing):
-        if rows * cols < group.count:
-            continue
+        # a lattice with fewer cells than robots is still measured: the refusal says how many a grid holds there
         cx = x0 + (np.arange(cols) + 0.5) * (w / cols)
         cy = y0 + (np.arange(rows) + 0.5) * (h / rows)
         xy = np.stack(np.meshgrid(cx, cy, indexing="xy"), axis=-1).reshape(-1, 2)

@@ -141,3 +141,13 @@ def test_a_refused_area_is_named_in_millimetres_not_in_sixteen_digits():
     with pytest.raises(ScenarioError) as err:
         expand_robots(scenario)
     assert "[0.508, 4.218, 1.558, 5.222]" in str(err.value), str(err.value)
+
+
+def test_a_grid_too_dense_for_its_area_is_refused_with_the_count_a_grid_holds_there():
+    """30 robots of radius 0.25 asked as a grid of a 3 m × 3 m area, seen in the window: refused with "found room
+    for 0", though a grid of 25 fits there (cells at least 1.05 diameters apart: five by five)."""
+    area = (16.281, 1.848, 19.278, 4.844)
+    grid = Scenario(world=World(40, 30, True), robots=(RobotGroup("grid", 25, area, radius=0.25),))
+    assert len(expand_robots(grid)) == 25
+    with pytest.raises(ScenarioError, match="found room for 25;"):
+        expand_robots(grid.with_(robots=(RobotGroup("grid", 30, area, radius=0.25),)))

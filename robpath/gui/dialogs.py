@@ -132,8 +132,9 @@ class AreaPlacement:
 class PlaceRobotsDialog(QDialog):
     """How many robots to put in the dragged area, and how."""
 
-    def __init__(self, parent=None, count: int = 20):
+    def __init__(self, parent=None, count: int = 20, refusal=None):
         super().__init__(parent)
+        self._refusal = refusal         # AreaPlacement → why it cannot be placed, or None
         form = titled_form(self, "Place robots in area", "placeRobotsDialog")
         self.count = QSpinBox(objectName="robotCountSpin")
         self.count.setRange(1, MAX_AREA_ROBOTS)
@@ -151,9 +152,22 @@ class PlaceRobotsDialog(QDialog):
     def placement(self) -> AreaPlacement:
         return AreaPlacement(self.count.value(), self.kind.currentData(), self.as_group.isChecked())
 
+    def accept(self):
+        """Close with the placement, unless it cannot be made (more robots than fit): then say why and stay open,
+        so that the count can be lowered without dragging the area again."""
+        text = self._refusal(self.placement()) if self._refusal is not None else None
+        if text is None:
+            super().accept()
+            return
+        MessageBox.show_error(self, text)
+        self.count.setFocus()
+        self.count.selectAll()
+
     @classmethod
-    def ask(cls, parent, area) -> AreaPlacement | None:
-        dialog = cls(parent)
+    def ask(cls, parent, area, refusal=None) -> AreaPlacement | None:
+        """The placement for the dragged ``area``, or None when cancelled; ``refusal`` (AreaPlacement → message or
+        None) keeps the dialog open on a placement that cannot be made."""
+        dialog = cls(parent, refusal=refusal)
         return dialog.placement() if dialog.exec() == QDialog.DialogCode.Accepted else None
 
 
@@ -203,9 +217,10 @@ class ParametersDialog(QDialog):
     """The potential-field parameters of the scenario: the paper's (δ, m, α, ρ0, n, L_g, robot α, robot ρ0) and the
     crowd terms (the rotational weight, the avoidance horizon, the bounded push; ``docs/crowds.md``)."""
 
-    def __init__(self, parent, field_params):
+    def __init__(self, parent, field_params, refusal=None):
         super().__init__(parent)
         self._params = field_params
+        self._refusal = refusal         # FieldParams → the loader's message, or None when the values are accepted
         form = titled_form(self, "Field parameters", "parametersDialog")
         self.boxes: dict[str, QDoubleSpinBox] = {}
         for name, label, low, high, decimals, suffix in FIELD_ROWS:
@@ -230,8 +245,22 @@ class ParametersDialog(QDialog):
         values.update({k: check.isChecked() for k, check in self.switches.items()})
         return replace(self._params, **{k: v for k, v in values.items() if k in names})
 
+    def accept(self):
+        """Close with the values, unless they are refused: then say why and stay open with what was typed, the
+        refused value's box focused."""
+        text = self._refusal(self.params()) if self._refusal is not None else None
+        if text is None:
+            super().accept()
+            return
+        MessageBox.show_error(self, f"Not applied: {text}")
+        key = text.split("field.", 1)[-1].split(":", 1)[0] if "field." in text else None
+        if key in self.boxes:
+            self.boxes[key].setFocus()
+            self.boxes[key].selectAll()
+
     @classmethod
-    def ask(cls, parent, field_params):
-        """The edited FieldParams, or None when cancelled."""
-        dialog = cls(parent, field_params)
+    def ask(cls, parent, field_params, refusal=None):
+        """The edited FieldParams, or None when cancelled; ``refusal`` (FieldParams → message or None) keeps the
+        dialog open on values the file format refuses."""
+        dialog = cls(parent, field_params, refusal)
         return dialog.params() if dialog.exec() == QDialog.DialogCode.Accepted else None

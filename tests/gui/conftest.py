@@ -62,7 +62,12 @@ def dialog_log(monkeypatch):
         log.unsaved_asked += 1
         return log.unsaved_answer
 
-    def ask_placement(cls, parent, area):
+    def ask_placement(cls, parent, area, refusal=None):
+        # the real dialog stays open on a refused placement; the user here then gives up
+        refused = refusal(log.placement) if refusal is not None and log.placement is not None else None
+        if refused is not None:
+            log.errors.append(refused)
+            return None
         return log.placement
 
     def ask_assign(cls, parent, target_ids):
@@ -74,7 +79,7 @@ def dialog_log(monkeypatch):
     def show_info(cls, parent, text):
         log.infos.append(text)
 
-    def ask_parameters(cls, parent, field_params):
+    def ask_parameters(cls, parent, field_params, refusal=None):
         return log.parameters
 
     def ask_record_path(cls, parent, *args):

@@ -454,3 +454,35 @@ def test_the_target_key_names_every_target_a_colour_stands_for_and_each_entry_on
     live = ctl.legend.text()
     assert "t1, t10" in live and "t3, t12" in live and "target 1" not in live
     assert live.count("arrived") == 1 and live.count("driven by hand") == 1
+
+
+def test_a_refused_parameter_keeps_the_dialog_open_with_what_was_typed(window, dialog_log):
+    """ρ0 typed as 0 with n changed too: the dialog closed, the message said why, and the change of n was lost
+    with it. Now the dialog stays open with both values, ρ0's box focused, and nothing is applied."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QDialogButtonBox, QDoubleSpinBox
+
+    from robpath.gui.dialogs import ParametersDialog
+
+    document = window.document
+    field = document.scenario.field
+    dialog = ParametersDialog(window, field, lambda f: document.refusal(document.scenario.with_(field=f)))
+    dialog.show()
+    for name, typed in (("n", "3"), ("rho0", "0")):
+        box = dialog.findChild(QDoubleSpinBox, f"parameter_{name}Spin")
+        box.setFocus()
+        box.selectAll()
+        QTest.keyClicks(box, typed)
+    ok = dialog.findChild(QDialogButtonBox).button(QDialogButtonBox.StandardButton.Ok)
+    QTest.mouseClick(ok, Qt.MouseButton.LeftButton)
+    assert dialog.isVisible() and dialog.result() != ParametersDialog.DialogCode.Accepted
+    assert len(dialog_log.errors) == 1 and "field.rho0" in dialog_log.errors[0]
+    assert dialog.params() == replace(field, n=3.0, rho0=0.0)
+    assert dialog.focusWidget() is dialog.findChild(QDoubleSpinBox, "parameter_rho0Spin")
+    assert document.scenario.field == field
+    rho0 = dialog.findChild(QDoubleSpinBox, "parameter_rho0Spin")      # corrected, it closes with both values
+    QTest.keyClicks(rho0, "2.5")
+    QTest.mouseClick(ok, Qt.MouseButton.LeftButton)
+    assert dialog.result() == ParametersDialog.DialogCode.Accepted and dialog.params() == replace(field, n=3.0,
+                                                                                                   rho0=2.5)

@@ -4,12 +4,15 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+from robpath.gui import dialogs
 from robpath.gui.dialogs import AreaPlacement
 from robpath.model.entities import RobotGroup, RobotSpec, Target
 from robpath.model.obstacles import CircleObstacle, RectObstacle
 from robpath.model.placement import expand_robots
 from robpath.model.scenario import Scenario
 from robpath.model.shapes import clear_discs, obstacle_region
+
+REAL_ASK_PLACEMENT = dialogs.PlaceRobotsDialog.__dict__["ask"]       # before the tests' fixture replaces it
 
 
 def with_obstacles(window):
@@ -85,6 +88,42 @@ def test_area_that_cannot_hold_the_robots_is_refused(window, ui, dialog_log):
     assert window.document.scenario == before
     assert len(dialog_log.errors) == 1 and "room for 1000 robots" in dialog_log.errors[0]
     assert window.undo_stack.count() == 0
+
+
+def test_an_area_too_small_for_the_count_keeps_the_dialog_open_to_lower_it(window, ui, dialog_log, monkeypatch):
+    """1000 robots asked of a 4 m × 3 m area: the message said at most so many fit, but the dialog had closed,
+    and the area had to be dragged again, unseen behind the dialog. Now the area stays drawn while the dialog
+    asks, the dialog stays open on the refusal, and a lower count places the robots in the same area."""
+    from PySide6.QtCore import Qt, QTimer
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication, QDialogButtonBox, QSpinBox
+
+    monkeypatch.setattr(dialogs.PlaceRobotsDialog, "ask", REAL_ASK_PLACEMENT)
+    before = with_obstacles(window)
+    seen = {}
+
+    def answer():
+        dialog = QApplication.activeModalWidget()
+        seen["area drawn"] = window.scene._preview.isVisible()
+        count = dialog.findChild(QSpinBox, "robotCountSpin")
+        ok = dialog.findChild(QDialogButtonBox).button(QDialogButtonBox.StandardButton.Ok)
+        for typed in ("1000", "20"):
+            count.setFocus()
+            count.selectAll()
+            QTest.keyClicks(count, typed)
+            QTest.mouseClick(ok, Qt.MouseButton.LeftButton)
+            seen.setdefault("open after the refusal", dialog.isVisible())
+
+    QTimer.singleShot(0, answer)
+    ui.trigger("placeRobotsInAreaAction")
+    ui.drag((2, 2), (6, 5))
+    assert seen == {"area drawn": True, "open after the refusal": True}
+    assert len(dialog_log.errors) == 1 and "room for 1000 robots" in dialog_log.errors[0]
+    group = window.document.scenario.robots[-1]
+    assert isinstance(group, RobotGroup) and group.count == 20
+    assert group.area == pytest.approx((2, 2, 6, 5), abs=2 * ui.pixel)
+    assert window.document.scenario.obstacles == before.obstacles and window.undo_stack.count() == 1
+    assert not window.scene._preview.isVisible()
 
 
 def test_cancelled_area_dialog_changes_nothing(window, ui, dialog_log):

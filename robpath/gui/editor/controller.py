@@ -82,14 +82,23 @@ class EditorController(QObject):
         self.document.push(edits.add_robot(s, x, y), "Place robot")
 
     def place_robots_in_area(self, x0: float, y0: float, x1: float, y1: float):
-        placement = PlaceRobotsDialog.ask(self.dialog_parent, (x0, y0, x1, y1))
+        area = (x0, y0, x1, y1)
+
+        def placed(placement):
+            """(the scenario with the robots placed, None) or (None, why they cannot be)."""
+            try:
+                after = edits.add_robots_in_area(self.document.scenario, placement.kind, placement.count, area,
+                                                 placement.as_group)
+            except RobpathError as err:
+                return None, str(err)
+            return after, self.document.refusal(after)
+
+        placement = PlaceRobotsDialog.ask(self.dialog_parent, area, lambda p: placed(p)[1])
         if placement is None:
             return
-        try:
-            after = edits.add_robots_in_area(self.document.scenario, placement.kind, placement.count,
-                                             (x0, y0, x1, y1), placement.as_group)
-        except RobpathError as err:
-            MessageBox.show_error(self.dialog_parent, str(err))
+        after, refused = placed(placement)
+        if refused is not None:
+            MessageBox.show_error(self.dialog_parent, refused)
             return
         self.document.push(after, f"Place {placement.count} robots")
 

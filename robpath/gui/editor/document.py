@@ -61,6 +61,18 @@ class ScenarioDocument(QObject):
         self.undo_stack.push(ScenarioCommand(self, self._scenario, after, text, merge_key))
         return True
 
+    def refusal(self, after: Scenario) -> str | None:
+        """The loader's message if the file format refuses ``after`` as an edit of this document, else None (what
+        ``push`` would refuse, asked before a dialog closes so that it keeps what was typed)."""
+        from robpath.errors import ScenarioError
+        from robpath.io import as_written
+
+        try:
+            as_written(after, checked=self._scenario)
+        except ScenarioError as err:
+            return str(err)
+        return None
+
     def reset(self, scenario: Scenario, path: str | Path | None = None):
         """Start over with ``scenario`` (New, Open): no undo history, not modified."""
         self.undo_stack.clear()

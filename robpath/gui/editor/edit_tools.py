@@ -368,7 +368,11 @@ class PlaceRobotsInAreaTool(DragTool):
         x0, x1 = sorted((start.x(), end.x()))
         y0, y1 = sorted((start.y(), end.y()))
         if x1 > x0 and y1 > y0:
-            self.scene.areaRequested.emit(x0, y0, x1, y1)
+            self.scene.show_preview(self.outline(start, end))       # the area stays drawn while the dialog asks
+            try:
+                self.scene.areaRequested.emit(x0, y0, x1, y1)
+            finally:
+                self.scene.hide_preview()
 
 
 class PlaceTargetTool(ClickTool):

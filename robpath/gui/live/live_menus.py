@@ -183,7 +183,8 @@ class LiveActions:
 
     def edit_parameters(self):
         document = self.window.document
-        params = ParametersDialog.ask(self.window, document.scenario.field)
+        params = ParametersDialog.ask(self.window, document.scenario.field,
+                                      lambda field: document.refusal(document.scenario.with_(field=field)))
         if params is not None and document.push(document.scenario.with_(field=params), "Edit field parameters"):
             self.window.show_status("Field parameters applied")
 

@@ -559,8 +559,9 @@ class Simulation:
         """(rows (R,), velocities (R, 2) [m/s]): for the robots bound for open targets that are ``held_back``
         (N,) bool (those the cap would slow a lot) or whose plan leaves one of their half-planes of avoidance
         ``planes`` (``_avoidance``), the velocity nearest the planned one (``planned`` (N, 2) [m/s], of length
-        ``speed`` (N,), ``_planned_velocity``), that keeps to every half-plane and that the directional cap allows toward every contact
-        (``_cap_contacts``): −v·n ≤ allow for each, and no faster than the plan (``docs/crowds.md`` §10, §11).
+        ``speed`` (N,), ``_planned_velocity``), that keeps to every half-plane and that the directional cap allows
+        toward every contact (``_cap_contacts``): −v·n ≤ allow for each, and no faster than the plan
+        (``docs/crowds.md`` §10, §11).
 
         The cap scales a robot's whole speed by its tightest contact, so a robot whose steering points even a
         little into a neighbour at the floor stands still, and in the random swaps robots stood pressed

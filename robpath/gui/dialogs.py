@@ -14,6 +14,7 @@ from PySide6.QtWidgets import (
     QFormLayout,
     QMessageBox,
     QSpinBox,
+    QWidget,
 )
 
 SCENARIO_FILTER = "Scenarios (*.yaml *.yml);;All files (*)"
@@ -43,6 +44,34 @@ class MessageBox:
     @classmethod
     def show_info(cls, parent, text: str):
         QMessageBox.information(parent, "RobPath", text)
+
+
+class CheckedDialog(QDialog):
+    """A form dialog that asks ``refusal(value())`` before it closes (None: accepted). On a refusal it says why,
+    after ``refused_heading``, and stays open with what was typed, the box ``refused_box`` names focused."""
+
+    refused_heading = ""
+
+    def __init__(self, parent, refusal=None):
+        super().__init__(parent)
+        self._refusal = refusal
+
+    def value(self):
+        raise NotImplementedError
+
+    def refused_box(self, text: str) -> QWidget | None:
+        return None
+
+    def accept(self):
+        text = self._refusal(self.value()) if self._refusal is not None else None
+        if text is None:
+            super().accept()
+            return
+        MessageBox.show_error(self, self.refused_heading + text)
+        box = self.refused_box(text)
+        if box is not None:
+            box.setFocus()
+            box.selectAll()
 
 
 class UnsavedChanges:
@@ -129,12 +158,12 @@ class AreaPlacement:
     as_group: bool       # keep one group entry, or write the robots out one by one
 
 
-class PlaceRobotsDialog(QDialog):
-    """How many robots to put in the dragged area, and how."""
+class PlaceRobotsDialog(CheckedDialog):
+    """How many robots to put in the dragged area, and how; a placement that cannot be made (more robots than fit)
+    keeps it open, so that the count can be lowered without dragging the area again."""
 
     def __init__(self, parent=None, count: int = 20, refusal=None):
-        super().__init__(parent)
-        self._refusal = refusal         # AreaPlacement → why it cannot be placed, or None
+        super().__init__(parent, refusal)     # AreaPlacement → why it cannot be placed, or None
         form = titled_form(self, "Place robots in area", "placeRobotsDialog")
         self.count = QSpinBox(objectName="robotCountSpin")
         self.count.setRange(1, MAX_AREA_ROBOTS)
@@ -152,16 +181,10 @@ class PlaceRobotsDialog(QDialog):
     def placement(self) -> AreaPlacement:
         return AreaPlacement(self.count.value(), self.kind.currentData(), self.as_group.isChecked())
 
-    def accept(self):
-        """Close with the placement, unless it cannot be made (more robots than fit): then say why and stay open,
-        so that the count can be lowered without dragging the area again."""
-        text = self._refusal(self.placement()) if self._refusal is not None else None
-        if text is None:
-            super().accept()
-            return
-        MessageBox.show_error(self, text)
-        self.count.setFocus()
-        self.count.selectAll()
+    value = placement
+
+    def refused_box(self, text: str) -> QWidget:
+        return self.count
 
     @classmethod
     def ask(cls, parent, area, refusal=None) -> AreaPlacement | None:
@@ -213,14 +236,15 @@ FIELD_ROWS = (
 FIELD_SWITCHES = (("robot_bounded_push", "Bounded push between moving robots"),)
 
 
-class ParametersDialog(QDialog):
+class ParametersDialog(CheckedDialog):
     """The potential-field parameters of the scenario: the paper's (δ, m, α, ρ0, n, L_g, robot α, robot ρ0) and the
     crowd terms (the rotational weight, the avoidance horizon, the bounded push; ``docs/crowds.md``)."""
 
+    refused_heading = "Not applied: "
+
     def __init__(self, parent, field_params, refusal=None):
-        super().__init__(parent)
+        super().__init__(parent, refusal)     # FieldParams → the loader's message, or None when accepted
         self._params = field_params
-        self._refusal = refusal         # FieldParams → the loader's message, or None when the values are accepted
         form = titled_form(self, "Field parameters", "parametersDialog")
         self.boxes: dict[str, QDoubleSpinBox] = {}
         for name, label, low, high, decimals, suffix in FIELD_ROWS:
@@ -245,18 +269,12 @@ class ParametersDialog(QDialog):
         values.update({k: check.isChecked() for k, check in self.switches.items()})
         return replace(self._params, **{k: v for k, v in values.items() if k in names})
 
-    def accept(self):
-        """Close with the values, unless they are refused: then say why and stay open with what was typed, the
-        refused value's box focused."""
-        text = self._refusal(self.params()) if self._refusal is not None else None
-        if text is None:
-            super().accept()
-            return
-        MessageBox.show_error(self, f"Not applied: {text}")
+    value = params
+
+    def refused_box(self, text: str) -> QWidget | None:
+        """The box of the parameter the loader's message names (``field.rho0: ...``)."""
         key = text.split("field.", 1)[-1].split(":", 1)[0] if "field." in text else None
-        if key in self.boxes:
-            self.boxes[key].setFocus()
-            self.boxes[key].selectAll()
+        return self.boxes.get(key)
 
     @classmethod
     def ask(cls, parent, field_params, refusal=None):

@@ -83,15 +83,18 @@ class EditorController(QObject):
 
     def place_robots_in_area(self, x0: float, y0: float, x1: float, y1: float):
         area = (x0, y0, x1, y1)
+        tried = {}          # the dialog asks before it closes: the placement it accepted is not made twice
 
         def placed(placement):
             """(the scenario with the robots placed, None) or (None, why they cannot be)."""
-            try:
-                after = edits.add_robots_in_area(self.document.scenario, placement.kind, placement.count, area,
-                                                 placement.as_group)
-            except RobpathError as err:
-                return None, str(err)
-            return after, self.document.refusal(after)
+            if placement not in tried:
+                try:
+                    after = edits.add_robots_in_area(self.document.scenario, placement.kind, placement.count, area,
+                                                     placement.as_group)
+                    tried[placement] = after, self.document.refusal(after)
+                except RobpathError as err:
+                    tried[placement] = None, str(err)
+            return tried[placement]
 
         placement = PlaceRobotsDialog.ask(self.dialog_parent, area, lambda p: placed(p)[1])
         if placement is None:

@@ -48,13 +48,9 @@ class ScenarioDocument(QObject):
 
         The document holds what its file will hold: ``after`` as written (numbers rounded to a micrometre) and
         checked by the loader, so that the editor accepts exactly what the file format accepts."""
-        from robpath.errors import ScenarioError
-        from robpath.io import as_written
-
-        try:
-            after = as_written(after, checked=self._scenario)
-        except ScenarioError as err:
-            self.refused.emit(str(err))
+        after, refused = self._as_written(after)
+        if refused is not None:
+            self.refused.emit(refused)
             return False
         if after == self._scenario:
             return False
@@ -64,14 +60,17 @@ class ScenarioDocument(QObject):
     def refusal(self, after: Scenario) -> str | None:
         """The loader's message if the file format refuses ``after`` as an edit of this document, else None (what
         ``push`` would refuse, asked before a dialog closes so that it keeps what was typed)."""
+        return self._as_written(after)[1]
+
+    def _as_written(self, after: Scenario) -> tuple[Scenario | None, str | None]:
+        """(``after`` as its file will hold it, None), or (None, the loader's message) when the format refuses it."""
         from robpath.errors import ScenarioError
         from robpath.io import as_written
 
         try:
-            as_written(after, checked=self._scenario)
+            return as_written(after, checked=self._scenario), None
         except ScenarioError as err:
-            return str(err)
-        return None
+            return None, str(err)
 
     def reset(self, scenario: Scenario, path: str | Path | None = None):
         """Start over with ``scenario`` (New, Open): no undo history, not modified."""

@@ -52,7 +52,8 @@ def live_palette(colouring: str, target_palette, modes=()) -> tuple[list[str], l
         colours, names = [colour for _, colour in modes], [name for name, _ in modes]
     else:
         # the targets' own names are the live view's (``target_legend_names``): it knows the scenario
-        colours, names = list(target_palette), ["no target"] + [f"target colour {k}" for k in range(1, len(target_palette))]
+        colours = list(target_palette)
+        names = ["no target"] + [f"target colour {k}" for k in range(1, len(colours))]
     return colours + [ARRIVED_COLOUR, MANUAL_COLOUR], names + ["arrived", "driven by hand"]
 
 
